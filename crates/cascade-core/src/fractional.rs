@@ -1,0 +1,96 @@
+//! Fractional-power helpers of finite-time sliding-mode laws.
+
+use crate::Vec3;
+
+/// sig^a(x) = |x|^a · sign(x), with sig^a(0) = 0 (the paper's Section 2 definition).
+///
+/// Odd and continuous for a > 0; finite for every finite x and finite a ≥ 0.
+#[inline]
+pub fn sig(x: f64, a: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else {
+        x.abs().powf(a).copysign(x)
+    }
+}
+
+/// Element-wise sig^a of a 3-vector.
+#[inline]
+pub fn sig_vec(x: &Vec3, a: f64) -> Vec3 {
+    Vec3::new(sig(x[0], a), sig(x[1], a), sig(x[2], a))
+}
+
+/// The unit vector x/‖x‖, defined as 0 at x = 0 (paper notes, items 8 and 13).
+///
+/// This is the multivariable sign used by Eqs. (27)–(31), (38) and (61).
+#[inline]
+pub fn unit(x: &Vec3) -> Vec3 {
+    over_norm_pow(x, 1.0)
+}
+
+/// x / ‖x‖^a, defined as 0 at x = 0; for 0 < a ≤ 1 this is continuous at 0 only for a < 1.
+///
+/// Eq. (38) uses a = 1/2 (S/‖S‖^{1/2}) and a = 1 (S/‖S‖).
+#[inline]
+pub fn over_norm_pow(x: &Vec3, a: f64) -> Vec3 {
+    let n = x.norm();
+    if n == 0.0 || !n.is_finite() {
+        if n.is_infinite() {
+            // Scale first so that the direction survives an infinite norm.
+            let m = x.amax();
+            return over_norm_pow(&(x / m), a) * m.powf(1.0 - a);
+        }
+        return Vec3::zeros();
+    }
+    x / n.powf(a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn finite() -> impl Strategy<Value = f64> {
+        prop_oneof![-1e300..1e300f64, -1e-300..1e-300f64, -10.0..10.0f64]
+    }
+
+    proptest! {
+        #[test]
+        fn sig_is_odd_and_finite(x in finite(), a in 0.0..3.0f64) {
+            let s = sig(x, a);
+            prop_assert!(s.is_finite() || (x.abs().powf(a)).is_infinite());
+            prop_assert_eq!(sig(-x, a), -s);
+        }
+
+        #[test]
+        fn sig_is_continuous(x in -10.0..10.0f64, a in 0.1..3.0f64) {
+            let h = 1e-9;
+            prop_assert!((sig(x + h, a) - sig(x, a)).abs() < 1e-3);
+        }
+
+        #[test]
+        fn unit_vector_has_norm_one_or_zero(x in finite(), y in finite(), z in finite()) {
+            let v = Vec3::new(x, y, z);
+            let u = unit(&v);
+            prop_assert!(u.iter().all(|c| c.is_finite()));
+            let n = u.norm();
+            prop_assert!(n == 0.0 || (n - 1.0).abs() < 1e-12, "norm {n}");
+            prop_assert_eq!(unit(&-v), -u);
+        }
+
+        #[test]
+        fn half_power_is_continuous_at_zero(x in -1.0..1.0f64, y in -1.0..1.0f64, z in -1.0..1.0f64, s in 1e-12..1.0f64) {
+            let v = Vec3::new(x, y, z) * s;
+            let o = over_norm_pow(&v, 0.5);
+            prop_assert!((o.norm() - v.norm().sqrt()).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn zero_guards() {
+        assert_eq!(sig(0.0, 0.5), 0.0);
+        assert_eq!(unit(&Vec3::zeros()), Vec3::zeros());
+        assert_eq!(over_norm_pow(&Vec3::zeros(), 0.5), Vec3::zeros());
+        assert_eq!(sig(-4.0, 0.5), -2.0);
+    }
+}

@@ -1,0 +1,230 @@
+//! Whole-vehicle aerodynamic databases: the RON file format and its checked loader.
+//!
+//! # File format
+//!
+//! ```ron
+//! AeroDatabase(
+//!     name: "winged-cone",
+//!     description: "…",
+//!     provenance: ["…"],                // free text, one entry per block of numbers
+//!     tables: [
+//!         Table(
+//!             coefficient: "CL_alpha",       // one of `Term::name()`
+//!             source: "NASA TM-102610 …",    // provenance of this block
+//!             out_of_range: Clamp,           // Clamp | Extrapolate | Error
+//!             axes: [
+//!                 Axis(quantity: "mach", unit: "1", points: [2.5, 3.0, …]),
+//!                 Axis(quantity: "alpha", unit: "deg", points: [-4.0, …]),
+//!             ],
+//!             values: [ … ],                 // row-major, last axis fastest
+//!         ),
+//!     ],
+//! )
+//! ```
+//!
+//! Basic terms take the axes `(mach, alpha)`; control increments `(mach, alpha, delta)`.
+//! Angle axes may be in `deg` or `rad`; they are converted to radians once, here, at load.
+//! Every one of the 21 terms must be present exactly once.
+
+use serde::{Deserialize, Serialize};
+
+use crate::table::{Axis, OutOfRange, Table, TableError};
+use crate::Term;
+
+/// One axis as written in a database file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Axis")]
+pub struct AxisFile {
+    /// `mach`, `alpha` or `delta`.
+    pub quantity: String,
+    /// `1` for Mach; `deg` or `rad` for angles.
+    pub unit: String,
+    /// Breakpoints, strictly increasing.
+    pub points: Vec<f64>,
+}
+
+/// One coefficient table as written in a database file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Table")]
+pub struct TableFile {
+    /// Which term this is (see [`Term::name`]).
+    pub coefficient: String,
+    /// Where the numbers come from.
+    pub source: String,
+    /// What the table does outside its grid.
+    pub out_of_range: OutOfRange,
+    /// The axes, in the order the values are laid out.
+    pub axes: Vec<AxisFile>,
+    /// Values, row-major (last axis fastest), dimensionless.
+    pub values: Vec<f64>,
+}
+
+/// A whole database as written in a file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "AeroDatabase")]
+pub struct AeroDatabaseFile {
+    /// Short name.
+    pub name: String,
+    /// What the database describes.
+    pub description: String,
+    /// Provenance notes.
+    pub provenance: Vec<String>,
+    /// The tables.
+    pub tables: Vec<TableFile>,
+}
+
+/// Why a database could not be loaded. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DatabaseError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// File name.
+        file: String,
+        /// The IO error.
+        source: std::io::Error,
+    },
+    /// The file is not valid RON for this format.
+    #[error("{file}:{line}:{column}: {message}")]
+    Parse {
+        /// File name.
+        file: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// What the parser said.
+        message: String,
+    },
+    /// A table is malformed.
+    #[error("{file}: {source}")]
+    Table {
+        /// File name.
+        file: String,
+        /// The table problem.
+        source: TableError,
+    },
+    /// A table names an unknown coefficient, repeats one, or has the wrong axes or units.
+    #[error("{file}: table `{table}`: {problem}")]
+    Schema {
+        /// File name.
+        file: String,
+        /// Table (coefficient) name.
+        table: String,
+        /// What is wrong and what is expected.
+        problem: String,
+    },
+}
+
+/// A loaded database: one checked table per [`Term`], axes in radians.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableSet {
+    name: String,
+    tables: Vec<Table>,
+}
+
+impl TableSet {
+    /// Parses and checks a database from RON text; `file` names it in errors.
+    pub fn from_ron(file: &str, text: &str) -> Result<Self, DatabaseError> {
+        let parsed: AeroDatabaseFile = ron::from_str(text).map_err(|e| DatabaseError::Parse {
+            file: file.to_owned(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
+        Self::from_file_data(file, parsed)
+    }
+
+    /// Reads, parses and checks a database file.
+    pub fn load(path: &std::path::Path) -> Result<Self, DatabaseError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| DatabaseError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Self::from_ron(&file, &text)
+    }
+
+    /// Checks parsed file data and converts angle axes to radians.
+    pub fn from_file_data(file: &str, data: AeroDatabaseFile) -> Result<Self, DatabaseError> {
+        let mut slots: Vec<Option<Table>> = vec![None; Term::ALL.len()];
+        for tf in data.tables {
+            let schema = |problem: String| DatabaseError::Schema {
+                file: file.to_owned(),
+                table: tf.coefficient.clone(),
+                problem,
+            };
+            let term = Term::from_name(&tf.coefficient).ok_or_else(|| {
+                schema(format!(
+                    "unknown coefficient; expected one of {}",
+                    Term::ALL.map(|t| t.name()).join(", ")
+                ))
+            })?;
+            if slots[term as usize].is_some() {
+                return Err(schema("appears twice; keep one".into()));
+            }
+            let expected: &[&str] = if term.has_delta() {
+                &["mach", "alpha", "delta"]
+            } else {
+                &["mach", "alpha"]
+            };
+            let got: Vec<&str> = tf.axes.iter().map(|a| a.quantity.as_str()).collect();
+            if got != expected {
+                return Err(schema(format!("axes are {got:?}; this term needs {expected:?}")));
+            }
+            let mut axes = Vec::with_capacity(tf.axes.len());
+            for a in &tf.axes {
+                let scale = match (a.quantity.as_str(), a.unit.as_str()) {
+                    ("mach", "1") => 1.0,
+                    ("alpha" | "delta", "deg") => core::f64::consts::PI / 180.0,
+                    ("alpha" | "delta", "rad") => 1.0,
+                    (q, u) => {
+                        return Err(schema(format!(
+                            "axis `{q}` has unit `{u}`; use \"1\" for mach, \"deg\" or \"rad\" for angles"
+                        )))
+                    }
+                };
+                let points = a.points.iter().map(|p| p * scale).collect();
+                axes.push(Axis::new(&tf.coefficient, &a.quantity, points).map_err(|source| {
+                    DatabaseError::Table {
+                        file: file.to_owned(),
+                        source,
+                    }
+                })?);
+            }
+            let table = Table::new(&tf.coefficient, axes, tf.values, tf.out_of_range)
+                .map_err(|source| DatabaseError::Table {
+                    file: file.to_owned(),
+                    source,
+                })?;
+            slots[term as usize] = Some(table);
+        }
+        let missing: Vec<&str> = Term::ALL
+            .iter()
+            .filter(|t| slots[**t as usize].is_none())
+            .map(|t| t.name())
+            .collect();
+        if !missing.is_empty() {
+            return Err(DatabaseError::Schema {
+                file: file.to_owned(),
+                table: missing.join(", "),
+                problem: "missing; a database needs every term".into(),
+            });
+        }
+        Ok(Self {
+            name: data.name,
+            tables: slots.into_iter().flatten().collect(),
+        })
+    }
+
+    /// The database name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The table of one term.
+    pub fn table(&self, term: Term) -> &Table {
+        &self.tables[term as usize]
+    }
+}

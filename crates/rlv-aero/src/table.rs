@@ -1,0 +1,394 @@
+//! N-dimensional coefficient tables (1 to 4 axes) with multilinear interpolation.
+//!
+//! Values are stored row-major: the last axis varies fastest. Each table has its own
+//! out-of-range policy, and every evaluation says whether it was outside the grid.
+
+use serde::{Deserialize, Serialize};
+
+/// The most axes a table may have (e.g. Mach × α × β × δ).
+pub const MAX_AXES: usize = 4;
+
+/// What a table does with a query outside its grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum OutOfRange {
+    /// Hold the value at the nearest edge (the query is clamped to the grid).
+    Clamp,
+    /// Continue the edge cell's multilinear interpolant.
+    Extrapolate,
+    /// Refuse the query with [`TableError::OutOfRange`].
+    Error,
+}
+
+/// A problem with a table or a query, naming the table and the axis.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TableError {
+    /// The table has no axis or more than [`MAX_AXES`].
+    #[error("table `{table}` has {count} axes; a table needs 1 to {MAX_AXES}")]
+    AxisCount {
+        /// Table name.
+        table: String,
+        /// Number of axes given.
+        count: usize,
+    },
+    /// An axis is shorter than two points, not finite, or not strictly increasing.
+    #[error("table `{table}`, axis `{axis}`: {problem}; give at least two finite, strictly increasing breakpoints")]
+    BadAxis {
+        /// Table name.
+        table: String,
+        /// Axis name.
+        axis: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The number of values does not match the product of the axis lengths.
+    #[error("table `{table}` has {got} values but its axes need {expected} (row-major, last axis fastest)")]
+    ValueCount {
+        /// Table name.
+        table: String,
+        /// Product of the axis lengths.
+        expected: usize,
+        /// Number of values given.
+        got: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error("table `{table}` value #{index} is not finite")]
+    NonFiniteValue {
+        /// Table name.
+        table: String,
+        /// Index in the value list.
+        index: usize,
+    },
+    /// A query was outside the grid of a table whose policy is `Error`.
+    #[error("table `{table}`: {axis} = {value} is outside [{lo}, {hi}] and the table's policy is Error")]
+    OutOfRange {
+        /// Table name.
+        table: String,
+        /// Axis name.
+        axis: String,
+        /// The query value (in the table's internal units).
+        value: f64,
+        /// Lowest breakpoint.
+        lo: f64,
+        /// Highest breakpoint.
+        hi: f64,
+    },
+    /// A query was NaN.
+    #[error("table `{table}`: the query for axis `{axis}` is not finite")]
+    NonFiniteQuery {
+        /// Table name.
+        table: String,
+        /// Axis name.
+        axis: String,
+    },
+    /// The query has the wrong number of coordinates.
+    #[error("table `{table}` has {expected} axes but was queried with {got} coordinates")]
+    Arity {
+        /// Table name.
+        table: String,
+        /// Number of axes.
+        expected: usize,
+        /// Number of coordinates.
+        got: usize,
+    },
+}
+
+/// One breakpoint axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    name: String,
+    points: Vec<f64>,
+    /// Spacing of a uniform grid (for O(1) lookup), if the axis is uniform.
+    uniform_step: Option<f64>,
+}
+
+impl Axis {
+    /// A checked axis: at least two finite, strictly increasing points.
+    pub fn new(table: &str, name: &str, points: Vec<f64>) -> Result<Self, TableError> {
+        let bad = |problem: String| TableError::BadAxis {
+            table: table.to_owned(),
+            axis: name.to_owned(),
+            problem,
+        };
+        if points.len() < 2 {
+            return Err(bad(format!("it has {} point(s)", points.len())));
+        }
+        if let Some(i) = points.iter().position(|p| !p.is_finite()) {
+            return Err(bad(format!("breakpoint #{i} is not finite")));
+        }
+        if let Some(i) = points.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(bad(format!(
+                "breakpoints #{i} and #{} ({} and {}) are not strictly increasing",
+                i + 1,
+                points[i],
+                points[i + 1]
+            )));
+        }
+        let step = (points[points.len() - 1] - points[0]) / (points.len() - 1) as f64;
+        let uniform = points
+            .iter()
+            .enumerate()
+            .all(|(i, p)| (p - (points[0] + step * i as f64)).abs() <= 1e-9 * step.abs().max(1.0));
+        Ok(Self {
+            name: name.to_owned(),
+            points,
+            uniform_step: uniform.then_some(step),
+        })
+    }
+
+    /// The axis name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The breakpoints.
+    pub fn points(&self) -> &[f64] {
+        &self.points
+    }
+
+    /// The lower cell index and the fractional position in it; `outside` when x is off-grid.
+    #[inline]
+    fn locate(&self, x: f64, policy: OutOfRange) -> (usize, f64, bool) {
+        let n = self.points.len();
+        let (lo, hi) = (self.points[0], self.points[n - 1]);
+        let outside = x < lo || x > hi;
+        let xq = if outside && policy == OutOfRange::Clamp {
+            x.clamp(lo, hi)
+        } else {
+            x
+        };
+        let i = match self.uniform_step {
+            Some(h) => (((xq - lo) / h).floor().max(0.0) as usize).min(n - 2),
+            None => self.points.partition_point(|p| *p <= xq).clamp(1, n - 1) - 1,
+        };
+        let (a, b) = (self.points[i], self.points[i + 1]);
+        (i, (xq - a) / (b - a), outside)
+    }
+}
+
+/// A table of one coefficient over 1 to 4 axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    name: String,
+    axes: Vec<Axis>,
+    values: Vec<f64>,
+    strides: [usize; MAX_AXES],
+    policy: OutOfRange,
+}
+
+/// An interpolated value and whether any coordinate was outside the grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lookup {
+    /// The interpolated value.
+    pub value: f64,
+    /// True when the query was outside the grid on some axis (and the policy was applied).
+    pub out_of_range: bool,
+}
+
+impl Table {
+    /// A checked table (values row-major, last axis fastest).
+    pub fn new(
+        name: &str,
+        axes: Vec<Axis>,
+        values: Vec<f64>,
+        policy: OutOfRange,
+    ) -> Result<Self, TableError> {
+        if axes.is_empty() || axes.len() > MAX_AXES {
+            return Err(TableError::AxisCount {
+                table: name.to_owned(),
+                count: axes.len(),
+            });
+        }
+        let expected: usize = axes.iter().map(|a| a.points.len()).product();
+        if values.len() != expected {
+            return Err(TableError::ValueCount {
+                table: name.to_owned(),
+                expected,
+                got: values.len(),
+            });
+        }
+        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+            return Err(TableError::NonFiniteValue {
+                table: name.to_owned(),
+                index,
+            });
+        }
+        let mut strides = [0; MAX_AXES];
+        let mut s = 1;
+        for (k, a) in axes.iter().enumerate().rev() {
+            strides[k] = s;
+            s *= a.points.len();
+        }
+        Ok(Self {
+            name: name.to_owned(),
+            axes,
+            values,
+            strides,
+            policy,
+        })
+    }
+
+    /// The table's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The axes.
+    pub fn axes(&self) -> &[Axis] {
+        &self.axes
+    }
+
+    /// The out-of-range policy.
+    pub fn policy(&self) -> OutOfRange {
+        self.policy
+    }
+
+    /// Multilinear interpolation at `x` (one coordinate per axis, in the table's units).
+    pub fn lookup(&self, x: &[f64]) -> Result<Lookup, TableError> {
+        let d = self.axes.len();
+        if x.len() != d {
+            return Err(TableError::Arity {
+                table: self.name.clone(),
+                expected: d,
+                got: x.len(),
+            });
+        }
+        let mut base = 0;
+        let mut frac = [0.0; MAX_AXES];
+        let mut out_of_range = false;
+        for (k, (axis, &xk)) in self.axes.iter().zip(x).enumerate() {
+            if xk.is_nan() {
+                return Err(TableError::NonFiniteQuery {
+                    table: self.name.clone(),
+                    axis: axis.name.clone(),
+                });
+            }
+            let (i, f, outside) = axis.locate(xk, self.policy);
+            if outside && self.policy == OutOfRange::Error {
+                return Err(TableError::OutOfRange {
+                    table: self.name.clone(),
+                    axis: axis.name.clone(),
+                    value: xk,
+                    lo: axis.points[0],
+                    hi: axis.points[axis.points.len() - 1],
+                });
+            }
+            out_of_range |= outside;
+            base += i * self.strides[k];
+            frac[k] = f;
+        }
+        let mut value = 0.0;
+        for corner in 0..(1usize << d) {
+            let mut w = 1.0;
+            let mut idx = base;
+            for (k, fk) in frac.iter().enumerate().take(d) {
+                if corner >> k & 1 == 1 {
+                    w *= fk;
+                    idx += self.strides[k];
+                } else {
+                    w *= 1.0 - fk;
+                }
+            }
+            value += w * self.values[idx];
+        }
+        Ok(Lookup {
+            value,
+            out_of_range,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn axis(name: &str, p: &[f64]) -> Axis {
+        Axis::new("t", name, p.to_vec()).unwrap()
+    }
+
+    /// A function that multilinear interpolation reproduces exactly.
+    fn bilinear(x: f64, y: f64, z: f64) -> f64 {
+        1.0 + 2.0 * x - 3.0 * y + 0.5 * x * y + z * (1.0 - x * y)
+    }
+
+    fn table3(policy: OutOfRange) -> Table {
+        let xs = [0.0, 1.0, 2.5, 4.0];
+        let ys = [-1.0, 0.0, 1.0];
+        let zs = [0.0, 2.0];
+        let mut v = Vec::new();
+        for x in xs {
+            for y in ys {
+                for z in zs {
+                    v.push(bilinear(x, y, z));
+                }
+            }
+        }
+        Table::new("t", vec![axis("x", &xs), axis("y", &ys), axis("z", &zs)], v, policy).unwrap()
+    }
+
+    proptest! {
+        #[test]
+        fn reproduces_multilinear_functions(x in 0.0..4.0f64, y in -1.0..1.0f64, z in 0.0..2.0f64) {
+            let l = table3(OutOfRange::Error).lookup(&[x, y, z]).unwrap();
+            prop_assert!((l.value - bilinear(x, y, z)).abs() < 1e-12);
+            prop_assert!(!l.out_of_range);
+        }
+
+        #[test]
+        fn extrapolation_continues_the_edge_cell(x in 4.0..6.0f64) {
+            let t = table3(OutOfRange::Extrapolate);
+            let l = t.lookup(&[x, 0.3, 1.0]).unwrap();
+            prop_assert!((l.value - bilinear(x, 0.3, 1.0)).abs() < 1e-9);
+            prop_assert_eq!(l.out_of_range, x > 4.0);
+        }
+    }
+
+    #[test]
+    fn clamp_holds_the_edge_and_reports() {
+        let l = table3(OutOfRange::Clamp).lookup(&[9.0, 0.0, 0.0]).unwrap();
+        assert!((l.value - bilinear(4.0, 0.0, 0.0)).abs() < 1e-12);
+        assert!(l.out_of_range);
+    }
+
+    #[test]
+    fn error_policy_names_table_and_axis() {
+        let e = table3(OutOfRange::Error).lookup(&[1.0, 3.0, 0.0]).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("table `t`") && msg.contains("y = 3"), "{msg}");
+    }
+
+    #[test]
+    fn bad_axes_and_values_are_refused() {
+        assert!(matches!(Axis::new("t", "x", vec![0.0, 0.0]), Err(TableError::BadAxis { .. })));
+        assert!(matches!(Axis::new("t", "x", vec![0.0, f64::NAN]), Err(TableError::BadAxis { .. })));
+        assert!(matches!(Axis::new("t", "x", vec![1.0]), Err(TableError::BadAxis { .. })));
+        let r = Table::new("t", vec![axis("x", &[0.0, 1.0])], vec![1.0], OutOfRange::Clamp);
+        assert!(matches!(r, Err(TableError::ValueCount { expected: 2, got: 1, .. })));
+        let r = Table::new("t", vec![axis("x", &[0.0, 1.0])], vec![1.0, f64::INFINITY], OutOfRange::Clamp);
+        assert!(matches!(r, Err(TableError::NonFiniteValue { index: 1, .. })));
+        let five = (0..5).map(|i| axis(&i.to_string(), &[0.0, 1.0])).collect();
+        let r = Table::new("t", five, vec![0.0; 32], OutOfRange::Clamp);
+        assert!(matches!(r, Err(TableError::AxisCount { count: 5, .. })));
+        let q = table3(OutOfRange::Clamp).lookup(&[f64::NAN, 0.0, 0.0]);
+        assert!(matches!(q, Err(TableError::NonFiniteQuery { .. })));
+        let q = table3(OutOfRange::Clamp).lookup(&[0.0, 0.0]);
+        assert!(matches!(q, Err(TableError::Arity { expected: 3, got: 2, .. })));
+    }
+
+    #[test]
+    fn non_uniform_and_four_axes() {
+        let a = [0.0, 0.1, 1.0];
+        let vals: Vec<f64> = (0..81).map(|i| i as f64).collect();
+        let t = Table::new(
+            "t4",
+            vec![axis("a", &a), axis("b", &a), axis("c", &a), axis("d", &a)],
+            vals,
+            OutOfRange::Error,
+        )
+        .unwrap();
+        // At breakpoints the table returns the stored value.
+        let l = t.lookup(&[0.1, 1.0, 0.0, 0.1]).unwrap();
+        assert_eq!(l.value, (27 + 2 * 9 + 1) as f64);
+    }
+}

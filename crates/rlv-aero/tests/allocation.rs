@@ -1,0 +1,60 @@
+//! Control effectiveness and allocation at the reference flight condition.
+
+use nalgebra::Vector3;
+use rlv_aero::allocation::{effectiveness, moments, Allocator};
+use rlv_aero::{AeroData, Deflections, FlightCondition, Geometry};
+
+const DEG: f64 = core::f64::consts::PI / 180.0;
+
+fn reference() -> (AeroData, Geometry, FlightCondition, f64) {
+    let fc = FlightCondition {
+        mach: 7.9,
+        speed: 2400.0,
+        alpha: 5.0 * DEG,
+        beta: 0.5 * DEG,
+        rates: [0.0; 3],
+    };
+    (AeroData::winged_cone().unwrap(), Geometry::WINGED_CONE, fc, 53_000.0)
+}
+
+#[test]
+fn effectiveness_has_the_expected_signs_and_is_invertible() {
+    let (aero, g, fc, qbar) = reference();
+    let b = effectiveness(&aero, &g, &fc, &Deflections::default(), qbar).unwrap();
+    // Aileron rolls, flap pitches, rudder yaws: the diagonal dominates its column.
+    for k in 0..3 {
+        let col = b.column(k);
+        assert!(col[k].abs() > 0.5 * col.amax(), "column {k}: {col}");
+    }
+    assert!(b.determinant().abs() > 0.0);
+}
+
+#[test]
+fn feasible_commands_are_met() {
+    let (aero, g, fc, qbar) = reference();
+    let target = Deflections {
+        aileron: 4.0 * DEG,
+        flap: -6.0 * DEG,
+        tail: 3.0 * DEG,
+    };
+    let command = moments(&aero, &g, &fc, &target, qbar).unwrap();
+    let alloc = Allocator { iterations: 4, ..Allocator::default() };
+    let a = alloc.allocate(&aero, &g, &fc, qbar, &command, &Deflections::default()).unwrap();
+    assert_eq!(a.saturated, [false; 3]);
+    assert!(a.error.norm() < 1e-6 * command.norm(), "error {}", a.error);
+    assert!((a.deflections.flap - target.flap).abs() < 1e-6);
+}
+
+#[test]
+fn infeasible_commands_saturate_and_report_the_moment_error() {
+    let (aero, g, fc, qbar) = reference();
+    let command = Vector3::new(5.0e8, 0.0, 0.0);
+    let a = Allocator::default().allocate(&aero, &g, &fc, qbar, &command, &Deflections::default()).unwrap();
+    assert!(a.saturated[0], "the aileron saturates");
+    assert!((a.deflections.aileron.abs() - 20.0 * DEG).abs() < 1e-12);
+    assert!(a.error.norm() > 1e7);
+    assert!((a.error - (command - a.achieved)).norm() < 1e-6);
+    for d in a.deflections.to_array() {
+        assert!(d.abs() <= 20.0 * DEG + 1e-12);
+    }
+}

@@ -1,0 +1,149 @@
+//! The default database: committed file is current, tables agree with the polynomials, and
+//! malformed files give errors that name the file, the place and the problem.
+
+use rlv_aero::winged_cone::{database_ron, polynomial};
+use rlv_aero::{AeroData, DatabaseError, Deflections, FlightCondition, Geometry, TableSet, Term};
+
+const DEG: f64 = core::f64::consts::PI / 180.0;
+
+#[test]
+fn committed_database_matches_the_generator() {
+    // `cargo xtask gen-aero` regenerates it; this fails when the generator or the fits change
+    // without regenerating the data file.
+    assert!(
+        database_ron() == rlv_aero::WINGED_CONE_DATABASE,
+        "data/winged-cone.aero.ron is stale: run `cargo xtask gen-aero`"
+    );
+}
+
+/// Off-grid points: mid-cell in every axis, spread over the envelope.
+fn off_grid_points() -> Vec<(f64, f64, f64)> {
+    let mut v = Vec::new();
+    for m in [2.75, 4.25, 6.75, 7.9, 10.25, 14.75, 19.25, 23.75] {
+        for a in [-3.5, 0.5, 4.5, 5.62, 8.5, 11.5] {
+            for d in [-37.5, -12.5, -2.5, 2.5, 17.5, 32.5] {
+                v.push((m, a * DEG, d * DEG));
+            }
+        }
+    }
+    v
+}
+
+#[test]
+fn interpolated_terms_match_the_polynomials_off_grid() {
+    let tables = AeroData::winged_cone().unwrap();
+    // Stated tolerance: 0.6 % of the largest magnitude of the term over the envelope (the
+    // worst measured is about 0.5 %, Cn_beta). It comes from the interpolation error of the grid (h²/8 · |f''|) with the
+    // rounding to 6 significant figures. Stated relative to the term's magnitude over the
+    // envelope so that near-zero terms are not judged on relative error.
+    for term in Term::ALL {
+        let mut scale: f64 = 0.0;
+        let mut worst: f64 = 0.0;
+        for (m, a, d) in off_grid_points() {
+            let exact = polynomial(term, m, a, d);
+            let (got, oor) = tables.term(term, m, a, d).unwrap();
+            assert!(!oor);
+            scale = scale.max(exact.abs());
+            worst = worst.max((got - exact).abs());
+        }
+        let rel = worst / scale;
+        assert!(rel < 0.006, "{}: worst error {worst:e} is {:.2} % of max |term| {scale:e}", term.name(), 100.0 * rel);
+    }
+}
+
+#[test]
+fn totals_from_tables_match_totals_from_polynomials_at_the_reference_condition() {
+    let g = Geometry::WINGED_CONE;
+    let fc = FlightCondition {
+        mach: 7.9,
+        speed: 2400.0,
+        alpha: 5.62 * DEG,
+        beta: 2.0 * DEG,
+        rates: [0.01, -0.02, 0.005],
+    };
+    let d = Deflections {
+        aileron: 3.3 * DEG,
+        flap: -7.1 * DEG,
+        tail: 1.7 * DEG,
+    };
+    let t = AeroData::winged_cone().unwrap().coefficients(&g, &fc, &d).unwrap();
+    let p = AeroData::Polynomials.coefficients(&g, &fc, &d).unwrap();
+    for (name, a, b, tol) in [
+        ("lift", t.lift, p.lift, 1e-3),
+        ("drag", t.drag, p.drag, 1e-3),
+        ("side", t.side, p.side, 1e-3),
+        ("roll", t.roll, p.roll, 1e-4),
+        ("pitch", t.pitch, p.pitch, 1e-4),
+        ("yaw", t.yaw, p.yaw, 1e-4),
+    ] {
+        assert!((a - b).abs() < tol, "{name}: table {a} vs polynomial {b}");
+    }
+}
+
+#[test]
+fn out_of_grid_queries_are_clamped_and_reported() {
+    let g = Geometry::WINGED_CONE;
+    let fc = FlightCondition {
+        mach: 7.9,
+        speed: 2400.0,
+        alpha: 30.0 * DEG,
+        beta: 0.0,
+        rates: [0.0; 3],
+    };
+    let c = AeroData::winged_cone().unwrap().coefficients(&g, &fc, &Deflections::default()).unwrap();
+    assert!(c.out_of_range);
+    let edge = FlightCondition { alpha: 12.0 * DEG, ..fc };
+    let e = AeroData::winged_cone().unwrap().coefficients(&g, &edge, &Deflections::default()).unwrap();
+    assert!(!e.out_of_range);
+    assert!((c.lift - e.lift).abs() < 1e-12, "clamped lift equals the edge value");
+}
+
+#[test]
+fn invalid_flight_conditions_are_errors_not_nan() {
+    let g = Geometry::WINGED_CONE;
+    let fc = FlightCondition {
+        mach: f64::NAN,
+        speed: 2400.0,
+        alpha: 0.1,
+        beta: 0.0,
+        rates: [0.0; 3],
+    };
+    let e = AeroData::winged_cone().unwrap().coefficients(&g, &fc, &Deflections::default());
+    assert!(e.unwrap_err().to_string().contains("mach"));
+}
+
+fn load_err(text: &str) -> String {
+    match TableSet::from_ron("bad.ron", text) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("a malformed database loaded"),
+    }
+}
+
+#[test]
+fn malformed_databases_name_file_place_and_problem() {
+    // Unknown field: the parser names it, with line and column.
+    let msg = load_err("AeroDatabase(name: \"x\", description: \"\", provenance: [],\n tables: [], colour: 3)");
+    assert!(msg.starts_with("bad.ron:2:"), "{msg}");
+    assert!(msg.contains("colour"), "{msg}");
+
+    // Missing tables are listed.
+    let msg = load_err("AeroDatabase(name: \"x\", description: \"\", provenance: [], tables: [])");
+    assert!(msg.contains("CL_alpha") && msg.contains("missing"), "{msg}");
+
+    // A wrong unit on an axis names the table, the axis and the accepted units.
+    let bad_unit = rlv_aero::WINGED_CONE_DATABASE.replacen("unit: \"deg\"", "unit: \"grad\"", 1);
+    let msg = load_err(&bad_unit);
+    assert!(msg.contains("CL_alpha") && msg.contains("grad") && msg.contains("\"deg\" or \"rad\""), "{msg}");
+
+    // A non-increasing axis.
+    let bad_axis = rlv_aero::WINGED_CONE_DATABASE.replacen("2.5, 3.0,", "3.0, 2.5,", 1);
+    let msg = load_err(&bad_axis);
+    assert!(msg.contains("strictly increasing") && msg.contains("mach"), "{msg}");
+}
+
+#[test]
+fn missing_file_is_an_io_error_naming_it() {
+    let e = TableSet::load(std::path::Path::new("no/such/aero.ron")).unwrap_err();
+    assert!(matches!(e, DatabaseError::Io { .. }));
+    assert!(e.to_string().contains("no/such/aero.ron"));
+}
