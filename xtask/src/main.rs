@@ -23,15 +23,22 @@ fn main() -> Result<()> {
 
 /// The workspace root.
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// Writes `text` to `path`, or with `check` fails if the file differs.
 pub(crate) fn write_or_check(path: &Path, text: &str, check: bool) -> Result<()> {
     if check {
-        let old = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let old =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
         if old != text {
-            bail!("{} is out of date; run the command without --check and commit the result", path.display());
+            bail!(
+                "{} is out of date; run the command without --check and commit the result",
+                path.display()
+            );
         }
         println!("{} is up to date", path.display());
     } else {

@@ -1,1 +1,3 @@
-pub fn run(_: &std::path::Path, _: bool) -> anyhow::Result<()> { anyhow::bail!("not yet") }
+pub fn run(_: &std::path::Path, _: bool) -> anyhow::Result<()> {
+    anyhow::bail!("not yet")
+}

@@ -27,6 +27,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 mod fractional;
+pub mod integrate;
 mod traits;
 
 pub use fractional::{over_norm_pow, sig, sig_vec, unit};

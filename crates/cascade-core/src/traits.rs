@@ -8,7 +8,7 @@
 //! 2. `d̂_k = observer.correct(&mut obs, &y_k, dt)`: the estimate available now;
 //! 3. `out_k = controller.step(&mut ctl, &y_k, &r_k, &d̂_k, dt)`: the input u_k;
 //! 4. `observer.predict(&mut obs, &y_k, &out_k.u, dt)`: advance the observer to t_{k+1};
-//! 5. `input = plant.actuate(t_k, &x_k, &out_k.u)`, held constant (zero-order hold) while
+//! 5. `input = plant.actuate(t_k, &x_k, &out_k.u, previous)`, held constant (zero-order hold) while
 //!    `plant.derivative` is integrated from t_k to t_{k+1} with a fixed step.
 //!
 //! The blocks never see the plant's state type; they see only [`CascadeSample`].
@@ -40,8 +40,15 @@ pub trait Plant {
     fn sample(&self, t: f64, x: &Self::State) -> Result<CascadeSample, Self::Error>;
 
     /// Turns the controller's input u into what the plant holds over the next sample
-    /// (for the RLV, control allocation from moments to surface deflections).
-    fn actuate(&self, t: f64, x: &Self::State, u: &Vec3) -> Result<Self::Input, Self::Error>;
+    /// (for the RLV, control allocation from moments to surface deflections). `previous` is
+    /// the input held over the last sample, if any (a warm start for iterative allocation).
+    fn actuate(
+        &self,
+        t: f64,
+        x: &Self::State,
+        u: &Vec3,
+        previous: Option<&Self::Input>,
+    ) -> Result<Self::Input, Self::Error>;
 
     /// The (Ω, w) components of a state, or of a state derivative (Ω̇, ẇ).
     fn cascade_part(&self, x: &Self::State) -> (Vec3, Vec3);

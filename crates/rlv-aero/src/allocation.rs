@@ -163,5 +163,7 @@ fn masked_least_squares(b: &Matrix3<f64>, r: &Vector3<f64>, fixed: &[bool; 3]) -
         // A tiny relative ridge keeps a rank-deficient free set solvable.
         n[(k, k)] += if *f { scale } else { 1e-12 * scale };
     }
-    n.lu().solve(&(bf.transpose() * r)).unwrap_or_else(Vector3::zeros)
+    n.lu()
+        .solve(&(bf.transpose() * r))
+        .unwrap_or_else(Vector3::zeros)
 }

@@ -196,7 +196,11 @@ mod tests {
             assert!(rel(s.temperature, t) < 1e-4, "T at {z}: {}", s.temperature);
             assert!(rel(s.pressure, p) < 5e-4, "p at {z}: {}", s.pressure);
             assert!(rel(s.density, rho) < 5e-4, "ρ at {z}: {}", s.density);
-            assert!(rel(s.speed_of_sound, a) < 1e-4, "a at {z}: {}", s.speed_of_sound);
+            assert!(
+                rel(s.speed_of_sound, a) < 1e-4,
+                "a at {z}: {}",
+                s.speed_of_sound
+            );
         }
     }
 
@@ -208,7 +212,10 @@ mod tests {
         assert!(((below.pressure - above.pressure) / above.pressure).abs() < 0.01);
         let mut prev = above.density;
         for k in 1..=340 {
-            let rho = Atmosphere::Us1976.air(86_000.0 + 100.0 * k as f64).unwrap().density;
+            let rho = Atmosphere::Us1976
+                .air(86_000.0 + 100.0 * k as f64)
+                .unwrap()
+                .density;
             assert!(rho < prev);
             prev = rho;
         }

@@ -171,7 +171,9 @@ impl TableSet {
             };
             let got: Vec<&str> = tf.axes.iter().map(|a| a.quantity.as_str()).collect();
             if got != expected {
-                return Err(schema(format!("axes are {got:?}; this term needs {expected:?}")));
+                return Err(schema(format!(
+                    "axes are {got:?}; this term needs {expected:?}"
+                )));
             }
             let mut axes = Vec::with_capacity(tf.axes.len());
             for a in &tf.axes {
@@ -186,18 +188,21 @@ impl TableSet {
                     }
                 };
                 let points = a.points.iter().map(|p| p * scale).collect();
-                axes.push(Axis::new(&tf.coefficient, &a.quantity, points).map_err(|source| {
-                    DatabaseError::Table {
-                        file: file.to_owned(),
-                        source,
-                    }
-                })?);
+                axes.push(
+                    Axis::new(&tf.coefficient, &a.quantity, points).map_err(|source| {
+                        DatabaseError::Table {
+                            file: file.to_owned(),
+                            source,
+                        }
+                    })?,
+                );
             }
-            let table = Table::new(&tf.coefficient, axes, tf.values, tf.out_of_range)
-                .map_err(|source| DatabaseError::Table {
+            let table = Table::new(&tf.coefficient, axes, tf.values, tf.out_of_range).map_err(
+                |source| DatabaseError::Table {
                     file: file.to_owned(),
                     source,
-                })?;
+                },
+            )?;
             slots[term as usize] = Some(table);
         }
         let missing: Vec<&str> = Term::ALL

@@ -245,7 +245,13 @@ impl AeroData {
 
     /// One term at (Mach, α, δ), α and δ in rad; the flag says whether it was off-grid.
     #[inline]
-    pub fn term(&self, term: Term, mach: f64, alpha: f64, delta: f64) -> Result<(f64, bool), AeroError> {
+    pub fn term(
+        &self,
+        term: Term,
+        mach: f64,
+        alpha: f64,
+        delta: f64,
+    ) -> Result<(f64, bool), AeroError> {
         match self {
             AeroData::Polynomials => Ok((winged_cone::polynomial(term, mach, alpha, delta), false)),
             AeroData::Tables(t) => {
@@ -291,14 +297,17 @@ impl AeroData {
             + t(Term::CdElevon, re)?
             + t(Term::CdElevon, le)?
             + t(Term::CdRudder, d.tail)?;
-        let side = t(Term::CyBeta, 0.0)? * fc.beta + t(Term::CyElevon, re)? - t(Term::CyElevon, le)?
+        let side = t(Term::CyBeta, 0.0)? * fc.beta + t(Term::CyElevon, re)?
+            - t(Term::CyElevon, le)?
             + t(Term::CyRudder, d.tail)?;
         let roll = t(Term::CRollBeta, 0.0)? * fc.beta + t(Term::CRollElevon, re)?
             - t(Term::CRollElevon, le)?
             + t(Term::CRollRudder, d.tail)?
             + t(Term::CRollP, 0.0)? * p_hat
             + t(Term::CRollR, 0.0)? * r_hat;
-        let pitch = t(Term::CmAlpha, 0.0)? + t(Term::CmElevon, re)? + t(Term::CmElevon, le)?
+        let pitch = t(Term::CmAlpha, 0.0)?
+            + t(Term::CmElevon, re)?
+            + t(Term::CmElevon, le)?
             + t(Term::CmQ, 0.0)? * q_hat;
         let yaw = t(Term::CnBeta, 0.0)? * fc.beta + t(Term::CnElevon, re)? - t(Term::CnElevon, le)?
             + t(Term::CnRudder, d.tail)?
@@ -323,7 +332,11 @@ fn check_condition(fc: &FlightCondition) -> Result<(), AeroError> {
     ];
     for (quantity, value, hint) in checks {
         if !(value.is_finite() && value > 0.0) {
-            return Err(AeroError::Invalid { quantity, value, hint });
+            return Err(AeroError::Invalid {
+                quantity,
+                value,
+                hint,
+            });
         }
     }
     for (quantity, value) in [("alpha", fc.alpha), ("beta", fc.beta)]

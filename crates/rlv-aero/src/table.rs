@@ -60,7 +60,9 @@ pub enum TableError {
         index: usize,
     },
     /// A query was outside the grid of a table whose policy is `Error`.
-    #[error("table `{table}`: {axis} = {value} is outside [{lo}, {hi}] and the table's policy is Error")]
+    #[error(
+        "table `{table}`: {axis} = {value} is outside [{lo}, {hi}] and the table's policy is Error"
+    )]
     OutOfRange {
         /// Table name.
         table: String,
@@ -324,7 +326,13 @@ mod tests {
                 }
             }
         }
-        Table::new("t", vec![axis("x", &xs), axis("y", &ys), axis("z", &zs)], v, policy).unwrap()
+        Table::new(
+            "t",
+            vec![axis("x", &xs), axis("y", &ys), axis("z", &zs)],
+            v,
+            policy,
+        )
+        .unwrap()
     }
 
     proptest! {
@@ -353,27 +361,65 @@ mod tests {
 
     #[test]
     fn error_policy_names_table_and_axis() {
-        let e = table3(OutOfRange::Error).lookup(&[1.0, 3.0, 0.0]).unwrap_err();
+        let e = table3(OutOfRange::Error)
+            .lookup(&[1.0, 3.0, 0.0])
+            .unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains("table `t`") && msg.contains("y = 3"), "{msg}");
     }
 
     #[test]
     fn bad_axes_and_values_are_refused() {
-        assert!(matches!(Axis::new("t", "x", vec![0.0, 0.0]), Err(TableError::BadAxis { .. })));
-        assert!(matches!(Axis::new("t", "x", vec![0.0, f64::NAN]), Err(TableError::BadAxis { .. })));
-        assert!(matches!(Axis::new("t", "x", vec![1.0]), Err(TableError::BadAxis { .. })));
-        let r = Table::new("t", vec![axis("x", &[0.0, 1.0])], vec![1.0], OutOfRange::Clamp);
-        assert!(matches!(r, Err(TableError::ValueCount { expected: 2, got: 1, .. })));
-        let r = Table::new("t", vec![axis("x", &[0.0, 1.0])], vec![1.0, f64::INFINITY], OutOfRange::Clamp);
-        assert!(matches!(r, Err(TableError::NonFiniteValue { index: 1, .. })));
+        assert!(matches!(
+            Axis::new("t", "x", vec![0.0, 0.0]),
+            Err(TableError::BadAxis { .. })
+        ));
+        assert!(matches!(
+            Axis::new("t", "x", vec![0.0, f64::NAN]),
+            Err(TableError::BadAxis { .. })
+        ));
+        assert!(matches!(
+            Axis::new("t", "x", vec![1.0]),
+            Err(TableError::BadAxis { .. })
+        ));
+        let r = Table::new(
+            "t",
+            vec![axis("x", &[0.0, 1.0])],
+            vec![1.0],
+            OutOfRange::Clamp,
+        );
+        assert!(matches!(
+            r,
+            Err(TableError::ValueCount {
+                expected: 2,
+                got: 1,
+                ..
+            })
+        ));
+        let r = Table::new(
+            "t",
+            vec![axis("x", &[0.0, 1.0])],
+            vec![1.0, f64::INFINITY],
+            OutOfRange::Clamp,
+        );
+        assert!(matches!(
+            r,
+            Err(TableError::NonFiniteValue { index: 1, .. })
+        ));
         let five = (0..5).map(|i| axis(&i.to_string(), &[0.0, 1.0])).collect();
         let r = Table::new("t", five, vec![0.0; 32], OutOfRange::Clamp);
         assert!(matches!(r, Err(TableError::AxisCount { count: 5, .. })));
         let q = table3(OutOfRange::Clamp).lookup(&[f64::NAN, 0.0, 0.0]);
         assert!(matches!(q, Err(TableError::NonFiniteQuery { .. })));
         let q = table3(OutOfRange::Clamp).lookup(&[0.0, 0.0]);
-        assert!(matches!(q, Err(TableError::Arity { expected: 3, got: 2, .. })));
+        assert!(matches!(
+            q,
+            Err(TableError::Arity {
+                expected: 3,
+                got: 2,
+                ..
+            })
+        ));
     }
 
     #[test]

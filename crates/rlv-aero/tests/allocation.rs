@@ -14,7 +14,12 @@ fn reference() -> (AeroData, Geometry, FlightCondition, f64) {
         beta: 0.5 * DEG,
         rates: [0.0; 3],
     };
-    (AeroData::winged_cone().unwrap(), Geometry::WINGED_CONE, fc, 53_000.0)
+    (
+        AeroData::winged_cone().unwrap(),
+        Geometry::WINGED_CONE,
+        fc,
+        53_000.0,
+    )
 }
 
 #[test]
@@ -38,8 +43,13 @@ fn feasible_commands_are_met() {
         tail: 3.0 * DEG,
     };
     let command = moments(&aero, &g, &fc, &target, qbar).unwrap();
-    let alloc = Allocator { iterations: 4, ..Allocator::default() };
-    let a = alloc.allocate(&aero, &g, &fc, qbar, &command, &Deflections::default()).unwrap();
+    let alloc = Allocator {
+        iterations: 4,
+        ..Allocator::default()
+    };
+    let a = alloc
+        .allocate(&aero, &g, &fc, qbar, &command, &Deflections::default())
+        .unwrap();
     assert_eq!(a.saturated, [false; 3]);
     assert!(a.error.norm() < 1e-6 * command.norm(), "error {}", a.error);
     assert!((a.deflections.flap - target.flap).abs() < 1e-6);
@@ -49,7 +59,9 @@ fn feasible_commands_are_met() {
 fn infeasible_commands_saturate_and_report_the_moment_error() {
     let (aero, g, fc, qbar) = reference();
     let command = Vector3::new(5.0e8, 0.0, 0.0);
-    let a = Allocator::default().allocate(&aero, &g, &fc, qbar, &command, &Deflections::default()).unwrap();
+    let a = Allocator::default()
+        .allocate(&aero, &g, &fc, qbar, &command, &Deflections::default())
+        .unwrap();
     assert!(a.saturated[0], "the aileron saturates");
     assert!((a.deflections.aileron.abs() - 20.0 * DEG).abs() < 1e-12);
     assert!(a.error.norm() > 1e7);

@@ -47,7 +47,12 @@ fn interpolated_terms_match_the_polynomials_off_grid() {
             worst = worst.max((got - exact).abs());
         }
         let rel = worst / scale;
-        assert!(rel < 0.006, "{}: worst error {worst:e} is {:.2} % of max |term| {scale:e}", term.name(), 100.0 * rel);
+        assert!(
+            rel < 0.006,
+            "{}: worst error {worst:e} is {:.2} % of max |term| {scale:e}",
+            term.name(),
+            100.0 * rel
+        );
     }
 }
 
@@ -66,7 +71,10 @@ fn totals_from_tables_match_totals_from_polynomials_at_the_reference_condition()
         flap: -7.1 * DEG,
         tail: 1.7 * DEG,
     };
-    let t = AeroData::winged_cone().unwrap().coefficients(&g, &fc, &d).unwrap();
+    let t = AeroData::winged_cone()
+        .unwrap()
+        .coefficients(&g, &fc, &d)
+        .unwrap();
     let p = AeroData::Polynomials.coefficients(&g, &fc, &d).unwrap();
     for (name, a, b, tol) in [
         ("lift", t.lift, p.lift, 1e-3),
@@ -90,12 +98,24 @@ fn out_of_grid_queries_are_clamped_and_reported() {
         beta: 0.0,
         rates: [0.0; 3],
     };
-    let c = AeroData::winged_cone().unwrap().coefficients(&g, &fc, &Deflections::default()).unwrap();
+    let c = AeroData::winged_cone()
+        .unwrap()
+        .coefficients(&g, &fc, &Deflections::default())
+        .unwrap();
     assert!(c.out_of_range);
-    let edge = FlightCondition { alpha: 12.0 * DEG, ..fc };
-    let e = AeroData::winged_cone().unwrap().coefficients(&g, &edge, &Deflections::default()).unwrap();
+    let edge = FlightCondition {
+        alpha: 12.0 * DEG,
+        ..fc
+    };
+    let e = AeroData::winged_cone()
+        .unwrap()
+        .coefficients(&g, &edge, &Deflections::default())
+        .unwrap();
     assert!(!e.out_of_range);
-    assert!((c.lift - e.lift).abs() < 1e-12, "clamped lift equals the edge value");
+    assert!(
+        (c.lift - e.lift).abs() < 1e-12,
+        "clamped lift equals the edge value"
+    );
 }
 
 #[test]
@@ -108,7 +128,9 @@ fn invalid_flight_conditions_are_errors_not_nan() {
         beta: 0.0,
         rates: [0.0; 3],
     };
-    let e = AeroData::winged_cone().unwrap().coefficients(&g, &fc, &Deflections::default());
+    let e = AeroData::winged_cone()
+        .unwrap()
+        .coefficients(&g, &fc, &Deflections::default());
     assert!(e.unwrap_err().to_string().contains("mach"));
 }
 
@@ -122,7 +144,9 @@ fn load_err(text: &str) -> String {
 #[test]
 fn malformed_databases_name_file_place_and_problem() {
     // Unknown field: the parser names it, with line and column.
-    let msg = load_err("AeroDatabase(name: \"x\", description: \"\", provenance: [],\n tables: [], colour: 3)");
+    let msg = load_err(
+        "AeroDatabase(name: \"x\", description: \"\", provenance: [],\n tables: [], colour: 3)",
+    );
     assert!(msg.starts_with("bad.ron:2:"), "{msg}");
     assert!(msg.contains("colour"), "{msg}");
 
@@ -133,12 +157,18 @@ fn malformed_databases_name_file_place_and_problem() {
     // A wrong unit on an axis names the table, the axis and the accepted units.
     let bad_unit = rlv_aero::WINGED_CONE_DATABASE.replacen("unit: \"deg\"", "unit: \"grad\"", 1);
     let msg = load_err(&bad_unit);
-    assert!(msg.contains("CL_alpha") && msg.contains("grad") && msg.contains("\"deg\" or \"rad\""), "{msg}");
+    assert!(
+        msg.contains("CL_alpha") && msg.contains("grad") && msg.contains("\"deg\" or \"rad\""),
+        "{msg}"
+    );
 
     // A non-increasing axis.
     let bad_axis = rlv_aero::WINGED_CONE_DATABASE.replacen("2.5, 3.0,", "3.0, 2.5,", 1);
     let msg = load_err(&bad_axis);
-    assert!(msg.contains("strictly increasing") && msg.contains("mach"), "{msg}");
+    assert!(
+        msg.contains("strictly increasing") && msg.contains("mach"),
+        "{msg}"
+    );
 }
 
 #[test]

@@ -1,0 +1,93 @@
+//! The 6-DOF reentry dynamics of an aeroservoelastic reusable launch vehicle.
+//!
+//! One job: the equations of motion of Yang et al. (IJCAS 2022): translational Eqs. (3)–(8),
+//! rotational Eqs. (12)–(17) and three elastic bending modes, Eq. (1), as a
+//! [`cascade_core::Plant`], together with the control-oriented terms G_Ω, F_Ω, G_w, F_w of
+//! Eqs. (21)–(25) at any state, and a linearization with eigen-analysis.
+//!
+//! What it does not do: no control law, no integrator loop, no IO beyond reading a vehicle
+//! file. Aerodynamics, the atmosphere and allocation come from `rlv-aero`.
+//!
+//! Key design decisions:
+//! - Latitude is used consistently (the paper swaps θ and φ between text and Eqs. (4), (7);
+//!   paper notes, item 1). Earth-rotation terms are kept and default to zero.
+//! - The rotational dynamics are written I ẇ = u − w × I w with the full inertia matrix of
+//!   Eq. (24); `tests/reference.rs` checks this equals the paper's scalar Eqs. (15)–(17).
+//! - The *true* plant may differ from the *model* the controller knows
+//!   ([`model::Perturbations`]): d_Ω as a fraction of F_Ω, the paper's d_w, inertia and
+//!   aerodynamic scale errors. [`cascade_core::Plant::sample`] always gives the nominal terms.
+//! - Every invalid state or vehicle is an error ([`DynamicsError`]) that names the quantity,
+//!   never a NaN carried forward.
+
+pub mod linearize;
+pub mod model;
+pub mod state;
+pub mod vehicle;
+
+pub use model::{Actuation, Earth, Perturbations, RlvInput, RlvPlant, SpeedOfSound};
+pub use state::{idx, State};
+pub use vehicle::Vehicle;
+
+/// Why the dynamics could not be evaluated, or a vehicle could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DynamicsError {
+    /// A state component or derivative is NaN or infinite.
+    #[error("{quantity} = {value} is not finite; the state has diverged")]
+    NonFinite {
+        /// Which component.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An angle reached a singularity of the equations.
+    #[error("{quantity} = {value_deg:.3}° reached the singularity limit ±{limit_deg:.1}° ({why})")]
+    Singular {
+        /// Which angle.
+        quantity: &'static str,
+        /// Its value, deg.
+        value_deg: f64,
+        /// The limit, deg.
+        limit_deg: f64,
+        /// Which equation is singular there.
+        why: &'static str,
+    },
+    /// A state component is outside the model's domain.
+    #[error("{quantity} = {value} is outside the model's domain: {hint}")]
+    Domain {
+        /// Which component.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// What the limit is.
+        hint: &'static str,
+    },
+    /// The atmosphere model cannot be evaluated at this altitude.
+    #[error(transparent)]
+    Atmosphere(#[from] rlv_aero::atmosphere::AtmosphereError),
+    /// The aerodynamic model refused the flight condition.
+    #[error(transparent)]
+    Aero(#[from] rlv_aero::AeroError),
+    /// A vehicle file is not valid RON for the vehicle format.
+    #[error("{file}:{line}:{column}: {message}")]
+    VehicleParse {
+        /// File name.
+        file: String,
+        /// Line.
+        line: usize,
+        /// Column.
+        column: usize,
+        /// Parser message.
+        message: String,
+    },
+    /// A vehicle file has a physically invalid value.
+    #[error("{file}: field `{field}`: {problem}")]
+    Vehicle {
+        /// File name.
+        file: String,
+        /// Field.
+        field: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
+}

@@ -1,0 +1,489 @@
+//! The aeroservoelastic RLV model: translational Eqs. (3)–(8), rotational Eqs. (12)–(17),
+//! elastic Eq. (1), and the control-oriented terms (21)–(25).
+
+use cascade_core::{CascadeSample, CascadeTerms, Mat3, Plant, Vec3};
+use rlv_aero::allocation::Allocator;
+use rlv_aero::atmosphere::Atmosphere;
+use rlv_aero::{AeroData, Deflections, FlightCondition};
+
+use crate::state::{self, idx, State};
+use crate::{DynamicsError, Vehicle};
+
+/// Earth model. Defaults: WGS-84 radius and μ, no rotation (the paper's Ω_e = 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Earth {
+    /// Gravitational parameter μ_e, m³/s².
+    pub mu: f64,
+    /// Reference radius R_e, m (r_e = R_e + h).
+    pub radius: f64,
+    /// Rotation rate Ω_e, rad/s (0 in the paper; 7.292 115e-5 for the real Earth).
+    pub rotation: f64,
+}
+
+impl Default for Earth {
+    fn default() -> Self {
+        Self {
+            mu: 3.986_004_418e14,
+            radius: 6_378_137.0,
+            rotation: 0.0,
+        }
+    }
+}
+
+/// How the Mach number is formed (paper notes, item 3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SpeedOfSound {
+    /// The atmosphere's local value √(γRT).
+    Local,
+    /// A constant nominal v_c, m/s (the paper's Ma = v/v_c).
+    Constant(f64),
+}
+
+/// How the commanded moment reaches the vehicle (paper notes, item 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Actuation {
+    /// The commanded moment is applied as such (plus the elastic moment increments);
+    /// deflections are allocated only to drive the elastic modes and the force increments.
+    Paper,
+    /// Deflections are allocated within limits and the moment applied is the one the aero
+    /// model produces at those deflections.
+    Surfaces,
+}
+
+/// The disturbances and uncertainties the *true* plant carries and the model terms do not.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbations {
+    /// d_Ω = fraction · F_Ω added to the attitude kinematics (the paper's ±10 %).
+    pub f_omega_fraction: f64,
+    /// Amplitude of the paper's d_w of Section 4.1, N·m (10⁶ ft·lbf = 1.355 818e6 N·m); the
+    /// rate disturbance is amplitude · [(1 + sin(πt/100) + sin(πt/125))/Ixx, …] in rad/s².
+    pub d_w_amplitude: f64,
+    /// Multiplicative error of the true inertia (ΔI = (scale − 1) I, element-wise).
+    pub inertia_scale: [f64; 3],
+    /// Multiplicative error of the true coefficients [C_L, C_D, C_Y, C_l, C_m, C_n].
+    pub aero_scale: [f64; 6],
+}
+
+impl Perturbations {
+    /// No disturbance and no uncertainty: the true plant equals the model.
+    pub const NONE: Perturbations = Perturbations {
+        f_omega_fraction: 0.0,
+        d_w_amplitude: 0.0,
+        inertia_scale: [1.0; 3],
+        aero_scale: [1.0; 6],
+    };
+
+    /// 10⁶ ft·lbf in N·m.
+    pub const PAPER_D_W_AMPLITUDE: f64 = 1.0e6 * 1.355_817_9;
+}
+
+/// What the plant holds over one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RlvInput {
+    /// The commanded moment u = [L̄, M̄, N̄], N·m.
+    pub moment: Vec3,
+    /// Deflections allocated for it, rad.
+    pub deflections: Deflections,
+    /// Which surfaces are at a limit.
+    pub saturated: [bool; 3],
+    /// Commanded minus rigid aerodynamic moment at the allocated deflections, N·m.
+    pub allocation_error: Vec3,
+}
+
+impl RlvInput {
+    /// Zero moment, zero deflections.
+    pub const ZERO: RlvInput = RlvInput {
+        moment: Vec3::new(0.0, 0.0, 0.0),
+        deflections: Deflections {
+            aileron: 0.0,
+            flap: 0.0,
+            tail: 0.0,
+        },
+        saturated: [false; 3],
+        allocation_error: Vec3::new(0.0, 0.0, 0.0),
+    };
+}
+
+/// Air data at a state: what the aero model needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirData {
+    /// Density, kg/m³.
+    pub density: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure q̄ = ½ρv², Pa.
+    pub qbar: f64,
+}
+
+/// Everything the model computes on the way to a derivative, for logs and examples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// Air data.
+    pub air: AirData,
+    /// Lift, drag, side force L, D, Y (Eqs. (9)–(11)), N, including elastic increments.
+    pub forces: Vec3,
+    /// The moment applied to the rigid body, N·m.
+    pub moment: Vec3,
+    /// The elastic generalized forces N_i of Eq. (2).
+    pub generalized_forces: [f64; 3],
+    /// F_Ω of Eq. (25) with the true forces.
+    pub f_omega: Vec3,
+    /// True if an aero table was queried outside its grid.
+    pub aero_out_of_range: bool,
+}
+
+/// The aeroservoelastic RLV as a [`Plant`].
+#[derive(Debug, Clone)]
+pub struct RlvPlant {
+    /// The nominal vehicle (what the model terms use).
+    pub vehicle: Vehicle,
+    /// Aerodynamic data.
+    pub aero: AeroData,
+    /// Atmosphere.
+    pub atmosphere: Atmosphere,
+    /// Speed of sound for the Mach number.
+    pub speed_of_sound: SpeedOfSound,
+    /// Earth.
+    pub earth: Earth,
+    /// Actuation mode.
+    pub actuation: Actuation,
+    /// Allocator from moments to deflections.
+    pub allocator: Allocator,
+    /// True-plant perturbations.
+    pub perturbations: Perturbations,
+    inertia_true: Mat3,
+    inertia_true_inv: Mat3,
+    inertia_inv: Mat3,
+}
+
+impl RlvPlant {
+    /// A plant with the paper's defaults: US 1976 atmosphere with local speed of sound,
+    /// non-rotating Earth, paper actuation, ±(vehicle limit) allocation, no perturbations.
+    pub fn new(vehicle: Vehicle, aero: AeroData) -> Self {
+        let l = vehicle.surface_limit;
+        let inertia_inv = vehicle.inertia.try_inverse().unwrap_or_else(Mat3::zeros);
+        let mut p = Self {
+            inertia_true: vehicle.inertia,
+            inertia_true_inv: inertia_inv,
+            inertia_inv,
+            vehicle,
+            aero,
+            atmosphere: Atmosphere::Us1976,
+            speed_of_sound: SpeedOfSound::Local,
+            earth: Earth::default(),
+            actuation: Actuation::Paper,
+            allocator: Allocator {
+                limits: [l; 3],
+                iterations: 1,
+            },
+            perturbations: Perturbations::NONE,
+        };
+        p.set_perturbations(Perturbations::NONE);
+        p
+    }
+
+    /// Sets the perturbations and updates the true inertia.
+    pub fn set_perturbations(&mut self, p: Perturbations) {
+        self.perturbations = p;
+        let s = Vec3::from(p.inertia_scale);
+        let sqrt = s.map(f64::sqrt);
+        // Scale rows and columns by √s so diagonal entries scale by s and symmetry is kept.
+        let d = Mat3::from_diagonal(&sqrt);
+        self.inertia_true = d * self.vehicle.inertia * d;
+        self.inertia_true_inv = self.inertia_true.try_inverse().unwrap_or_else(Mat3::zeros);
+    }
+
+    /// The true inertia (nominal with the perturbation applied), kg·m².
+    pub fn true_inertia(&self) -> &Mat3 {
+        &self.inertia_true
+    }
+
+    /// Air data at altitude `h` and speed `v`.
+    pub fn air_data(&self, h: f64, v: f64) -> Result<AirData, DynamicsError> {
+        let air = self.atmosphere.air(h)?;
+        let a = match self.speed_of_sound {
+            SpeedOfSound::Local => air.speed_of_sound,
+            SpeedOfSound::Constant(c) => c,
+        };
+        Ok(AirData {
+            density: air.density,
+            mach: v / a,
+            qbar: 0.5 * air.density * v * v,
+        })
+    }
+
+    fn flight_condition(x: &State, mach: f64) -> FlightCondition {
+        FlightCondition {
+            mach,
+            speed: x[idx::V],
+            alpha: x[idx::ALPHA],
+            beta: x[idx::BETA],
+            rates: [x[idx::P], x[idx::Q], x[idx::R]],
+        }
+    }
+
+    /// Evaluates forces, moments and generalized forces at a state and input.
+    ///
+    /// With `nominal` the perturbation scales are not applied (the model the controller knows).
+    pub fn evaluate(
+        &self,
+        t: f64,
+        x: &State,
+        input: &RlvInput,
+        nominal: bool,
+    ) -> Result<Evaluation, DynamicsError> {
+        state::check(x)?;
+        let _ = t;
+        let air = self.air_data(x[idx::H], x[idx::V])?;
+        let fc = Self::flight_condition(x, air.mach);
+        let g = &self.vehicle.geometry;
+        let c = self.aero.coefficients(g, &fc, &input.deflections)?;
+        let eta = [x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]];
+        let inc = self.vehicle.elastic.increments(&eta);
+        let s = if nominal {
+            [1.0; 6]
+        } else {
+            self.perturbations.aero_scale
+        };
+        let qs = air.qbar * g.area_m2;
+        let forces = Vec3::new(
+            qs * s[0] * (c.lift + inc.lift),
+            qs * s[1] * (c.drag + inc.drag),
+            qs * s[2] * c.side,
+        );
+        let elastic_moment = Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0);
+        let moment = match self.actuation {
+            Actuation::Paper => input.moment + elastic_moment,
+            Actuation::Surfaces => {
+                Vec3::new(
+                    qs * g.span_m * s[3] * c.roll,
+                    qs * g.chord_m * s[4] * c.pitch,
+                    qs * g.span_m * s[5] * c.yaw,
+                ) + elastic_moment
+            }
+        };
+        let generalized_forces = self.vehicle.elastic.generalized_forces(
+            g,
+            air.qbar,
+            x[idx::ALPHA],
+            &input.deflections,
+            &eta,
+        );
+        Ok(Evaluation {
+            air,
+            forces,
+            moment,
+            generalized_forces,
+            f_omega: self.f_omega(x, &forces),
+            aero_out_of_range: c.out_of_range,
+        })
+    }
+
+    fn gravity(&self, h: f64) -> (f64, f64) {
+        let r = self.earth.radius + h;
+        (self.earth.mu / (r * r), r)
+    }
+
+    /// F_Ω of Eq. (25) at state `x` with forces [L, D, Y], rad/s.
+    pub fn f_omega(&self, x: &State, forces: &Vec3) -> Vec3 {
+        let (g, _) = self.gravity(x[idx::H]);
+        let (m, v) = (self.vehicle.mass, x[idx::V]);
+        let (l, y) = (forces[0], forces[2]);
+        let (cg, tg) = (x[idx::GAMMA].cos(), x[idx::GAMMA].tan());
+        let (sm, cm) = x[idx::MU].sin_cos();
+        let (cb, tb) = (x[idx::BETA].cos(), x[idx::BETA].tan());
+        let mg = m * g;
+        Vec3::new(
+            (mg * cg * cm - l) / (m * v * cb),
+            (mg * cg * sm + y) / (m * v),
+            (-mg * cg * cm * tb + l * (tb + tg * sm) + y * tg * cm * cb) / (m * v),
+        )
+    }
+
+    /// The rate disturbance d_w(t) of the paper's Section 4.1, rad/s², with the given amplitude
+    /// (N·m) over the nominal diagonal inertia.
+    pub fn paper_d_w(&self, t: f64) -> Vec3 {
+        let a = self.perturbations.d_w_amplitude;
+        if a == 0.0 {
+            return Vec3::zeros();
+        }
+        let pi = core::f64::consts::PI;
+        let (s100, c100) = (pi * t / 100.0).sin_cos();
+        let (s125, c125) = (pi * t / 125.0).sin_cos();
+        let i = &self.vehicle.inertia;
+        Vec3::new(
+            a * (1.0 + s100 + s125) / i[(0, 0)],
+            a * (1.0 + s100 + c125) / i[(1, 1)],
+            a * (1.0 + c100 + s125) / i[(2, 2)],
+        )
+    }
+
+    /// The derivative with its intermediate evaluation.
+    pub fn derivative_with(
+        &self,
+        t: f64,
+        x: &State,
+        input: &RlvInput,
+    ) -> Result<(State, Evaluation), DynamicsError> {
+        let ev = self.evaluate(t, x, input, false)?;
+        let mut dx = State::zeros();
+        self.translational(x, &ev.forces, &mut dx);
+        let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
+        let omega_dot = g_omega(x[idx::ALPHA], x[idx::BETA]) * w
+            + ev.f_omega * (1.0 + self.perturbations.f_omega_fraction);
+        let w_dot = self.inertia_true_inv * (ev.moment - w.cross(&(self.inertia_true * w)))
+            + self.paper_d_w(t);
+        for k in 0..3 {
+            dx[idx::ALPHA + k] = omega_dot[k];
+            dx[idx::P + k] = w_dot[k];
+            let (mode, eta, eta_dot) =
+                (self.vehicle.modes[k], x[idx::ETA + k], x[idx::ETA_DOT + k]);
+            // Eq. (1): η̈ + 2ξωη̇ + ω²η = N.
+            dx[idx::ETA + k] = eta_dot;
+            dx[idx::ETA_DOT + k] = ev.generalized_forces[k]
+                - 2.0 * mode.damping * mode.frequency * eta_dot
+                - mode.frequency * mode.frequency * eta;
+        }
+        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+            return Err(DynamicsError::NonFinite {
+                quantity: state::NAMES[i],
+                value: dx[i],
+            });
+        }
+        Ok((dx, ev))
+    }
+
+    /// Eqs. (3)–(8), with latitude used consistently (paper notes, item 1) and the Earth-rotation
+    /// terms kept (zero by default).
+    fn translational(&self, x: &State, forces: &Vec3, dx: &mut State) {
+        let (h, lat, v, chi, gam, mu) = (
+            x[idx::H],
+            x[idx::LAT],
+            x[idx::V],
+            x[idx::CHI],
+            x[idx::GAMMA],
+            x[idx::MU],
+        );
+        let (g, r) = self.gravity(h);
+        let (m, we) = (self.vehicle.mass, self.earth.rotation);
+        let (l, d, y) = (forces[0], forces[1], forces[2]);
+        let (sg, cg) = gam.sin_cos();
+        let (sc, cc) = chi.sin_cos();
+        let (sl, cl) = lat.sin_cos();
+        let (sm, cm) = mu.sin_cos();
+        dx[idx::H] = v * sg; // (3)
+        dx[idx::LON] = v * cg * sc / (r * cl); // (4)
+        dx[idx::LAT] = v * cg * cc / r; // (5)
+        dx[idx::V] = -d / m - g * sg + we * we * r * cl * (sg * cl - cg * sl * cc); // (6)
+        dx[idx::CHI] = (l * sm + y * cm) / (m * v * cg) + v / r * cg * sc * sl / cl // (7)
+            - 2.0 * we * (gam.tan() * cl * cc - sl)
+            + we * we * r / (v * cg) * sl * cl * sc;
+        dx[idx::GAMMA] = (l * cm - y * sm) / (m * v) - (g / v - v / r) * cg // (8)
+            + 2.0 * we * cl * sc
+            + we * we * r / v * cl * (cg * cl + sg * sl * cc);
+    }
+
+    /// The control-oriented terms (21)–(25) at a state, from the nominal model, with the
+    /// given deflections in the lift and side force (the sampled plant uses zero deflections:
+    /// the deflection-dependent forces are part of d_Ω).
+    pub fn terms_with(
+        &self,
+        x: &State,
+        deflections: &Deflections,
+    ) -> Result<CascadeTerms, DynamicsError> {
+        let input = RlvInput {
+            deflections: *deflections,
+            ..RlvInput::ZERO
+        };
+        let ev = self.evaluate(0.0, x, &input, true)?;
+        let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
+        Ok(CascadeTerms {
+            g_omega: g_omega(x[idx::ALPHA], x[idx::BETA]),
+            f_omega: ev.f_omega,
+            g_w: -self.inertia_inv * cross_matrix(&w) * self.vehicle.inertia,
+            f_w: self.inertia_inv,
+        })
+    }
+}
+
+/// G_Ω of Eq. (23). Its determinant is −sec β, so it is invertible for |β| < 90°.
+pub fn g_omega(alpha: f64, beta: f64) -> Mat3 {
+    let (sa, ca) = alpha.sin_cos();
+    let (tb, sec) = (beta.tan(), 1.0 / beta.cos());
+    Mat3::new(
+        -ca * tb,
+        1.0,
+        -sa * tb, //
+        sa,
+        0.0,
+        -ca, //
+        ca * sec,
+        0.0,
+        sa * sec,
+    )
+}
+
+/// M of Eq. (24): the cross-product matrix, M v = w × v.
+pub fn cross_matrix(w: &Vec3) -> Mat3 {
+    Mat3::new(0.0, -w[2], w[1], w[2], 0.0, -w[0], -w[1], w[0], 0.0)
+}
+
+impl Plant for RlvPlant {
+    type State = State;
+    type Input = RlvInput;
+    type Error = DynamicsError;
+
+    fn derivative(&self, t: f64, x: &State, input: &RlvInput) -> Result<State, DynamicsError> {
+        self.derivative_with(t, x, input).map(|(dx, _)| dx)
+    }
+
+    fn sample(&self, t: f64, x: &State) -> Result<CascadeSample, DynamicsError> {
+        let terms = self.terms_with(x, &Deflections::default())?;
+        Ok(CascadeSample {
+            t,
+            omega: Vec3::new(x[idx::ALPHA], x[idx::BETA], x[idx::MU]),
+            w: Vec3::new(x[idx::P], x[idx::Q], x[idx::R]),
+            terms,
+        })
+    }
+
+    fn actuate(
+        &self,
+        _t: f64,
+        x: &State,
+        u: &Vec3,
+        previous: Option<&RlvInput>,
+    ) -> Result<RlvInput, DynamicsError> {
+        if !cascade_core::all_finite(u) {
+            return Err(DynamicsError::NonFinite {
+                quantity: "commanded moment",
+                value: u.amax(),
+            });
+        }
+        let air = self.air_data(x[idx::H], x[idx::V])?;
+        let fc = Self::flight_condition(x, air.mach);
+        let g = &self.vehicle.geometry;
+        let eta = [x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]];
+        let inc = self.vehicle.elastic.increments(&eta);
+        let qs = air.qbar * g.area_m2;
+        // The rigid aerodynamic moment must supply the command less the elastic increment.
+        let rigid = u - Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0);
+        let start = previous.map(|p| p.deflections).unwrap_or_default();
+        let a = self
+            .allocator
+            .allocate(&self.aero, g, &fc, air.qbar, &rigid, &start)?;
+        Ok(RlvInput {
+            moment: *u,
+            deflections: a.deflections,
+            saturated: a.saturated,
+            allocation_error: a.error,
+        })
+    }
+
+    fn cascade_part(&self, x: &State) -> (Vec3, Vec3) {
+        (
+            Vec3::new(x[idx::ALPHA], x[idx::BETA], x[idx::MU]),
+            Vec3::new(x[idx::P], x[idx::Q], x[idx::R]),
+        )
+    }
+}

@@ -1,0 +1,227 @@
+//! The vehicle: mass, inertia, geometry, elastic modes and their aero-elastic coefficients,
+//! read from a RON file whose units are stated and converted once, here.
+
+use cascade_core::Mat3;
+use rlv_aero::elastic::ElasticAero;
+use rlv_aero::Geometry;
+use serde::{Deserialize, Serialize};
+
+use crate::DynamicsError;
+
+/// The default vehicle file (Winged-Cone aerodynamics, X-33 inertia, assumed elasticity).
+pub const WINGED_CONE_VEHICLE: &str = include_str!("../data/winged-cone.vehicle.ron");
+
+/// Unit of the inertia entries in a vehicle file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum InertiaUnit {
+    /// kg·m².
+    KgM2,
+    /// slug·ft² (1 slug·ft² = 1.355 817 9 kg·m²), as printed in the paper.
+    SlugFt2,
+}
+
+/// Unit of mass in a vehicle file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MassUnit {
+    /// kg.
+    Kg,
+    /// slug (14.593 903 kg).
+    Slug,
+}
+
+/// Inertia as written in a vehicle file (products of inertia with the −I_xz convention of
+/// Eq. (24): the matrix is [[Ixx, −Ixy, −Ixz], [−Ixy, Iyy, −Iyz], [−Ixz, −Iyz, Izz]]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct InertiaFile {
+    pub unit: InertiaUnit,
+    pub ixx: f64,
+    pub iyy: f64,
+    pub izz: f64,
+    pub ixz: f64,
+    pub ixy: f64,
+    pub iyz: f64,
+}
+
+/// One structural bending mode as written in a vehicle file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModeFile {
+    /// Natural frequency ω_fi, rad/s.
+    pub frequency_radps: f64,
+    /// Structural damping ratio ξ_i.
+    pub damping: f64,
+}
+
+/// A vehicle file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Vehicle")]
+#[allow(missing_docs)]
+pub struct VehicleFile {
+    pub name: String,
+    /// Where each block of numbers comes from.
+    pub provenance: Vec<String>,
+    pub mass_unit: MassUnit,
+    pub mass: f64,
+    pub inertia: InertiaFile,
+    pub geometry: Geometry,
+    /// Surface position limit, deg (the same for δ_a, δ_f, δ_t).
+    pub surface_limit_deg: f64,
+    pub modes: [ModeFile; 3],
+    pub elastic: ElasticAero,
+}
+
+/// A structural mode in SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// ω_fi, rad/s.
+    pub frequency: f64,
+    /// ξ_i.
+    pub damping: f64,
+}
+
+/// A checked vehicle, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// Name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Inertia matrix I of Eq. (24), kg·m².
+    pub inertia: Mat3,
+    /// Reference geometry.
+    pub geometry: Geometry,
+    /// Surface position limit, rad.
+    pub surface_limit: f64,
+    /// The three retained modes of Eq. (1).
+    pub modes: [Mode; 3],
+    /// Elastic generalized-force coefficients and increments (Eq. (2), Remark 1).
+    pub elastic: ElasticAero,
+}
+
+const SLUG_FT2: f64 = 1.355_817_9;
+const SLUG: f64 = 14.593_903;
+
+impl Vehicle {
+    /// The default vehicle.
+    pub fn winged_cone() -> Result<Self, DynamicsError> {
+        Self::from_ron("winged-cone.vehicle.ron", WINGED_CONE_VEHICLE)
+    }
+
+    /// Parses and checks a vehicle file; `file` names it in errors.
+    pub fn from_ron(file: &str, text: &str) -> Result<Self, DynamicsError> {
+        let f: VehicleFile = ron::from_str(text).map_err(|e| DynamicsError::VehicleParse {
+            file: file.to_owned(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
+        Self::from_file_data(file, &f)
+    }
+
+    /// Reads a vehicle file from disk.
+    pub fn load(path: &std::path::Path) -> Result<Self, DynamicsError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| DynamicsError::Vehicle {
+            file: file.clone(),
+            field: "(file)",
+            problem: format!("cannot read: {e}"),
+        })?;
+        Self::from_ron(&file, &text)
+    }
+
+    /// Converts units and checks physical validity.
+    pub fn from_file_data(file: &str, f: &VehicleFile) -> Result<Self, DynamicsError> {
+        let bad = |field: &'static str, problem: String| DynamicsError::Vehicle {
+            file: file.to_owned(),
+            field,
+            problem,
+        };
+        let mass = f.mass
+            * match f.mass_unit {
+                MassUnit::Kg => 1.0,
+                MassUnit::Slug => SLUG,
+            };
+        if !(mass.is_finite() && mass > 0.0) {
+            return Err(bad(
+                "mass",
+                format!("{} must be finite and positive", f.mass),
+            ));
+        }
+        let g = f.geometry;
+        for (field, v) in [
+            ("geometry.area_m2", g.area_m2),
+            ("geometry.span_m", g.span_m),
+            ("geometry.chord_m", g.chord_m),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(field, format!("{v} must be finite and positive")));
+            }
+        }
+        let inertia = inertia_matrix(&f.inertia).map_err(|p| bad("inertia", p))?;
+        if !(f.surface_limit_deg > 0.0 && f.surface_limit_deg <= 90.0) {
+            return Err(bad(
+                "surface_limit_deg",
+                format!("{} must be in (0, 90]", f.surface_limit_deg),
+            ));
+        }
+        for m in &f.modes {
+            if !(m.frequency_radps.is_finite() && m.frequency_radps > 0.0) {
+                return Err(bad(
+                    "modes.frequency_radps",
+                    format!("{} must be positive", m.frequency_radps),
+                ));
+            }
+            if !(m.damping.is_finite() && (0.0..1.0).contains(&m.damping)) {
+                return Err(bad(
+                    "modes.damping",
+                    format!("{} must be in [0, 1)", m.damping),
+                ));
+            }
+        }
+        Ok(Self {
+            name: f.name.clone(),
+            mass,
+            inertia,
+            geometry: g,
+            surface_limit: f.surface_limit_deg.to_radians(),
+            modes: f.modes.map(|m| Mode {
+                frequency: m.frequency_radps,
+                damping: m.damping,
+            }),
+            elastic: f.elastic,
+        })
+    }
+}
+
+/// The inertia matrix of Eq. (24) in kg·m², checked symmetric positive definite and
+/// satisfying the triangle inequalities of a physical body.
+pub fn inertia_matrix(i: &InertiaFile) -> Result<Mat3, String> {
+    let s = match i.unit {
+        InertiaUnit::KgM2 => 1.0,
+        InertiaUnit::SlugFt2 => SLUG_FT2,
+    };
+    let m = Mat3::new(
+        i.ixx, -i.ixy, -i.ixz, //
+        -i.ixy, i.iyy, -i.iyz, //
+        -i.ixz, -i.iyz, i.izz,
+    ) * s;
+    if m.iter().any(|v| !v.is_finite()) {
+        return Err("entries must be finite".into());
+    }
+    if m.cholesky().is_none() {
+        return Err(format!(
+            "the matrix [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]] with Ixx = {}, Iyy = {}, Izz = {} is not positive definite; moments of inertia must be positive and dominate the products",
+            i.ixx, i.iyy, i.izz
+        ));
+    }
+    let eig = m.symmetric_eigenvalues();
+    let (a, b, c) = (eig[0], eig[1], eig[2]);
+    if a + b < c || a + c < b || b + c < a {
+        return Err(
+            "principal moments violate the triangle inequality (no physical body has them)".into(),
+        );
+    }
+    Ok(m)
+}

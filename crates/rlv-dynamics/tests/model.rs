@@ -1,0 +1,206 @@
+//! The full model against the control-oriented form, and errors for bad states and vehicles.
+
+use cascade_core::{Plant, Vec3};
+use proptest::prelude::*;
+use rlv_aero::{AeroData, Deflections};
+use rlv_dynamics::state::paper_initial_state;
+use rlv_dynamics::{idx, Actuation, DynamicsError, RlvInput, RlvPlant, State, Vehicle};
+
+fn plant() -> RlvPlant {
+    RlvPlant::new(
+        Vehicle::winged_cone().unwrap(),
+        AeroData::winged_cone().unwrap(),
+    )
+}
+
+prop_compose! {
+    fn random_state()(
+        h in 20_000.0..60_000.0f64, v in 1500.0..4000.0f64, gam in -0.2..0.1f64, chi in -3.0..3.0f64,
+        lat in -1.0..1.0f64, alpha in -0.05..0.2f64, beta in -0.6..0.6f64, mu in -1.0..1.0f64,
+        w in prop::array::uniform3(-0.3..0.3f64), eta in prop::array::uniform3(-0.05..0.05f64),
+        eta_dot in prop::array::uniform3(-0.5..0.5f64),
+    ) -> State {
+        let mut x = State::zeros();
+        x[idx::H] = h; x[idx::V] = v; x[idx::GAMMA] = gam; x[idx::CHI] = chi; x[idx::LAT] = lat;
+        x[idx::ALPHA] = alpha; x[idx::BETA] = beta; x[idx::MU] = mu;
+        for k in 0..3 { x[idx::P + k] = w[k]; x[idx::ETA + k] = eta[k]; x[idx::ETA_DOT + k] = eta_dot[k]; }
+        x
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Eqs. (21)–(22) with d = 0 reproduce the full model's Ω̇ and ẇ (Eqs. (12)–(17)).
+    #[test]
+    fn cascade_terms_reproduce_the_full_model(x in random_state(),
+        u in prop::array::uniform3(-1e6..1e6f64), d in prop::array::uniform3(-0.3..0.3f64)) {
+        let p = plant();
+        let defl = Deflections::from_array(d);
+        let input = RlvInput { moment: Vec3::from(u), deflections: defl, ..RlvInput::ZERO };
+        let (dx, ev) = p.derivative_with(0.0, &x, &input).unwrap();
+        let (omega_dot, w_dot) = p.cascade_part(&dx);
+        let terms = p.terms_with(&x, &defl).unwrap();
+        let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
+        let e1 = (omega_dot - terms.attitude_drift(&w)).norm();
+        let e2 = (w_dot - terms.rate_drift(&w, &ev.moment)).norm();
+        prop_assert!(e1 < 1e-12 * (1.0 + omega_dot.norm()), "Ω̇ mismatch {e1}");
+        prop_assert!(e2 < 1e-12 * (1.0 + w_dot.norm()), "ẇ mismatch {e2}");
+    }
+
+    /// I ẇ = u − w × I w equals the paper's scalar Eqs. (15)–(17).
+    #[test]
+    fn matrix_rotational_dynamics_equal_eqs_15_to_17(w in prop::array::uniform3(-1.0..1.0f64),
+        u in prop::array::uniform3(-1e7..1e7f64)) {
+        let v = Vehicle::winged_cone().unwrap();
+        let i = v.inertia;
+        let (ixx, iyy, izz, ixz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)], -i[(0, 2)]);
+        let (p, q, r) = (w[0], w[1], w[2]);
+        let (l, m, n) = (u[0], u[1], u[2]);
+        let den = ixx * izz - ixz * ixz;
+        let paper = Vec3::new(
+            (izz * (l - (izz - iyy) * q * r + ixz * q * p) + ixz * (n + (ixx - iyy) * q * p - ixz * q * r)) / den,
+            (m - (ixx - izz) * p * r - ixz * (p * p - r * r)) / iyy,
+            (ixz * (l + (iyy - izz) * q * r + ixz * q * p) + ixx * (n + (ixx - iyy) * q * p - ixz * q * r)) / den,
+        );
+        let wv = Vec3::from(w);
+        let ours = i.try_inverse().unwrap() * (Vec3::from(u) - wv.cross(&(i * wv)));
+        prop_assert!((ours - paper).norm() < 1e-10 * (1.0 + paper.norm()), "{ours} vs {paper}");
+    }
+}
+
+fn err_at(f: impl FnOnce(&mut State)) -> DynamicsError {
+    let mut x = paper_initial_state();
+    f(&mut x);
+    plant().derivative(0.0, &x, &RlvInput::ZERO).unwrap_err()
+}
+
+#[test]
+fn singular_and_invalid_states_are_named_errors() {
+    let cases: [(fn(&mut State), &str); 7] = [
+        (|x| x[idx::BETA] = 89.5f64.to_radians(), "beta"),
+        (|x| x[idx::GAMMA] = -89.5f64.to_radians(), "gamma"),
+        (|x| x[idx::LAT] = 89.5f64.to_radians(), "latitude"),
+        (|x| x[idx::V] = 0.0, "v ="),
+        (|x| x[idx::Q] = f64::NAN, "q ="),
+        (|x| x[idx::H] = 150_000.0, "altitude"),
+        (|x| x[idx::H] = -10.0, "altitude"),
+    ];
+    for (f, needle) in cases {
+        let msg = err_at(f).to_string();
+        assert!(msg.contains(needle), "expected `{needle}` in: {msg}");
+    }
+}
+
+#[test]
+fn non_finite_commands_are_refused_by_the_allocator() {
+    let p = plant();
+    let e = p.actuate(
+        0.0,
+        &paper_initial_state(),
+        &Vec3::new(f64::NAN, 0.0, 0.0),
+        None,
+    );
+    assert!(e.unwrap_err().to_string().contains("commanded moment"));
+}
+
+fn vehicle_err(from: &str, to: &str) -> String {
+    let text = rlv_dynamics::vehicle::WINGED_CONE_VEHICLE.replacen(from, to, 1);
+    assert_ne!(
+        text,
+        rlv_dynamics::vehicle::WINGED_CONE_VEHICLE,
+        "pattern `{from}` not found"
+    );
+    Vehicle::from_ron("v.ron", &text).unwrap_err().to_string()
+}
+
+#[test]
+fn invalid_vehicles_are_named_errors() {
+    let cases = [
+        ("ixx: 434270.0", "ixx: -434270.0", "inertia"),
+        ("ixz: 17880.0", "ixz: 9000000.0", "positive definite"),
+        ("area_m2: 334.729", "area_m2: -1.0", "geometry.area_m2"),
+        ("mass: 9375.0", "mass: -1.0", "`mass`"),
+        ("damping: 0.02", "damping: 1.5", "modes.damping"),
+        (
+            "surface_limit_deg: 20.0",
+            "surface_limit_deg: 0.0",
+            "surface_limit_deg",
+        ),
+        ("mass: 9375.0", "mass: 9375.0, wingspan: 3.0", "wingspan"),
+    ];
+    for (from, to, needle) in cases {
+        let msg = vehicle_err(from, to);
+        assert!(
+            msg.contains(needle) && msg.starts_with("v.ron"),
+            "expected `{needle}` in: {msg}"
+        );
+    }
+}
+
+#[test]
+fn surface_mode_applies_the_aerodynamic_moment() {
+    let mut p = plant();
+    p.actuation = Actuation::Surfaces;
+    let x = paper_initial_state();
+    let mut x0 = x;
+    x0[idx::BETA] = 0.0;
+    let u = Vec3::new(1e5, -2e5, 5e4);
+    let input = p.actuate(0.0, &x0, &u, None).unwrap();
+    let ev = p.evaluate(0.0, &x0, &input, false).unwrap();
+    // Allocation error is what separates command from application.
+    assert!((ev.moment + input.allocation_error - u).norm() < 1e-6 * u.norm());
+}
+
+#[test]
+fn elastic_sizing_matches_the_documented_argument() {
+    // At the reference condition with β = 0, the static modal response to α = 5° changes
+    // C_L and C_D by 1–10 %, and a 1° flap step moves each mode by at least 10 % of it.
+    let p = plant();
+    let mut x = paper_initial_state();
+    x[idx::BETA] = 0.0;
+    x[idx::ALPHA] = 5f64.to_radians();
+    let ev = p.evaluate(0.0, &x, &RlvInput::ZERO, true).unwrap();
+    let eta: [f64; 3] =
+        std::array::from_fn(|k| ev.generalized_forces[k] / p.vehicle.modes[k].frequency.powi(2));
+    let inc = p.vehicle.elastic.increments(&eta);
+    let c = p
+        .aero
+        .coefficients(
+            &p.vehicle.geometry,
+            &rlv_aero::FlightCondition {
+                mach: ev.air.mach,
+                speed: 2400.0,
+                alpha: x[idx::ALPHA],
+                beta: 0.0,
+                rates: [0.0; 3],
+            },
+            &Deflections::default(),
+        )
+        .unwrap();
+    for (name, d, base) in [("lift", inc.lift, c.lift), ("drag", inc.drag, c.drag)] {
+        let r = d / base;
+        assert!(
+            (0.01..0.10).contains(&r),
+            "{name} elastic increment {r:.3} of rigid"
+        );
+    }
+    let step = Deflections {
+        flap: 1f64.to_radians(),
+        ..Deflections::default()
+    };
+    let n_step = p.vehicle.elastic.generalized_forces(
+        &p.vehicle.geometry,
+        ev.air.qbar,
+        x[idx::ALPHA],
+        &step,
+        &[0.0; 3],
+    );
+    for k in 0..3 {
+        let moved = (n_step[k] - ev.generalized_forces[k]) / p.vehicle.modes[k].frequency.powi(2);
+        assert!(
+            moved.abs() > 0.1 * eta[k].abs(),
+            "mode {k}: flap step moves η by {moved:e} vs {:e}",
+            eta[k]
+        );
+    }
+}
