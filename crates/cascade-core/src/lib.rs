@@ -26,12 +26,13 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+pub mod audit;
 mod fractional;
 pub mod integrate;
 mod traits;
 
 pub use fractional::{over_norm_pow, sig, sig_vec, unit};
-pub use traits::{Controller, NoObserver, Observer, Plant};
+pub use traits::{CommandFilter, Controller, NoObserver, Observer, Plant};
 
 /// A 3-vector of `f64` (attitude angles, rates, moments, disturbances).
 pub type Vec3 = Vector3<f64>;

@@ -116,3 +116,21 @@ impl Observer for NoObserver {
     }
     fn predict(&self, _s: &mut (), _y: &CascadeSample, _u: &Vec3, _dt: f64) {}
 }
+
+/// A filter that turns a sampled command into a smooth reference and its derivative
+/// (the inner loop's ψ_w1 and ψ̇_w1 of Eq. (51), or any substitute).
+///
+/// Contract: `init` once with the first command; then `step` at every sample with the current
+/// command v_k. It returns (ψ_k, ψ̇_k) and advances the state to the next sample, holding v_k.
+/// ψ̇_k is the rate at which ψ moves over the coming sample, so ψ_{k+1} = ψ_k + h ψ̇_k exactly:
+/// the derivative is the filter's own, never a numerical difference of the command.
+pub trait CommandFilter {
+    /// The filter's evolving state.
+    type State: Clone;
+
+    /// The state at the first sample, starting the output at `psi0`.
+    fn init(&self, psi0: &Vec3) -> Self::State;
+
+    /// Output and derivative at this sample; advances by `dt` with the command held.
+    fn step(&self, state: &mut Self::State, command: &Vec3, dt: f64) -> (Vec3, Vec3);
+}

@@ -1,0 +1,134 @@
+//! Structured reports of Lyapunov gain conditions.
+//!
+//! Each theorem's conditions are sufficient for its convergence claim. A report lists every
+//! inequality with both sides evaluated, so a user can see which one fails and by how much.
+//! A condition that does not hold is a diagnostic, not an error: the closed loop may still
+//! converge (the conditions are not necessary).
+
+use std::fmt;
+
+/// The relation between the two sides of a condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Relation {
+    /// lhs > rhs.
+    Greater,
+    /// lhs ≥ rhs.
+    GreaterEq,
+}
+
+impl fmt::Display for Relation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Relation::Greater => ">",
+            Relation::GreaterEq => ">=",
+        })
+    }
+}
+
+/// One inequality of a gain condition, both sides evaluated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    /// What the left side is, in the paper's symbols (e.g. "λ_Ω2").
+    pub lhs_name: String,
+    /// Value of the left side.
+    pub lhs: f64,
+    /// The relation that must hold.
+    pub relation: Relation,
+    /// What the right side is (e.g. "(2 B_Ω)^{1/2}").
+    pub rhs_name: String,
+    /// Value of the right side (NaN or ∞ when it is undefined for these gains).
+    pub rhs: f64,
+}
+
+impl Condition {
+    /// A condition lhs ⋈ rhs.
+    pub fn new(lhs_name: &str, lhs: f64, relation: Relation, rhs_name: &str, rhs: f64) -> Self {
+        Self {
+            lhs_name: lhs_name.to_owned(),
+            lhs,
+            relation,
+            rhs_name: rhs_name.to_owned(),
+            rhs,
+        }
+    }
+
+    /// Whether it holds (false when the right side is NaN).
+    pub fn holds(&self) -> bool {
+        match self.relation {
+            Relation::Greater => self.lhs > self.rhs,
+            Relation::GreaterEq => self.lhs >= self.rhs,
+        }
+    }
+}
+
+impl fmt::Display for Condition {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "[{}] {} = {:.6} {} {} = {:.6}",
+            if self.holds() { "holds" } else { "FAILS" },
+            self.lhs_name,
+            self.lhs,
+            self.relation,
+            self.rhs_name,
+            self.rhs
+        )
+    }
+}
+
+/// A theorem's gain conditions, evaluated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Audit {
+    /// Which theorem and equation (e.g. "Theorem 2, condition (40)").
+    pub theorem: String,
+    /// The bounds the conditions were evaluated with, as (name, value).
+    pub bounds: Vec<(String, f64)>,
+    /// Every inequality.
+    pub conditions: Vec<Condition>,
+}
+
+impl Audit {
+    /// Whether every condition holds.
+    pub fn holds(&self) -> bool {
+        self.conditions.iter().all(Condition::holds)
+    }
+
+    /// The conditions that do not hold.
+    pub fn failures(&self) -> impl Iterator<Item = &Condition> {
+        self.conditions.iter().filter(|c| !c.holds())
+    }
+}
+
+impl fmt::Display for Audit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let bounds: Vec<String> = self
+            .bounds
+            .iter()
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect();
+        writeln!(
+            f,
+            "{} ({}): {}",
+            self.theorem,
+            bounds.join(", "),
+            if self.holds() {
+                "all conditions hold"
+            } else {
+                "NOT satisfied"
+            }
+        )?;
+        for c in &self.conditions {
+            writeln!(f, "  {c}")?;
+        }
+        Ok(())
+    }
+}
+
+/// The result of a gain proposal: the gains and what was changed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Proposal<G> {
+    /// Gains that satisfy the conditions with the requested margin.
+    pub gains: G,
+    /// Each changed gain: (name, old value, new value).
+    pub changed: Vec<(String, f64, f64)>,
+}

@@ -1,0 +1,343 @@
+//! Command filters that give a virtual command and its derivative to an inner loop.
+//!
+//! One job: implement [`cascade_core::CommandFilter`] in three ways a user can swap:
+//!
+//! - [`IntegralSlidingFilter`]: the finite-time integral sliding-mode filter of Theorem 3,
+//!   Eq. (51), with an explicit (paper), sub-stepped or implicit discretization;
+//! - [`Levant`]: Levant's first-order robust exact differentiator (super-twisting form);
+//! - [`FirstOrder`]: a first-order low-pass, the command filter of conventional cascade SMC.
+//!
+//! Also [`audit_theorem3`] for condition (52) and the ball it guarantees.
+//!
+//! What it does not do: it does not know what the command means; it filters any 3-vector.
+//!
+//! Key design decision: the filter's output derivative ψ̇_k is the rate over the coming
+//! sample, ψ_{k+1} = ψ_k + h ψ̇_k. For the explicit scheme that is exactly the right-hand side
+//! of Eq. (51) at the sample. Near e = 0 the term κe/(‖e‖^{1/2} + σ) has gain κ/σ (10⁴ s⁻¹ with
+//! the paper's κ = 10, σ = 0.001), so the explicit scheme at 1 ms is locally unstable there and
+//! settles into bounded chattering where h·κ/(‖e‖^{1/2}+σ) ≈ 2, ‖e‖ ≈ 2·10⁻⁵ (paper notes,
+//! item 19). Sub-stepping moves the instability below the sub-step; the implicit (backward
+//! Euler) step is unconditionally stable and removes it, at the cost of one scalar root-find.
+
+use cascade_core::audit::{Audit, Condition, Relation};
+use cascade_core::{sig, CommandFilter, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// Why filter parameters are not usable.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FilterError {
+    /// A parameter is out of range.
+    #[error("filter parameter {name} = {value} is invalid: {requirement}")]
+    Parameter {
+        /// Name in the paper's symbols.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), FilterError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(FilterError::Parameter {
+            name,
+            value,
+            requirement: "must be finite and > 0",
+        })
+    }
+}
+
+/// Parameters of one stage of Eq. (51): κ, σ, μ_f.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageGains {
+    /// κ_w, gain of the finite-time term.
+    pub kappa: f64,
+    /// σ_w, small regularization of ‖e‖^{1/2}.
+    pub sigma: f64,
+    /// μ_f, time constant of the linear term, s.
+    pub mu: f64,
+}
+
+impl StageGains {
+    /// The published values: κ = 10, σ = 0.001, μ_f = 0.01 s.
+    pub const PAPER: StageGains = StageGains {
+        kappa: 10.0,
+        sigma: 0.001,
+        mu: 0.01,
+    };
+
+    /// ė = rate(e) of Eq. (51)/(53) with the command held: −κe/(‖e‖^{1/2}+σ) − e/μ.
+    #[inline]
+    pub fn rate(&self, e: &Vec3) -> Vec3 {
+        -e * self.gain(e.norm())
+    }
+
+    /// The scalar g(r) with ė = −g(‖e‖) e.
+    #[inline]
+    fn gain(&self, r: f64) -> f64 {
+        self.kappa / (r.sqrt() + self.sigma) + 1.0 / self.mu
+    }
+
+    fn validate(&self) -> Result<(), FilterError> {
+        positive("κ", self.kappa)?;
+        positive("σ", self.sigma)?;
+        positive("μ_f", self.mu)
+    }
+
+    /// Backward-Euler step of ė = −g(‖e‖)e over h: e⁺ = e/(1 + h g(‖e⁺‖)), solved for ‖e⁺‖.
+    fn implicit_step(&self, e: &Vec3, h: f64) -> Vec3 {
+        let r0 = e.norm();
+        if r0 == 0.0 {
+            return *e;
+        }
+        // φ(s) = s²(1 + h/μ) + hκ s²/(s + σ) − r0 is increasing in s = √r; bisect then Newton.
+        let phi =
+            |s: f64| s * s * (1.0 + h / self.mu) + h * self.kappa * s * s / (s + self.sigma) - r0;
+        let (mut lo, mut hi) = (0.0, r0.sqrt());
+        let mut s = hi;
+        for _ in 0..60 {
+            s = 0.5 * (lo + hi);
+            if phi(s) > 0.0 {
+                hi = s;
+            } else {
+                lo = s;
+            }
+            if hi - lo <= 1e-15 * hi.max(1e-300) {
+                break;
+            }
+        }
+        e * (s * s / r0)
+    }
+}
+
+/// How Eq. (51) is advanced over one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FilterScheme {
+    /// One forward-Euler step per sample (the paper's): bounded chattering near e = 0.
+    Explicit,
+    /// `n` forward-Euler sub-steps per sample with the command held.
+    Substeps(u32),
+    /// One backward-Euler step per sample (unconditionally stable, no chattering).
+    Implicit,
+}
+
+/// The finite-time integral sliding-mode filter of Theorem 3, Eq. (51).
+///
+/// Stage 1 drives ψ_w1 to the command w̄_d; stage 2 drives ψ_w2 to ψ_w1 (with e_f2 = ψ_w2 − ψ_w1,
+/// paper notes, item 16). The inner loop uses ψ_w1 and its derivative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegralSlidingFilter {
+    /// Stage 1 (κ_w1, σ_w1, μ_f1).
+    pub stage1: StageGains,
+    /// Stage 2 (κ_w2, σ_w2, μ_f2).
+    pub stage2: StageGains,
+    /// Discretization.
+    pub scheme: FilterScheme,
+}
+
+/// State of the two stages: (ψ_w1, ψ_w2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IsfState {
+    /// ψ_w1.
+    pub psi1: Vec3,
+    /// ψ_w2.
+    pub psi2: Vec3,
+}
+
+impl IntegralSlidingFilter {
+    /// A checked filter.
+    pub fn new(
+        stage1: StageGains,
+        stage2: StageGains,
+        scheme: FilterScheme,
+    ) -> Result<Self, FilterError> {
+        stage1.validate()?;
+        stage2.validate()?;
+        if let FilterScheme::Substeps(0) = scheme {
+            return Err(FilterError::Parameter {
+                name: "substeps",
+                value: 0.0,
+                requirement: "must be at least 1",
+            });
+        }
+        Ok(Self {
+            stage1,
+            stage2,
+            scheme,
+        })
+    }
+
+    fn advance(&self, g: &StageGains, psi: &Vec3, target: &Vec3, h: f64) -> Vec3 {
+        let e = psi - target;
+        let e_next = match self.scheme {
+            FilterScheme::Explicit => e + h * g.rate(&e),
+            FilterScheme::Substeps(n) => {
+                let hs = h / n as f64;
+                (0..n).fold(e, |e, _| e + hs * g.rate(&e))
+            }
+            FilterScheme::Implicit => g.implicit_step(&e, h),
+        };
+        target + e_next
+    }
+}
+
+impl CommandFilter for IntegralSlidingFilter {
+    type State = IsfState;
+
+    fn init(&self, psi0: &Vec3) -> IsfState {
+        IsfState {
+            psi1: *psi0,
+            psi2: *psi0,
+        }
+    }
+
+    fn step(&self, st: &mut IsfState, command: &Vec3, h: f64) -> (Vec3, Vec3) {
+        let psi1 = st.psi1;
+        let next1 = self.advance(&self.stage1, &psi1, command, h);
+        st.psi2 = self.advance(&self.stage2, &st.psi2, &psi1, h);
+        st.psi1 = next1;
+        (psi1, (next1 - psi1) / h)
+    }
+}
+
+/// Condition (52) of Theorem 3 for one stage, evaluated at the error norm `error_norm`.
+///
+/// `rate_bound` is ω̄_d^U (stage 1: a bound on ‖ẇ_d‖) or ψ_d^U (stage 2). With β = κ/rate_bound,
+/// (52) reads: μ_f > 0, σ > 0, κ > 0 and ‖e‖^{1/2} > σ + 1/β, i.e. the error is outside the ball
+/// ‖e‖ ≤ (σ + 1/β)², which it then enters in finite time (practical finite-time convergence,
+/// paper notes, item 18).
+pub fn audit_theorem3(stage: &str, g: &StageGains, rate_bound: f64, error_norm: f64) -> Audit {
+    let n = |s: &str| format!("{s}_{stage}");
+    let beta = g.kappa / rate_bound;
+    Audit {
+        theorem: format!("Theorem 3, condition (52), stage {stage}"),
+        bounds: vec![
+            (n("rate bound"), rate_bound),
+            (n("‖e_f‖"), error_norm),
+            (n("ball radius (σ+1/β)²"), ball_radius(g, rate_bound)),
+        ],
+        conditions: vec![
+            Condition::new(&n("μ_f"), g.mu, Relation::Greater, "0", 0.0),
+            Condition::new(&n("σ"), g.sigma, Relation::Greater, "0", 0.0),
+            Condition::new(&n("κ = β·bound"), g.kappa, Relation::Greater, "0", 0.0),
+            Condition::new(
+                &n("‖e_f‖^{1/2}"),
+                error_norm.sqrt(),
+                Relation::Greater,
+                &n("σ + 1/β"),
+                g.sigma + 1.0 / beta,
+            ),
+        ],
+    }
+}
+
+/// The radius (σ + bound/κ)² of the ball Theorem 3 guarantees the filter error enters.
+pub fn ball_radius(g: &StageGains, rate_bound: f64) -> f64 {
+    (g.sigma + rate_bound / g.kappa).powi(2)
+}
+
+/// Levant's first-order robust exact differentiator, per component:
+/// ż₀ = −λ₁ L^{1/2} sig^{1/2}(z₀ − f) + z₁, ż₁ = −λ₀ L sign(z₀ − f), explicit Euler with
+/// `substeps` per sample. Output (z₀, z₁); exact after a finite time when |f̈| ≤ L.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Levant {
+    /// Lipschitz constant L of the derivative to estimate (bound on |f̈|).
+    pub lipschitz: f64,
+    /// λ₁ (1.5 is the standard choice).
+    pub lambda1: f64,
+    /// λ₀ (1.1 is the standard choice).
+    pub lambda0: f64,
+    /// Sub-steps per sample (≥ 1).
+    pub substeps: u32,
+}
+
+/// Levant differentiator state (z₀, z₁).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LevantState {
+    /// z₀, estimate of the signal.
+    pub z0: Vec3,
+    /// z₁, estimate of its derivative.
+    pub z1: Vec3,
+}
+
+impl Levant {
+    /// A checked differentiator with the standard λ₁ = 1.5, λ₀ = 1.1.
+    pub fn new(lipschitz: f64, substeps: u32) -> Result<Self, FilterError> {
+        positive("L", lipschitz)?;
+        if substeps == 0 {
+            return Err(FilterError::Parameter {
+                name: "substeps",
+                value: 0.0,
+                requirement: "must be at least 1",
+            });
+        }
+        Ok(Self {
+            lipschitz,
+            lambda1: 1.5,
+            lambda0: 1.1,
+            substeps,
+        })
+    }
+}
+
+impl CommandFilter for Levant {
+    type State = LevantState;
+
+    fn init(&self, psi0: &Vec3) -> LevantState {
+        LevantState {
+            z0: *psi0,
+            z1: Vec3::zeros(),
+        }
+    }
+
+    fn step(&self, st: &mut LevantState, f: &Vec3, h: f64) -> (Vec3, Vec3) {
+        let out = *st;
+        let hs = h / self.substeps as f64;
+        let (l1, l0) = (
+            self.lambda1 * self.lipschitz.sqrt(),
+            self.lambda0 * self.lipschitz,
+        );
+        for _ in 0..self.substeps {
+            let e = st.z0 - f;
+            let dz0 = e.map(|x| -l1 * sig(x, 0.5)) + st.z1;
+            let dz1 = e.map(|x| -l0 * sig(x, 0.0));
+            st.z0 += hs * dz0;
+            st.z1 += hs * dz1;
+        }
+        (out.z0, (st.z0 - out.z0) / h)
+    }
+}
+
+/// A first-order low-pass command filter ψ̇ = (v − ψ)/τ, backward Euler (stable for any h).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstOrder {
+    /// Time constant τ, s.
+    pub tau: f64,
+}
+
+impl FirstOrder {
+    /// A checked filter.
+    pub fn new(tau: f64) -> Result<Self, FilterError> {
+        positive("τ", tau)?;
+        Ok(Self { tau })
+    }
+}
+
+impl CommandFilter for FirstOrder {
+    type State = Vec3;
+
+    fn init(&self, psi0: &Vec3) -> Vec3 {
+        *psi0
+    }
+
+    fn step(&self, psi: &mut Vec3, v: &Vec3, h: f64) -> (Vec3, Vec3) {
+        let out = *psi;
+        *psi += (v - *psi) * (h / (self.tau + h));
+        (out, (*psi - out) / h)
+    }
+}

@@ -1,0 +1,48 @@
+//! Disturbance observers for plants in the cascade form (21)–(22).
+//!
+//! One job: estimate the lumped disturbances d_Ω and d_w from measurements of Ω and w and the
+//! known model terms, as sampled blocks implementing [`cascade_core::Observer`].
+//!
+//! - [`Ftsmdo`]: the fast-terminal sliding-mode disturbance observer of Theorem 1,
+//!   Eqs. (27)–(31), one [`FtsmdoLoop`] per loop, with the switching term discretized
+//!   explicitly (the paper's) or implicitly (event-capturing), and optional smoothing.
+//! - [`LinearDob`]: a linear (high-gain) disturbance observer, the classical baseline.
+//! - [`audit_theorem1`], [`propose_gains`], [`settling_time_bound`]: the gain condition (29)
+//!   and the finite-time bound of the proof.
+//!
+//! What it does not do: it knows nothing about vehicles; give it any plant whose sample
+//! carries G_Ω, F_Ω, G_w, F_w.
+//!
+//! Key design decision: the paper defines the estimate as the injection term itself
+//! (d̂ = −α A/‖A‖ − k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A)), which contains the discontinuous unit
+//! vector. Sampled explicitly, that term can alternate between ±α every sample whenever α is
+//! larger than the disturbance (discretization chattering). The implicit discretization
+//! ([`Discretization::Implicit`]) solves the switching part at the end of the step, as an
+//! implicit Euler step of the set-valued sign (Acary & Brogliato 2010; Huber, Acary &
+//! Brogliato 2016): inside the ball ‖Ā‖ ≤ hα it lands exactly on A = 0 and returns the
+//! equivalent injection, so the estimate stops chattering without changing the gains.
+
+mod ftsmdo;
+mod linear;
+
+pub use ftsmdo::{
+    audit_theorem1, propose_gains, settling_time_bound, Discretization, Ftsmdo, FtsmdoGains,
+    FtsmdoLoop, FtsmdoState, LoopState,
+};
+pub use linear::{LinearDob, LinearDobState};
+
+/// Why observer parameters are not usable.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ObserverError {
+    /// A gain is out of its admissible range.
+    #[error("observer gain {name} = {value} is invalid: {requirement}")]
+    Gain {
+        /// Gain name in the paper's symbols.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+}
