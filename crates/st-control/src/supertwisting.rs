@@ -1,0 +1,234 @@
+//! The paper's cascade super-twisting controller, Theorems 2 and 4.
+
+use cascade_core::{
+    over_norm_pow, sig_vec, unit, BlockError, CascadeSample, CommandFilter, ControlOutput,
+    Controller, DisturbanceEstimate, Mat3, Reference, Vec3,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::{ControlError, ReachingGains, SurfaceGains};
+
+/// Which derivative of the fast surface the law uses (paper notes, item 11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SurfaceDerivative {
+    /// ((m+n)/n) l₁|E|^{m/n} + ((n+m)/m) l₂|E|^{n/m}: the derivative of (37)/(60).
+    Corrected,
+    /// (m/n) l₁|E|^{m/n} + (n/m) l₂|E|^{n/m}: the coefficients as printed in (39)/(62).
+    AsPrinted,
+}
+
+/// How the Ė inside laws (39) and (62) is obtained (paper notes, item 12).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AlgebraicLoop {
+    /// Solve (l₀I + D)Ė = reaching law exactly for the command.
+    Exact,
+    /// Evaluate Ė with the measured rate (or last input), a literal reading of (39)/(62).
+    MeasuredRate,
+}
+
+/// Where the command filter starts (paper notes, item 26).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FilterStart {
+    /// At the first virtual command w̄_d(0): no step into the inner loop at t = 0.
+    FirstCommand,
+    /// At the measured rate w(0).
+    MeasuredRate,
+}
+
+/// One loop: surface and reaching-law gains, and the two choices above.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StLoop {
+    /// Surface (37) or (60).
+    pub surface: SurfaceGains,
+    /// Reaching law (38) or (61).
+    pub reaching: ReachingGains,
+    /// Surface derivative.
+    pub derivative: SurfaceDerivative,
+    /// Algebraic loop.
+    pub algebraic_loop: AlgebraicLoop,
+}
+
+impl StLoop {
+    /// A checked loop.
+    pub fn new(
+        which: &str,
+        surface: SurfaceGains,
+        reaching: ReachingGains,
+        derivative: SurfaceDerivative,
+        algebraic_loop: AlgebraicLoop,
+    ) -> Result<Self, ControlError> {
+        surface.validate(which)?;
+        reaching.validate(which)?;
+        Ok(Self {
+            surface,
+            reaching,
+            derivative,
+            algebraic_loop,
+        })
+    }
+
+    /// The fast surface S(E) of Eq. (37)/(60).
+    pub fn surface(&self, e: &Vec3) -> Vec3 {
+        let g = &self.surface;
+        g.l0 * e + g.l1 * sig_vec(e, (g.m + g.n) / g.n) + g.l2 * sig_vec(e, (g.n + g.m) / g.m)
+    }
+
+    /// The diagonal of D(E), where Ṡ = (l₀I + D(E))Ė.
+    fn d_diag(&self, e: &Vec3) -> Vec3 {
+        let g = &self.surface;
+        let (c1, c2) = match self.derivative {
+            SurfaceDerivative::Corrected => ((g.m + g.n) / g.n, (g.n + g.m) / g.m),
+            SurfaceDerivative::AsPrinted => (g.m / g.n, g.n / g.m),
+        };
+        e.map(|x| g.l1 * c1 * x.abs().powf(g.m / g.n) + g.l2 * c2 * x.abs().powf(g.n / g.m))
+    }
+
+    /// The reaching-law value ρ = −λ₁S − λ₂S/‖S‖^{1/2} + z of Eq. (38)/(61).
+    fn reaching_law(&self, s: &Vec3, z: &Vec3) -> Vec3 {
+        let r = &self.reaching;
+        -r.lambda1 * s - r.lambda2 * over_norm_pow(s, 0.5) + z
+    }
+
+    /// ż = −λ₃S − λ₄S/‖S‖.
+    fn z_rate(&self, s: &Vec3) -> Vec3 {
+        -self.reaching.lambda3 * s - self.reaching.lambda4 * unit(s)
+    }
+
+    /// The Ė that the command must produce, given the tracking error E, the reaching-law value
+    /// ρ and (for MeasuredRate) the error rate Ė at the measured state.
+    fn commanded_error_rate(&self, e: &Vec3, rho: &Vec3, e_dot_measured: &Vec3) -> Vec3 {
+        let d = self.d_diag(e);
+        let l0 = self.surface.l0;
+        match self.algebraic_loop {
+            AlgebraicLoop::Exact => rho.component_div(&d.add_scalar(l0)),
+            AlgebraicLoop::MeasuredRate => (rho - d.component_mul(e_dot_measured)) / l0,
+        }
+    }
+}
+
+/// The cascade super-twisting controller: outer loop (Theorem 2), command filter (Theorem 3),
+/// inner loop (Theorem 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SuperTwistingCascade<F> {
+    /// Attitude loop (37)–(39).
+    pub outer: StLoop,
+    /// Rate loop (60)–(62).
+    pub inner: StLoop,
+    /// Command filter giving ψ_w1, ψ̇_w1.
+    pub filter: F,
+    /// Where the filter starts.
+    pub filter_start: FilterStart,
+}
+
+/// Controller state: the super-twisting integrators z_Ω, z_w, the filter state and the last input.
+#[derive(Debug, Clone)]
+pub struct StState<S> {
+    /// z_Ω of Eq. (39).
+    pub z_omega: Vec3,
+    /// z_w of Eq. (62).
+    pub z_w: Vec3,
+    /// The command filter's state.
+    pub filter: S,
+    /// The input of the previous sample (for [`AlgebraicLoop::MeasuredRate`] in the inner loop).
+    pub last_u: Vec3,
+}
+
+fn invert(m: &Mat3, name: &'static str, t: f64) -> Result<Mat3, BlockError> {
+    m.try_inverse().ok_or(BlockError::Singular {
+        matrix: name,
+        t,
+        hint: "the model matrix must be invertible along the trajectory (for the RLV, |β| < 90°)",
+    })
+}
+
+impl<F: CommandFilter> SuperTwistingCascade<F> {
+    /// The virtual rate command w̄_d of Eq. (39) and the surface S_Ω.
+    pub fn virtual_rate_command(
+        &self,
+        z_omega: &Vec3,
+        y: &CascadeSample,
+        r: &Reference,
+        d_hat: &DisturbanceEstimate,
+    ) -> Result<(Vec3, Vec3), BlockError> {
+        let e = y.omega - r.omega_d;
+        let s = self.outer.surface(&e);
+        let rho = self.outer.reaching_law(&s, z_omega);
+        let e_dot_measured = y.terms.attitude_drift(&y.w) + d_hat.d_omega - r.omega_d_dot;
+        let e_dot = self.outer.commanded_error_rate(&e, &rho, &e_dot_measured);
+        let g_inv = invert(&y.terms.g_omega, "G_Ω", y.t)?;
+        Ok((
+            g_inv * (e_dot - y.terms.f_omega - d_hat.d_omega + r.omega_d_dot),
+            s,
+        ))
+    }
+
+    /// The moment command u of Eq. (62) and the surface S_w, for the reference (ψ, ψ̇).
+    pub fn moment_command(
+        &self,
+        z_w: &Vec3,
+        last_u: &Vec3,
+        y: &CascadeSample,
+        psi: &Vec3,
+        psi_dot: &Vec3,
+        d_hat: &DisturbanceEstimate,
+    ) -> Result<(Vec3, Vec3), BlockError> {
+        let e = y.w - psi;
+        let s = self.inner.surface(&e);
+        let rho = self.inner.reaching_law(&s, z_w);
+        let e_dot_measured = y.terms.rate_drift(&y.w, last_u) + d_hat.d_w - psi_dot;
+        let e_dot = self.inner.commanded_error_rate(&e, &rho, &e_dot_measured);
+        let f_inv = invert(&y.terms.f_w, "F_w", y.t)?;
+        Ok((f_inv * (e_dot - y.terms.g_w * y.w - d_hat.d_w + psi_dot), s))
+    }
+}
+
+impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
+    type State = StState<F::State>;
+
+    fn init(
+        &self,
+        y: &CascadeSample,
+        r: &Reference,
+        d_hat: &DisturbanceEstimate,
+    ) -> Result<Self::State, BlockError> {
+        let start = match self.filter_start {
+            FilterStart::FirstCommand => self.virtual_rate_command(&Vec3::zeros(), y, r, d_hat)?.0,
+            FilterStart::MeasuredRate => y.w,
+        };
+        Ok(StState {
+            z_omega: Vec3::zeros(),
+            z_w: Vec3::zeros(),
+            filter: self.filter.init(&start),
+            last_u: Vec3::zeros(),
+        })
+    }
+
+    fn step(
+        &self,
+        st: &mut Self::State,
+        y: &CascadeSample,
+        r: &Reference,
+        d_hat: &DisturbanceEstimate,
+        dt: f64,
+    ) -> Result<ControlOutput, BlockError> {
+        let (w_d, s_omega) = self.virtual_rate_command(&st.z_omega, y, r, d_hat)?;
+        let (psi, psi_dot) = self.filter.step(&mut st.filter, &w_d, dt);
+        let (u, s_w) = self.moment_command(&st.z_w, &st.last_u, y, &psi, &psi_dot, d_hat)?;
+        if !cascade_core::all_finite(&u) {
+            return Err(BlockError::NonFinite {
+                quantity: "moment command u",
+                t: y.t,
+                hint: "check the measurements and the model terms for NaN",
+            });
+        }
+        st.z_omega += dt * self.outer.z_rate(&s_omega);
+        st.z_w += dt * self.inner.z_rate(&s_w);
+        st.last_u = u;
+        Ok(ControlOutput {
+            u,
+            rate_command: w_d,
+            rate_reference: psi,
+            rate_reference_dot: psi_dot,
+        })
+    }
+}
