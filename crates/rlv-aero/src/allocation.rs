@@ -7,7 +7,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::{AeroData, AeroError, Deflections, FlightCondition, Geometry};
+use crate::{AeroData, AeroError, Deflections, FlightCondition, Geometry, Want};
 
 /// The aerodynamic moments [L̄, M̄, N̄] in N·m at dynamic pressure `qbar` (Pa), Eqs. (18)–(20),
 /// without elastic increments.
@@ -18,7 +18,7 @@ pub fn moments(
     d: &Deflections,
     qbar: f64,
 ) -> Result<Vector3<f64>, AeroError> {
-    let c = aero.coefficients(geometry, fc, d)?;
+    let c = aero.evaluate(geometry, fc, d, Want::Moments)?;
     let qs = qbar * geometry.area_m2;
     Ok(Vector3::new(
         qs * geometry.span_m * c.roll,
@@ -63,6 +63,8 @@ pub struct Allocation {
     pub error: Vector3<f64>,
     /// Which surfaces [δ_a, δ_f, δ_t] sit at a limit.
     pub saturated: [bool; 3],
+    /// The effectiveness matrix used by the last Newton step, N·m/rad.
+    pub effectiveness: Matrix3<f64>,
 }
 
 /// Moment-to-deflection allocation within position limits.
@@ -72,6 +74,10 @@ pub struct Allocator {
     pub limits: [f64; 3],
     /// Newton iterations (each one Jacobian and one moment evaluation).
     pub iterations: usize,
+    /// Recompute the effectiveness every n-th allocation and reuse it in between (1: always).
+    /// The effectiveness varies with the flight condition on the time scale of seconds, so a
+    /// sampled allocator can refresh it at a fraction of the sample rate.
+    pub jacobian_every: u32,
 }
 
 impl Default for Allocator {
@@ -81,6 +87,7 @@ impl Default for Allocator {
         Self {
             limits: [l, l, l],
             iterations: 2,
+            jacobian_every: 1,
         }
     }
 }
@@ -97,14 +104,34 @@ impl Allocator {
         command: &Vector3<f64>,
         start: &Deflections,
     ) -> Result<Allocation, AeroError> {
+        self.allocate_reusing(aero, geometry, fc, qbar, command, start, None)
+    }
+
+    /// [`Allocator::allocate`] with an effectiveness matrix to use for the first Newton step
+    /// instead of recomputing it (`None`: compute it).
+    #[allow(clippy::too_many_arguments)]
+    pub fn allocate_reusing(
+        &self,
+        aero: &AeroData,
+        geometry: &Geometry,
+        fc: &FlightCondition,
+        qbar: f64,
+        command: &Vector3<f64>,
+        start: &Deflections,
+        effectiveness_hint: Option<&Matrix3<f64>>,
+    ) -> Result<Allocation, AeroError> {
         let mut delta = Vector3::from(start.to_array());
         for k in 0..3 {
             delta[k] = delta[k].clamp(-self.limits[k], self.limits[k]);
         }
-        for _ in 0..self.iterations {
+        let mut b = Matrix3::zeros();
+        for it in 0..self.iterations {
             let d = Deflections::from_array(delta.into());
             let residual = command - moments(aero, geometry, fc, &d, qbar)?;
-            let b = effectiveness(aero, geometry, fc, &d, qbar)?;
+            b = match (it, effectiveness_hint) {
+                (0, Some(h)) => *h,
+                _ => effectiveness(aero, geometry, fc, &d, qbar)?,
+            };
             delta = self.constrained_step(&b, residual, delta);
         }
         let deflections = Deflections::from_array(delta.into());
@@ -115,6 +142,7 @@ impl Allocator {
             achieved,
             error: command - achieved,
             saturated,
+            effectiveness: b,
         })
     }
 

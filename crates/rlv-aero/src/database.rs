@@ -122,6 +122,7 @@ pub enum DatabaseError {
 pub struct TableSet {
     name: String,
     tables: Vec<Table>,
+    shared: bool,
 }
 
 impl TableSet {
@@ -217,15 +218,31 @@ impl TableSet {
                 problem: "missing; a database needs every term".into(),
             });
         }
+        let tables: Vec<Table> = slots.into_iter().flatten().collect();
+        let same = |first: Term, pick: fn(&Term) -> bool| {
+            Term::ALL
+                .iter()
+                .filter(|t| pick(t))
+                .all(|t| tables[*t as usize].same_grid(&tables[first as usize]))
+        };
+        let shared =
+            same(Term::ClAlpha, |t| !t.has_delta()) && same(Term::ClElevon, |t| t.has_delta());
         Ok(Self {
             name: data.name,
-            tables: slots.into_iter().flatten().collect(),
+            tables,
+            shared,
         })
     }
 
     /// The database name.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// Whether all basic tables share one grid and all increment tables another (then each
+    /// coefficient evaluation locates Mach and α once).
+    pub fn shared_grids(&self) -> bool {
+        self.shared
     }
 
     /// The table of one term.

@@ -276,53 +276,182 @@ impl AeroData {
         fc: &FlightCondition,
         d: &Deflections,
     ) -> Result<Coefficients, AeroError> {
+        self.evaluate(geometry, fc, d, Want::All)
+    }
+
+    /// Like [`AeroData::coefficients`], evaluating only the coefficients asked for (the others
+    /// are 0). Tables on shared grids locate Mach, α and each deflection once per call.
+    pub fn evaluate(
+        &self,
+        geometry: &Geometry,
+        fc: &FlightCondition,
+        d: &Deflections,
+        want: Want,
+    ) -> Result<Coefficients, AeroError> {
         check_condition(fc)?;
-        let (m, a) = (fc.mach, fc.alpha);
-        let re = d.flap + d.aileron;
-        let le = d.flap - d.aileron;
-        let mut oor = false;
-        let mut t = |term: Term, delta: f64| -> Result<f64, AeroError> {
-            let (v, o) = self.term(term, m, a, delta)?;
-            oor |= o;
-            Ok(v)
-        };
+        if let AeroData::Tables(t) = self {
+            if let Some(mut grid) = GridTerms::new(t, fc, d) {
+                return build(&mut grid, geometry, fc, d, want);
+            }
+        }
+        build(
+            &mut Generic {
+                data: self,
+                mach: fc.mach,
+                alpha: fc.alpha,
+                oor: false,
+            },
+            geometry,
+            fc,
+            d,
+            want,
+        )
+    }
+}
+
+/// Which coefficients to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Want {
+    /// Lift, drag and side force.
+    Forces,
+    /// Roll, pitch and yaw moments.
+    Moments,
+    /// All six.
+    All,
+}
+
+/// A source of term values at one (Mach, α) and the three surface deflections.
+trait TermSource {
+    fn basic(&mut self, term: Term) -> Result<f64, AeroError>;
+    /// `surface`: 0 right elevon, 1 left elevon, 2 rudder.
+    fn increment(&mut self, term: Term, surface: usize, delta: f64) -> Result<f64, AeroError>;
+    fn out_of_range(&self) -> bool;
+}
+
+struct Generic<'a> {
+    data: &'a AeroData,
+    mach: f64,
+    alpha: f64,
+    oor: bool,
+}
+
+impl TermSource for Generic<'_> {
+    fn basic(&mut self, term: Term) -> Result<f64, AeroError> {
+        let (v, o) = self.data.term(term, self.mach, self.alpha, 0.0)?;
+        self.oor |= o;
+        Ok(v)
+    }
+    fn increment(&mut self, term: Term, _surface: usize, delta: f64) -> Result<f64, AeroError> {
+        let (v, o) = self.data.term(term, self.mach, self.alpha, delta)?;
+        self.oor |= o;
+        Ok(v)
+    }
+    fn out_of_range(&self) -> bool {
+        self.oor
+    }
+}
+
+/// Shared-grid evaluation: Mach and α located once on each grid, each deflection once.
+struct GridTerms<'a> {
+    set: &'a TableSet,
+    basic: [table::Located; 2],
+    inc: [[table::Located; 3]; 3],
+    oor: bool,
+}
+
+impl<'a> GridTerms<'a> {
+    /// None when the grids are not shared, or a query is off-grid under an `Error` policy
+    /// (the generic path then reports it).
+    fn new(set: &'a TableSet, fc: &FlightCondition, d: &Deflections) -> Option<Self> {
+        if !set.shared_grids() {
+            return None;
+        }
+        let (b, i) = (set.table(Term::ClAlpha), set.table(Term::ClElevon));
+        let (pb, pi) = (b.policy(), i.policy());
+        let basic = [
+            b.axes()[0].locate_point(fc.mach, pb),
+            b.axes()[1].locate_point(fc.alpha, pb),
+        ];
+        let (m, a) = (
+            i.axes()[0].locate_point(fc.mach, pi),
+            i.axes()[1].locate_point(fc.alpha, pi),
+        );
+        let deltas = [d.flap + d.aileron, d.flap - d.aileron, d.tail];
+        let inc = deltas.map(|x| [m, a, i.axes()[2].locate_point(x, pi)]);
+        let outside = |l: &[table::Located]| l.iter().any(|l| l.outside);
+        let oor_b = outside(&basic);
+        let oor_i = inc.iter().any(|l| outside(l));
+        if (oor_b && pb == table::OutOfRange::Error) || (oor_i && pi == table::OutOfRange::Error) {
+            return None;
+        }
+        Some(Self {
+            set,
+            basic,
+            inc,
+            oor: oor_b || oor_i,
+        })
+    }
+}
+
+impl TermSource for GridTerms<'_> {
+    #[inline]
+    fn basic(&mut self, term: Term) -> Result<f64, AeroError> {
+        Ok(self.set.table(term).interpolate_located(&self.basic))
+    }
+    #[inline]
+    fn increment(&mut self, term: Term, surface: usize, _delta: f64) -> Result<f64, AeroError> {
+        Ok(self.set.table(term).interpolate_located(&self.inc[surface]))
+    }
+    fn out_of_range(&self) -> bool {
+        self.oor
+    }
+}
+
+fn build<S: TermSource>(
+    s: &mut S,
+    geometry: &Geometry,
+    fc: &FlightCondition,
+    d: &Deflections,
+    want: Want,
+) -> Result<Coefficients, AeroError> {
+    let (re, le, rud) = (d.flap + d.aileron, d.flap - d.aileron, d.tail);
+    let mut c = Coefficients::default();
+    if want != Want::Moments {
+        c.lift = s.basic(Term::ClAlpha)?
+            + s.increment(Term::ClElevon, 0, re)?
+            + s.increment(Term::ClElevon, 1, le)?;
+        c.drag = s.basic(Term::CdAlpha)?
+            + s.increment(Term::CdElevon, 0, re)?
+            + s.increment(Term::CdElevon, 1, le)?
+            + s.increment(Term::CdRudder, 2, rud)?;
+        c.side = s.basic(Term::CyBeta)? * fc.beta + s.increment(Term::CyElevon, 0, re)?
+            - s.increment(Term::CyElevon, 1, le)?
+            + s.increment(Term::CyRudder, 2, rud)?;
+    }
+    if want != Want::Forces {
         let half_v = 2.0 * fc.speed;
         let (p_hat, q_hat, r_hat) = (
             fc.rates[0] * geometry.span_m / half_v,
             fc.rates[1] * geometry.chord_m / half_v,
             fc.rates[2] * geometry.span_m / half_v,
         );
-        let lift = t(Term::ClAlpha, 0.0)? + t(Term::ClElevon, re)? + t(Term::ClElevon, le)?;
-        let drag = t(Term::CdAlpha, 0.0)?
-            + t(Term::CdElevon, re)?
-            + t(Term::CdElevon, le)?
-            + t(Term::CdRudder, d.tail)?;
-        let side = t(Term::CyBeta, 0.0)? * fc.beta + t(Term::CyElevon, re)?
-            - t(Term::CyElevon, le)?
-            + t(Term::CyRudder, d.tail)?;
-        let roll = t(Term::CRollBeta, 0.0)? * fc.beta + t(Term::CRollElevon, re)?
-            - t(Term::CRollElevon, le)?
-            + t(Term::CRollRudder, d.tail)?
-            + t(Term::CRollP, 0.0)? * p_hat
-            + t(Term::CRollR, 0.0)? * r_hat;
-        let pitch = t(Term::CmAlpha, 0.0)?
-            + t(Term::CmElevon, re)?
-            + t(Term::CmElevon, le)?
-            + t(Term::CmQ, 0.0)? * q_hat;
-        let yaw = t(Term::CnBeta, 0.0)? * fc.beta + t(Term::CnElevon, re)? - t(Term::CnElevon, le)?
-            + t(Term::CnRudder, d.tail)?
-            + t(Term::CnP, 0.0)? * p_hat
-            + t(Term::CnR, 0.0)? * r_hat;
-        Ok(Coefficients {
-            lift,
-            drag,
-            side,
-            roll,
-            pitch,
-            yaw,
-            out_of_range: oor,
-        })
+        c.roll = s.basic(Term::CRollBeta)? * fc.beta + s.increment(Term::CRollElevon, 0, re)?
+            - s.increment(Term::CRollElevon, 1, le)?
+            + s.increment(Term::CRollRudder, 2, rud)?
+            + s.basic(Term::CRollP)? * p_hat
+            + s.basic(Term::CRollR)? * r_hat;
+        c.pitch = s.basic(Term::CmAlpha)?
+            + s.increment(Term::CmElevon, 0, re)?
+            + s.increment(Term::CmElevon, 1, le)?
+            + s.basic(Term::CmQ)? * q_hat;
+        c.yaw = s.basic(Term::CnBeta)? * fc.beta + s.increment(Term::CnElevon, 0, re)?
+            - s.increment(Term::CnElevon, 1, le)?
+            + s.increment(Term::CnRudder, 2, rud)?
+            + s.basic(Term::CnP)? * p_hat
+            + s.basic(Term::CnR)? * r_hat;
     }
+    c.out_of_range = s.out_of_range();
+    Ok(c)
 }
 
 fn check_condition(fc: &FlightCondition) -> Result<(), AeroError> {

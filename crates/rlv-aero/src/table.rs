@@ -148,6 +148,17 @@ impl Axis {
         &self.points
     }
 
+    /// Where `x` falls on this axis under `policy` (for [`Table::interpolate_located`]).
+    #[inline]
+    pub fn locate_point(&self, x: f64, policy: OutOfRange) -> Located {
+        let (index, frac, outside) = self.locate(x, policy);
+        Located {
+            index,
+            frac,
+            outside,
+        }
+    }
+
     /// The lower cell index and the fractional position in it; `outside` when x is off-grid.
     #[inline]
     fn locate(&self, x: f64, policy: OutOfRange) -> (usize, f64, bool) {
@@ -176,6 +187,17 @@ pub struct Table {
     values: Vec<f64>,
     strides: [usize; MAX_AXES],
     policy: OutOfRange,
+}
+
+/// A coordinate located on an axis: lower cell index, fractional position, off-grid flag.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Located {
+    /// Lower breakpoint index of the cell.
+    pub index: usize,
+    /// Position in the cell (0 at the lower breakpoint; outside [0, 1] when extrapolating).
+    pub frac: f64,
+    /// Whether the coordinate was outside the axis.
+    pub outside: bool,
 }
 
 /// An interpolated value and whether any coordinate was outside the grid.
@@ -245,6 +267,67 @@ impl Table {
         self.policy
     }
 
+    /// Whether `other` has the same breakpoints and policy (so located coordinates can be shared).
+    pub fn same_grid(&self, other: &Table) -> bool {
+        self.policy == other.policy
+            && self.axes.len() == other.axes.len()
+            && self
+                .axes
+                .iter()
+                .zip(&other.axes)
+                .all(|(a, b)| a.points == b.points)
+    }
+
+    /// Multilinear interpolation at coordinates already located on this table's axes (one per
+    /// axis; located with this table's policy). The caller guarantees the arity; a `locs`
+    /// longer than the axes is truncated.
+    #[inline]
+    pub fn interpolate_located(&self, locs: &[Located]) -> f64 {
+        let d = self.axes.len().min(locs.len());
+        // Unrolled bilinear and trilinear cases (the coefficient build-up's hot path).
+        if d == 2 {
+            let (a, b) = (&locs[0], &locs[1]);
+            let i = a.index * self.strides[0] + b.index;
+            let v = &self.values;
+            let s0 = self.strides[0];
+            let lo = v[i] + b.frac * (v[i + 1] - v[i]);
+            let hi = v[i + s0] + b.frac * (v[i + s0 + 1] - v[i + s0]);
+            return lo + a.frac * (hi - lo);
+        }
+        if d == 3 {
+            let (a, b, c) = (&locs[0], &locs[1], &locs[2]);
+            let (s0, s1) = (self.strides[0], self.strides[1]);
+            let i = a.index * s0 + b.index * s1 + c.index;
+            let v = &self.values;
+            let line = |j: usize| v[j] + c.frac * (v[j + 1] - v[j]);
+            let plane = |j: usize| {
+                let lo = line(j);
+                lo + b.frac * (line(j + s1) - lo)
+            };
+            let lo = plane(i);
+            return lo + a.frac * (plane(i + s0) - lo);
+        }
+        let mut base = 0;
+        for (k, l) in locs.iter().enumerate().take(d) {
+            base += l.index * self.strides[k];
+        }
+        let mut value = 0.0;
+        for corner in 0..(1usize << d) {
+            let mut w = 1.0;
+            let mut idx = base;
+            for (k, l) in locs.iter().enumerate().take(d) {
+                if corner >> k & 1 == 1 {
+                    w *= l.frac;
+                    idx += self.strides[k];
+                } else {
+                    w *= 1.0 - l.frac;
+                }
+            }
+            value += w * self.values[idx];
+        }
+        value
+    }
+
     /// Multilinear interpolation at `x` (one coordinate per axis, in the table's units).
     pub fn lookup(&self, x: &[f64]) -> Result<Lookup, TableError> {
         let d = self.axes.len();
@@ -255,8 +338,11 @@ impl Table {
                 got: x.len(),
             });
         }
-        let mut base = 0;
-        let mut frac = [0.0; MAX_AXES];
+        let mut locs = [Located {
+            index: 0,
+            frac: 0.0,
+            outside: false,
+        }; MAX_AXES];
         let mut out_of_range = false;
         for (k, (axis, &xk)) in self.axes.iter().zip(x).enumerate() {
             if xk.is_nan() {
@@ -265,8 +351,8 @@ impl Table {
                     axis: axis.name.clone(),
                 });
             }
-            let (i, f, outside) = axis.locate(xk, self.policy);
-            if outside && self.policy == OutOfRange::Error {
+            let l = axis.locate_point(xk, self.policy);
+            if l.outside && self.policy == OutOfRange::Error {
                 return Err(TableError::OutOfRange {
                     table: self.name.clone(),
                     axis: axis.name.clone(),
@@ -275,24 +361,10 @@ impl Table {
                     hi: axis.points[axis.points.len() - 1],
                 });
             }
-            out_of_range |= outside;
-            base += i * self.strides[k];
-            frac[k] = f;
+            out_of_range |= l.outside;
+            locs[k] = l;
         }
-        let mut value = 0.0;
-        for corner in 0..(1usize << d) {
-            let mut w = 1.0;
-            let mut idx = base;
-            for (k, fk) in frac.iter().enumerate().take(d) {
-                if corner >> k & 1 == 1 {
-                    w *= fk;
-                    idx += self.strides[k];
-                } else {
-                    w *= 1.0 - fk;
-                }
-            }
-            value += w * self.values[idx];
-        }
+        let value = self.interpolate_located(&locs[..d]);
         Ok(Lookup {
             value,
             out_of_range,

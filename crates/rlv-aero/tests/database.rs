@@ -177,3 +177,47 @@ fn missing_file_is_an_io_error_naming_it() {
     assert!(matches!(e, DatabaseError::Io { .. }));
     assert!(e.to_string().contains("no/such/aero.ron"));
 }
+
+#[test]
+fn shared_grid_evaluation_equals_per_table_lookups() {
+    // The fast path (Mach, α, δ located once per call) must give the same numbers as looking
+    // every term up in its own table.
+    let data = AeroData::winged_cone().unwrap();
+    let AeroData::Tables(set) = &data else {
+        unreachable!()
+    };
+    assert!(set.shared_grids());
+    let g = Geometry::WINGED_CONE;
+    let fc = FlightCondition {
+        mach: 9.3,
+        speed: 2800.0,
+        alpha: 7.7 * DEG,
+        beta: -3.0 * DEG,
+        rates: [0.02, 0.01, -0.03],
+    };
+    let d = Deflections {
+        aileron: 6.0 * DEG,
+        flap: 11.0 * DEG,
+        tail: -4.0 * DEG,
+    };
+    let c = data.coefficients(&g, &fc, &d).unwrap();
+    let t = |term: Term, delta: f64| data.term(term, fc.mach, fc.alpha, delta).unwrap().0;
+    let (re, le) = (d.flap + d.aileron, d.flap - d.aileron);
+    let lift = t(Term::ClAlpha, 0.0) + t(Term::ClElevon, re) + t(Term::ClElevon, le);
+    let pitch = t(Term::CmAlpha, 0.0)
+        + t(Term::CmElevon, re)
+        + t(Term::CmElevon, le)
+        + t(Term::CmQ, 0.0) * fc.rates[1] * g.chord_m / (2.0 * fc.speed);
+    let yaw = t(Term::CnBeta, 0.0) * fc.beta + t(Term::CnElevon, re) - t(Term::CnElevon, le)
+        + t(Term::CnRudder, d.tail)
+        + (t(Term::CnP, 0.0) * fc.rates[0] + t(Term::CnR, 0.0) * fc.rates[2]) * g.span_m
+            / (2.0 * fc.speed);
+    assert!((c.lift - lift).abs() < 1e-15);
+    assert!((c.pitch - pitch).abs() < 1e-15);
+    assert!((c.yaw - yaw).abs() < 1e-15);
+    let f = data.evaluate(&g, &fc, &d, rlv_aero::Want::Forces).unwrap();
+    assert_eq!(
+        (f.lift, f.drag, f.side, f.roll),
+        (c.lift, c.drag, c.side, 0.0)
+    );
+}

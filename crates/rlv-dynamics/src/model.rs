@@ -4,7 +4,7 @@
 use cascade_core::{CascadeSample, CascadeTerms, Mat3, Plant, Vec3};
 use rlv_aero::allocation::Allocator;
 use rlv_aero::atmosphere::Atmosphere;
-use rlv_aero::{AeroData, Deflections, FlightCondition};
+use rlv_aero::{AeroData, Deflections, FlightCondition, Want};
 
 use crate::state::{self, idx, State};
 use crate::{DynamicsError, Vehicle};
@@ -88,6 +88,9 @@ pub struct RlvInput {
     pub saturated: [bool; 3],
     /// Commanded minus rigid aerodynamic moment at the allocated deflections, N·m.
     pub allocation_error: Vec3,
+    /// The control effectiveness the allocation used, N·m/rad, and how many allocations ago it
+    /// was computed (for [`Allocator::jacobian_every`]).
+    pub effectiveness: (Mat3, u32),
 }
 
 impl RlvInput {
@@ -101,6 +104,10 @@ impl RlvInput {
         },
         saturated: [false; 3],
         allocation_error: Vec3::new(0.0, 0.0, 0.0),
+        effectiveness: (
+            Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+            u32::MAX,
+        ),
     };
 }
 
@@ -175,6 +182,7 @@ impl RlvPlant {
             allocator: Allocator {
                 limits: [l; 3],
                 iterations: 1,
+                jacobian_every: 1,
             },
             perturbations: Perturbations::NONE,
         };
@@ -237,7 +245,12 @@ impl RlvPlant {
         let air = self.air_data(x[idx::H], x[idx::V])?;
         let fc = Self::flight_condition(x, air.mach);
         let g = &self.vehicle.geometry;
-        let c = self.aero.coefficients(g, &fc, &input.deflections)?;
+        // Paper actuation applies the commanded moment: the moment coefficients are not needed.
+        let want = match self.actuation {
+            Actuation::Paper => Want::Forces,
+            Actuation::Surfaces => Want::All,
+        };
+        let c = self.aero.evaluate(g, &fc, &input.deflections, want)?;
         let eta = [x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]];
         let inc = self.vehicle.elastic.increments(&eta);
         let s = if nominal {
@@ -277,6 +290,27 @@ impl RlvPlant {
             f_omega: self.f_omega(x, &forces),
             aero_out_of_range: c.out_of_range,
         })
+    }
+
+    /// Nominal lift, drag, side force (with elastic increments) at a state, N.
+    fn nominal_forces(&self, x: &State, input: &RlvInput) -> Result<Vec3, DynamicsError> {
+        state::check(x)?;
+        let air = self.air_data(x[idx::H], x[idx::V])?;
+        let fc = Self::flight_condition(x, air.mach);
+        let g = &self.vehicle.geometry;
+        let c = self
+            .aero
+            .evaluate(g, &fc, &input.deflections, Want::Forces)?;
+        let inc = self
+            .vehicle
+            .elastic
+            .increments(&[x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]]);
+        let qs = air.qbar * g.area_m2;
+        Ok(Vec3::new(
+            qs * (c.lift + inc.lift),
+            qs * (c.drag + inc.drag),
+            qs * c.side,
+        ))
     }
 
     fn gravity(&self, h: f64) -> (f64, f64) {
@@ -395,11 +429,11 @@ impl RlvPlant {
             deflections: *deflections,
             ..RlvInput::ZERO
         };
-        let ev = self.evaluate(0.0, x, &input, true)?;
+        let ev = self.nominal_forces(x, &input)?;
         let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
         Ok(CascadeTerms {
             g_omega: g_omega(x[idx::ALPHA], x[idx::BETA]),
-            f_omega: ev.f_omega,
+            f_omega: self.f_omega(x, &ev),
             g_w: -self.inertia_inv * cross_matrix(&w) * self.vehicle.inertia,
             f_w: self.inertia_inv,
         })
@@ -469,14 +503,19 @@ impl Plant for RlvPlant {
         // The rigid aerodynamic moment must supply the command less the elastic increment.
         let rigid = u - Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0);
         let start = previous.map(|p| p.deflections).unwrap_or_default();
+        let reuse = previous
+            .map(|p| p.effectiveness)
+            .filter(|(_, age)| age.saturating_add(1) < self.allocator.jacobian_every);
+        let hint = reuse.as_ref().map(|r| &r.0);
         let a = self
             .allocator
-            .allocate(&self.aero, g, &fc, air.qbar, &rigid, &start)?;
+            .allocate_reusing(&self.aero, g, &fc, air.qbar, &rigid, &start, hint)?;
         Ok(RlvInput {
             moment: *u,
             deflections: a.deflections,
             saturated: a.saturated,
             allocation_error: a.error,
+            effectiveness: (a.effectiveness, reuse.map_or(0, |(_, age)| age + 1)),
         })
     }
 
