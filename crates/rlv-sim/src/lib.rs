@@ -20,6 +20,7 @@
 
 pub mod audit;
 pub mod blocks;
+pub mod claims;
 pub mod engine;
 pub mod metrics;
 pub mod output;

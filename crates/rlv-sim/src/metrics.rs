@@ -43,6 +43,10 @@ pub struct MomentMetrics {
     pub total_variation_nm: f64,
     /// The same after the first second, per second, N·m/s.
     pub variation_rate_after_1s_nmps: f64,
+    /// Peak |u_i| over the first 2 s, N·m.
+    pub peak_first_2s_nm: f64,
+    /// Peak |u_i| after 5 s, N·m.
+    pub peak_after_5s_nm: f64,
 }
 
 /// One elastic mode.
@@ -107,6 +111,10 @@ pub struct Summary {
     pub moments: Vec<MomentMetrics>,
     /// η₁, η₂, η₃.
     pub elastic: Vec<ElasticMetrics>,
+    /// Peak |p|, |q|, |r| over the first 2 s, rad/s.
+    pub rate_peak_first_2s_radps: [f64; 3],
+    /// Peak |p|, |q|, |r| after 5 s, rad/s.
+    pub rate_peak_after_5s_radps: [f64; 3],
     /// Saturation.
     pub saturation: SaturationMetrics,
     /// Performance.
@@ -123,6 +131,10 @@ pub struct RlvMetrics {
     moment_peak: [f64; 3],
     moment_tv: [f64; 3],
     moment_tv_after: [f64; 3],
+    moment_early: [f64; 3],
+    moment_late: [f64; 3],
+    rate_early: [f64; 3],
+    rate_late: [f64; 3],
     prev_u: Option<[f64; 3]>,
     eta_peak: [f64; 3],
     eta_first: [f64; 3],
@@ -147,6 +159,10 @@ impl RlvMetrics {
             moment_peak: [0.0; 3],
             moment_tv: [0.0; 3],
             moment_tv_after: [0.0; 3],
+            moment_early: [0.0; 3],
+            moment_late: [0.0; 3],
+            rate_early: [0.0; 3],
+            rate_late: [0.0; 3],
             prev_u: None,
             eta_peak: [0.0; 3],
             eta_first: [0.0; 3],
@@ -182,6 +198,15 @@ impl Monitor<RlvPlant> for RlvMetrics {
         let u = r.control.u;
         for i in 0..3 {
             self.moment_peak[i] = self.moment_peak[i].max(u[i].abs());
+            let w = r.sample.w[i].abs();
+            if t < 2.0 {
+                self.moment_early[i] = self.moment_early[i].max(u[i].abs());
+                self.rate_early[i] = self.rate_early[i].max(w);
+            }
+            if t >= 5.0 {
+                self.moment_late[i] = self.moment_late[i].max(u[i].abs());
+                self.rate_late[i] = self.rate_late[i].max(w);
+            }
             if let Some(p) = self.prev_u {
                 let dv = (u[i] - p[i]).abs();
                 self.moment_tv[i] += dv;
@@ -240,6 +265,8 @@ impl RlvMetrics {
                     peak_nm: self.moment_peak[i],
                     total_variation_nm: self.moment_tv[i],
                     variation_rate_after_1s_nmps: self.moment_tv_after[i] / after_1s,
+                    peak_first_2s_nm: self.moment_early[i],
+                    peak_after_5s_nm: self.moment_late[i],
                 })
                 .collect(),
             elastic: (0..3)
@@ -250,6 +277,8 @@ impl RlvMetrics {
                     peak_rate_per_s: self.eta_rate_peak[i],
                 })
                 .collect(),
+            rate_peak_first_2s_radps: self.rate_early,
+            rate_peak_after_5s_radps: self.rate_late,
             saturation: SaturationMetrics {
                 fraction: self.sat.map(|s| s as f64 / n),
                 fraction_any: self.sat_any as f64 / n,

@@ -759,3 +759,9 @@ impl Scenario {
         })
     }
 }
+
+/// The block option types a scenario names, re-exported for tools that edit scenarios.
+pub mod st_reexports {
+    pub use sm_observers::Discretization;
+    pub use st_control::{AlgebraicLoop, FilterStart, SurfaceDerivative};
+}
