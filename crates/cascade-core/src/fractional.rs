@@ -10,8 +10,27 @@ pub fn sig(x: f64, a: f64) -> f64 {
     if x == 0.0 {
         0.0
     } else {
-        x.abs().powf(a).copysign(x)
+        pow_abs(x.abs(), a).copysign(x)
     }
+}
+
+/// |x|^a for x ≥ 0, with fast exact-form paths for the exponents finite-time laws use most:
+/// multiples of 1/2 (integer powers times √x) and of 1/3 (powers of ∛x); `powf` otherwise.
+/// Deterministic: the same inputs give the same bits.
+#[inline]
+pub fn pow_abs(x: f64, a: f64) -> f64 {
+    let two_a = 2.0 * a;
+    // `as` truncates: the test is "2a is a whole number in range", without a libm call.
+    if (0.0..=32.0).contains(&two_a) && (two_a as i32) as f64 == two_a {
+        let n = two_a as i32;
+        let whole = x.powi(n / 2);
+        return if n % 2 == 0 { whole } else { whole * x.sqrt() };
+    }
+    let three_a = 3.0 * a;
+    if (0.0..=48.0).contains(&three_a) && (three_a as i32) as f64 == three_a {
+        return x.cbrt().powi(three_a as i32);
+    }
+    x.powf(a)
 }
 
 /// Element-wise sig^a of a 3-vector.
@@ -42,7 +61,7 @@ pub fn over_norm_pow(x: &Vec3, a: f64) -> Vec3 {
         }
         return Vec3::zeros();
     }
-    x / n.powf(a)
+    x / pow_abs(n, a)
 }
 
 #[cfg(test)]
@@ -83,6 +102,15 @@ mod tests {
             let v = Vec3::new(x, y, z) * s;
             let o = over_norm_pow(&v, 0.5);
             prop_assert!((o.norm() - v.norm().sqrt()).abs() < 1e-12);
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn fast_powers_agree_with_powf(x in 0.0..1e3f64, k in 0u32..12, third in proptest::bool::ANY) {
+            let a = if third { k as f64 / 3.0 } else { k as f64 / 2.0 };
+            let (fast, slow) = (pow_abs(x, a), x.powf(a));
+            prop_assert!((fast - slow).abs() <= 1e-13 * slow.abs().max(1e-300), "{x}^{a}: {fast} vs {slow}");
         }
     }
 

@@ -149,7 +149,8 @@ fn us1976_lower(z: f64) -> AirState {
         (tb, pb * (-gmr * dh / tb).exp())
     } else {
         let t = tb + lapse * dh;
-        (t, pb * (tb / t).powf(gmr / lapse))
+        // (tb/t)^(g/(R·lapse)) = exp((g/(R·lapse))·ln(tb/t)), written as ln_1p for accuracy near the base.
+        (t, pb * (-(gmr / lapse) * (lapse * dh / tb).ln_1p()).exp())
     };
     from_tp(t, p)
 }

@@ -455,30 +455,24 @@ fn build<S: TermSource>(
 }
 
 fn check_condition(fc: &FlightCondition) -> Result<(), AeroError> {
-    let checks = [
-        ("mach", fc.mach, "Mach must be finite and positive"),
-        ("speed", fc.speed, "airspeed must be finite and positive"),
-    ];
-    for (quantity, value, hint) in checks {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(AeroError::Invalid {
-                quantity,
-                value,
-                hint,
-            });
+    let positive = |quantity, value: f64, hint| {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else {
+            Err(AeroError::Invalid { quantity, value, hint })
         }
+    };
+    positive("mach", fc.mach, "Mach must be finite and positive")?;
+    positive("speed", fc.speed, "airspeed must be finite and positive")?;
+    let finite = [fc.alpha, fc.beta, fc.rates[0], fc.rates[1], fc.rates[2]];
+    if finite.iter().all(|v| v.is_finite()) {
+        return Ok(());
     }
-    for (quantity, value) in [("alpha", fc.alpha), ("beta", fc.beta)]
-        .into_iter()
-        .chain(["p", "q", "r"].into_iter().zip(fc.rates))
-    {
-        if !value.is_finite() {
-            return Err(AeroError::Invalid {
-                quantity,
-                value,
-                hint: "angles and rates must be finite",
-            });
-        }
-    }
-    Ok(())
+    let names = ["alpha", "beta", "p", "q", "r"];
+    let k = finite.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Err(AeroError::Invalid {
+        quantity: names[k],
+        value: finite[k],
+        hint: "angles and rates must be finite",
+    })
 }

@@ -171,7 +171,8 @@ impl Axis {
             x
         };
         let i = match self.uniform_step {
-            Some(h) => (((xq - lo) / h).floor().max(0.0) as usize).min(n - 2),
+            // Truncation is floor for the non-negative argument (and avoids a libm call).
+            Some(h) => (((xq - lo) / h).max(0.0) as usize).min(n - 2),
             None => self.points.partition_point(|p| *p <= xq).clamp(1, n - 1) - 1,
         };
         let (a, b) = (self.points[i], self.points[i + 1]);

@@ -1,1 +1,45 @@
-fn main() {}
+//! Benchmarks: the plant right-hand side, one closed-loop sample, and the whole 40 s paper
+//! scenario. Run with `cargo bench -p rlv-sim`; results are summarized in docs/performance.md.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use cascade_core::Plant;
+use criterion::{criterion_group, criterion_main, Criterion};
+use rlv_sim::engine::NoRecorder;
+use rlv_sim::{run_scenario, Scenario};
+
+fn paper() -> Scenario {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper.ron");
+    Scenario::load(&root).expect("scenarios/paper.ron loads")
+}
+
+fn benches(c: &mut Criterion) {
+    let s = paper();
+    let b = s.build("paper.ron", Path::new(".")).expect("builds");
+    let x = b.x0;
+    let input = b.plant.actuate(0.0, &x, &cascade_core::Vec3::new(1e5, -2e5, 3e5), None).expect("allocates");
+    c.bench_function("plant right-hand side", |bench| {
+        bench.iter(|| black_box(b.plant.derivative(black_box(0.1), black_box(&x), black_box(&input)).unwrap()))
+    });
+    c.bench_function("plant sample (model terms)", |bench| {
+        bench.iter(|| black_box(b.plant.sample(black_box(0.1), black_box(&x)).unwrap()))
+    });
+    c.bench_function("allocation", |bench| {
+        bench.iter(|| black_box(b.plant.actuate(0.1, black_box(&x), &cascade_core::Vec3::new(1e5, -2e5, 3e5), Some(&input)).unwrap()))
+    });
+    let mut short = s.clone();
+    short.duration_s = 1.0;
+    let bs = short.build("paper.ron", Path::new(".")).expect("builds");
+    let mut g = c.benchmark_group("closed loop");
+    g.sample_size(20);
+    g.bench_function("1000 samples (1 s of paper.ron)", |bench| {
+        bench.iter(|| black_box(run_scenario(&short, &bs, &mut NoRecorder).summary.samples))
+    });
+    g.sample_size(10);
+    g.bench_function("paper.ron, 40 s", |bench| bench.iter(|| black_box(run_scenario(&s, &b, &mut NoRecorder).summary.samples)));
+    g.finish();
+}
+
+criterion_group!(step, benches);
+criterion_main!(step);

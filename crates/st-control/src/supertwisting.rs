@@ -1,7 +1,7 @@
 //! The paper's cascade super-twisting controller, Theorems 2 and 4.
 
 use cascade_core::{
-    over_norm_pow, sig_vec, unit, BlockError, CascadeSample, CommandFilter, ControlOutput,
+    over_norm_pow, pow_abs, sig_vec, unit, BlockError, CascadeSample, CommandFilter, ControlOutput,
     Controller, DisturbanceEstimate, Mat3, Reference, Vec3,
 };
 use serde::{Deserialize, Serialize};
@@ -80,7 +80,7 @@ impl StLoop {
             SurfaceDerivative::Corrected => ((g.m + g.n) / g.n, (g.n + g.m) / g.m),
             SurfaceDerivative::AsPrinted => (g.m / g.n, g.n / g.m),
         };
-        e.map(|x| g.l1 * c1 * x.abs().powf(g.m / g.n) + g.l2 * c2 * x.abs().powf(g.n / g.m))
+        e.map(|x| g.l1 * c1 * pow_abs(x.abs(), g.m / g.n) + g.l2 * c2 * pow_abs(x.abs(), g.n / g.m))
     }
 
     /// The reaching-law value ρ = −λ₁S − λ₂S/‖S‖^{1/2} + z of Eq. (38)/(61).
