@@ -13,7 +13,12 @@ fn two_runs_of_a_scenario_are_bit_identical() {
     s.duration_s = 5.0;
     let (a, b) = (run(&s), run(&s));
     assert!(a.summary == b.summary);
-    let bits = |t: &workspace_tests::Traced| t.rows.iter().flat_map(|r| r.iter().map(|v| v.to_bits())).collect::<Vec<u64>>();
+    let bits = |t: &workspace_tests::Traced| {
+        t.rows
+            .iter()
+            .flat_map(|r| r.iter().map(|v| v.to_bits()))
+            .collect::<Vec<u64>>()
+    };
     assert_eq!(bits(&a), bits(&b));
 }
 
@@ -25,7 +30,9 @@ fn rk4_is_fourth_order_on_the_open_loop_plant() {
     let mut x0 = paper_initial_state();
     x0[idx::BETA] = 0.05;
     x0[idx::P] = 0.02;
-    let u = p.actuate(0.0, &x0, &cascade_core::Vec3::new(2e5, -1e5, 5e4), None).unwrap();
+    let u = p
+        .actuate(0.0, &x0, &cascade_core::Vec3::new(2e5, -1e5, 5e4), None)
+        .unwrap();
     let integrate = |h: f64| -> State {
         let mut f = |t: f64, x: &State| p.derivative(t, x, &u);
         let n = (0.5 / h).round() as usize;
@@ -43,7 +50,10 @@ fn rk4_is_fourth_order_on_the_open_loop_plant() {
     };
     let (e1, e2) = (error(0.5 / 50.0), error(0.5 / 100.0));
     let ratio = e1 / e2;
-    assert!((12.0..20.0).contains(&ratio), "halving the step cut the error {ratio}× (errors {e1:e}, {e2:e})");
+    assert!(
+        (12.0..20.0).contains(&ratio),
+        "halving the step cut the error {ratio}× (errors {e1:e}, {e2:e})"
+    );
 }
 
 #[test]

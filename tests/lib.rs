@@ -9,7 +9,10 @@ use rlv_sim::{run_scenario, Scenario};
 
 /// The workspace root.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("tests/ has a parent")
+        .to_path_buf()
 }
 
 /// Loads `scenarios/<name>.ron`.
@@ -28,7 +31,9 @@ pub struct Traced {
 
 /// Runs a scenario (optionally shortened) and keeps its decimated rows.
 pub fn run(s: &Scenario) -> Traced {
-    let b = s.build(&s.name, &root().join("scenarios")).unwrap_or_else(|e| panic!("{e}"));
+    let b = s
+        .build(&s.name, &root().join("scenarios"))
+        .unwrap_or_else(|e| panic!("{e}"));
     let mut rec = MemoryRecorder::new(&b.plant, b.timing.sample_time);
     let r = run_scenario(s, &b, &mut rec);
     Traced {
@@ -56,14 +61,23 @@ fn round_json(v: &serde_json::Value, digits: usize) -> String {
     use serde_json::Value;
     match v {
         Value::Number(n) => sig(n.as_f64().unwrap_or(f64::NAN), digits),
-        Value::Array(a) => format!("[{}]", a.iter().map(|x| round_json(x, digits)).collect::<Vec<_>>().join(", ")),
+        Value::Array(a) => format!(
+            "[{}]",
+            a.iter()
+                .map(|x| round_json(x, digits))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         Value::Object(o) => o
             .iter()
             .map(|(k, x)| match x {
                 Value::Object(_) => format!("{k}:\n{}", indent(&round_json(x, digits))),
                 Value::Array(a) if a.iter().any(|e| e.is_object()) => format!(
                     "{k}:\n{}",
-                    a.iter().map(|e| indent(&round_json(e, digits))).collect::<Vec<_>>().join("\n  --\n")
+                    a.iter()
+                        .map(|e| indent(&round_json(e, digits)))
+                        .collect::<Vec<_>>()
+                        .join("\n  --\n")
                 ),
                 _ => format!("{k}: {}", round_json(x, digits)),
             })
@@ -74,7 +88,10 @@ fn round_json(v: &serde_json::Value, digits: usize) -> String {
 }
 
 fn indent(s: &str) -> String {
-    s.lines().map(|l| format!("  {l}")).collect::<Vec<_>>().join("\n")
+    s.lines()
+        .map(|l| format!("  {l}"))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// Selected columns every `every_s` seconds, rounded to 4 significant figures.
@@ -82,13 +99,21 @@ pub fn trajectory_text(t: &Traced, columns: &[&str], every_s: f64) -> String {
     let cols = rlv_sim::output::COLUMNS;
     let idx: Vec<usize> = columns
         .iter()
-        .map(|c| cols.iter().position(|x| x == c).unwrap_or_else(|| panic!("no column {c}")))
+        .map(|c| {
+            cols.iter()
+                .position(|x| x == c)
+                .unwrap_or_else(|| panic!("no column {c}"))
+        })
         .collect();
     let mut out = columns.join(" ") + "\n";
     for r in &t.rows {
         let q = r[0] / every_s;
         if (q - q.round()).abs() < 1e-9 {
-            out += &idx.iter().map(|&i| sig(r[i], 4)).collect::<Vec<_>>().join(" ");
+            out += &idx
+                .iter()
+                .map(|&i| sig(r[i], 4))
+                .collect::<Vec<_>>()
+                .join(" ");
             out.push('\n');
         }
     }

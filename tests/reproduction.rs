@@ -6,14 +6,26 @@ use rlv_sim::claims::{evaluate, Verdict};
 use workspace_tests::{run, scenario, summary_text, trajectory_text};
 
 const TRAJECTORY: [&str; 11] = [
-    "t_s", "alpha_rad", "beta_rad", "mu_rad", "p_radps", "q_radps", "r_radps", "eta1", "roll_moment_cmd_nm",
-    "pitch_moment_cmd_nm", "yaw_moment_cmd_nm",
+    "t_s",
+    "alpha_rad",
+    "beta_rad",
+    "mu_rad",
+    "p_radps",
+    "q_radps",
+    "r_radps",
+    "eta1",
+    "roll_moment_cmd_nm",
+    "pitch_moment_cmd_nm",
+    "yaw_moment_cmd_nm",
 ];
 
 fn check(name: &str) {
     let t = run(&scenario(name));
     insta::assert_snapshot!(format!("{name}-summary"), summary_text(&t.summary));
-    insta::assert_snapshot!(format!("{name}-trajectory"), trajectory_text(&t, &TRAJECTORY, 2.0));
+    insta::assert_snapshot!(
+        format!("{name}-trajectory"),
+        trajectory_text(&t, &TRAJECTORY, 2.0)
+    );
 }
 
 #[test]
@@ -37,8 +49,15 @@ fn paper_literal_stops_cleanly_and_keeps_its_log() {
     assert!(!t.summary.completed);
     let stop = t.summary.stop.clone().unwrap();
     assert!(stop.contains("t = ") && stop.contains("beta"), "{stop}");
-    assert_eq!(t.rows.len() as u64, t.summary.samples, "every sample before the stop is logged");
-    assert!(t.rows.iter().all(|r| r.iter().all(|v| v.is_finite())), "nothing non-finite was logged");
+    assert_eq!(
+        t.rows.len() as u64,
+        t.summary.samples,
+        "every sample before the stop is logged"
+    );
+    assert!(
+        t.rows.iter().all(|r| r.iter().all(|v| v.is_finite())),
+        "nothing non-finite was logged"
+    );
     insta::assert_snapshot!("paper-literal-summary", summary_text(&t.summary));
 }
 
@@ -46,7 +65,10 @@ fn paper_literal_stops_cleanly_and_keeps_its_log() {
 fn claims_of_the_paper_on_the_reproduction() {
     let paper = run(&scenario("paper")).summary;
     let smc = run(&scenario("paper-smc")).summary;
-    let verdicts: Vec<(&str, Verdict)> = evaluate(&paper, &smc).iter().map(|c| (c.figures, c.verdict)).collect();
+    let verdicts: Vec<(&str, Verdict)> = evaluate(&paper, &smc)
+        .iter()
+        .map(|c| (c.figures, c.verdict))
+        .collect();
     // Fig. 1 (finite-time tracking) and Fig. 2 (better than SMC) hold on the reproduction;
     // the others hold only in part (see docs/reproduction.md for what was measured).
     assert_eq!(

@@ -459,7 +459,11 @@ fn check_condition(fc: &FlightCondition) -> Result<(), AeroError> {
         if value.is_finite() && value > 0.0 {
             Ok(())
         } else {
-            Err(AeroError::Invalid { quantity, value, hint })
+            Err(AeroError::Invalid {
+                quantity,
+                value,
+                hint,
+            })
         }
     };
     positive("mach", fc.mach, "Mach must be finite and positive")?;

@@ -18,15 +18,35 @@ fn benches(c: &mut Criterion) {
     let s = paper();
     let b = s.build("paper.ron", Path::new(".")).expect("builds");
     let x = b.x0;
-    let input = b.plant.actuate(0.0, &x, &cascade_core::Vec3::new(1e5, -2e5, 3e5), None).expect("allocates");
+    let input = b
+        .plant
+        .actuate(0.0, &x, &cascade_core::Vec3::new(1e5, -2e5, 3e5), None)
+        .expect("allocates");
     c.bench_function("plant right-hand side", |bench| {
-        bench.iter(|| black_box(b.plant.derivative(black_box(0.1), black_box(&x), black_box(&input)).unwrap()))
+        bench.iter(|| {
+            black_box(
+                b.plant
+                    .derivative(black_box(0.1), black_box(&x), black_box(&input))
+                    .unwrap(),
+            )
+        })
     });
     c.bench_function("plant sample (model terms)", |bench| {
         bench.iter(|| black_box(b.plant.sample(black_box(0.1), black_box(&x)).unwrap()))
     });
     c.bench_function("allocation", |bench| {
-        bench.iter(|| black_box(b.plant.actuate(0.1, black_box(&x), &cascade_core::Vec3::new(1e5, -2e5, 3e5), Some(&input)).unwrap()))
+        bench.iter(|| {
+            black_box(
+                b.plant
+                    .actuate(
+                        0.1,
+                        black_box(&x),
+                        &cascade_core::Vec3::new(1e5, -2e5, 3e5),
+                        Some(&input),
+                    )
+                    .unwrap(),
+            )
+        })
     });
     let mut short = s.clone();
     short.duration_s = 1.0;
@@ -37,7 +57,9 @@ fn benches(c: &mut Criterion) {
         bench.iter(|| black_box(run_scenario(&short, &bs, &mut NoRecorder).summary.samples))
     });
     g.sample_size(10);
-    g.bench_function("paper.ron, 40 s", |bench| bench.iter(|| black_box(run_scenario(&s, &b, &mut NoRecorder).summary.samples)));
+    g.bench_function("paper.ron, 40 s", |bench| {
+        bench.iter(|| black_box(run_scenario(&s, &b, &mut NoRecorder).summary.samples))
+    });
     g.finish();
 }
 

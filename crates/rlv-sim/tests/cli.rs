@@ -9,7 +9,11 @@ fn root() -> PathBuf {
 }
 
 fn rlv_sim(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rlv-sim")).args(args).current_dir(root()).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rlv-sim"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -27,25 +31,73 @@ fn temp(name: &str) -> PathBuf {
 fn run_writes_the_trajectory_and_the_summary() {
     let dir = temp("run");
     // A 2 s version of paper.ron keeps the test short.
-    let text = std::fs::read_to_string(root().join("scenarios/paper.ron")).unwrap().replace("duration_s: 40.0", "duration_s: 2.0");
+    let text = std::fs::read_to_string(root().join("scenarios/paper.ron"))
+        .unwrap()
+        .replace("duration_s: 40.0", "duration_s: 2.0");
     let scen = dir.join("short.ron");
     std::fs::write(&scen, text).unwrap();
     let out = dir.join("out");
-    let (code, stdout, stderr) = rlv_sim(&["run", scen.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let (code, stdout, stderr) = rlv_sim(&[
+        "run",
+        scen.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
     let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     for col in [
-        "t_s", "h_m", "v_mps", "gamma_rad", "chi_rad", "alpha_rad", "beta_rad", "mu_rad", "p_radps", "q_radps", "r_radps",
-        "alpha_cmd_rad", "beta_cmd_rad", "mu_cmd_rad", "eta1", "eta2", "eta3", "eta1_dot", "eta2_dot", "eta3_dot",
-        "roll_moment_cmd_nm", "pitch_moment_cmd_nm", "yaw_moment_cmd_nm", "delta_a_rad", "delta_f_rad", "delta_t_rad",
-        "d_omega1", "d_omega2", "d_omega3", "d_omega_hat1", "d_omega_hat2", "d_omega_hat3", "d_w1", "d_w2", "d_w3",
-        "d_w_hat1", "d_w_hat2", "d_w_hat3", "rho_kgpm3", "mach", "qbar_pa",
+        "t_s",
+        "h_m",
+        "v_mps",
+        "gamma_rad",
+        "chi_rad",
+        "alpha_rad",
+        "beta_rad",
+        "mu_rad",
+        "p_radps",
+        "q_radps",
+        "r_radps",
+        "alpha_cmd_rad",
+        "beta_cmd_rad",
+        "mu_cmd_rad",
+        "eta1",
+        "eta2",
+        "eta3",
+        "eta1_dot",
+        "eta2_dot",
+        "eta3_dot",
+        "roll_moment_cmd_nm",
+        "pitch_moment_cmd_nm",
+        "yaw_moment_cmd_nm",
+        "delta_a_rad",
+        "delta_f_rad",
+        "delta_t_rad",
+        "d_omega1",
+        "d_omega2",
+        "d_omega3",
+        "d_omega_hat1",
+        "d_omega_hat2",
+        "d_omega_hat3",
+        "d_w1",
+        "d_w2",
+        "d_w3",
+        "d_w_hat1",
+        "d_w_hat2",
+        "d_w_hat3",
+        "rho_kgpm3",
+        "mach",
+        "qbar_pa",
     ] {
         assert!(header.contains(&col), "column {col} missing");
     }
-    assert_eq!(csv.lines().count(), 1 + 200, "header plus one row every 10 ms for 2 s");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + 200,
+        "header plus one row every 10 ms for 2 s"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["completed"], true);
     assert!(summary["performance"]["real_time_factor"].as_f64().unwrap() > 1.0);
     assert_eq!(summary["channels"].as_array().unwrap().len(), 3);
@@ -54,11 +106,27 @@ fn run_writes_the_trajectory_and_the_summary() {
 #[test]
 fn a_stopped_run_exits_1_and_still_writes_its_files() {
     let out = temp("literal");
-    let (code, _, stderr) = rlv_sim(&["run", "scenarios/paper-literal.ron", "--out", out.to_str().unwrap()]);
+    let (code, _, stderr) = rlv_sim(&[
+        "run",
+        "scenarios/paper-literal.ron",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 1, "{stderr}");
-    assert!(stderr.contains("stopped early") && stderr.contains("beta"), "{stderr}");
-    assert!(std::fs::read_to_string(out.join("trajectory.csv")).unwrap().lines().count() > 1);
-    assert!(std::fs::read_to_string(out.join("summary.json")).unwrap().contains("\"completed\": false"));
+    assert!(
+        stderr.contains("stopped early") && stderr.contains("beta"),
+        "{stderr}"
+    );
+    assert!(
+        std::fs::read_to_string(out.join("trajectory.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            > 1
+    );
+    assert!(std::fs::read_to_string(out.join("summary.json"))
+        .unwrap()
+        .contains("\"completed\": false"));
 }
 
 #[test]
@@ -68,7 +136,10 @@ fn check_prints_every_condition_of_theorems_1_to_4() {
     for t in ["Theorem 1", "Theorem 2", "Theorem 3", "Theorem 4"] {
         assert!(stdout.contains(t), "{t} missing:\n{stdout}");
     }
-    assert!(stdout.contains("[FAILS] α_w = 3.500000 >= d̄_w = 7.190000"), "{stdout}");
+    assert!(
+        stdout.contains("[FAILS] α_w = 3.500000 >= d̄_w = 7.190000"),
+        "{stdout}"
+    );
 }
 
 #[test]
@@ -76,20 +147,52 @@ fn bad_scenarios_give_file_line_column_and_field() {
     let dir = temp("bad");
     let good = std::fs::read_to_string(root().join("scenarios/paper.ron")).unwrap();
     let cases = [
-        ("unknown-field.ron", good.replacen("duration_s: 40.0,", "duration_s: 40.0, colour: 3,", 1), "colour"),
-        ("negative-time.ron", good.replacen("sample_time_s: 0.001", "sample_time_s: -0.001", 1), "sample_time_s"),
-        ("singular-beta.ron", good.replacen("beta_deg: 28.65", "beta_deg: 90.0", 1), "initial.beta_deg"),
-        ("bad-gain.ron", good.replacen("p: 3.0, q: 2.0", "p: 1.0, q: 2.0", 1), "observer"),
-        ("nan.ron", good.replacen("altitude_m: 30000.0", "altitude_m: NaN", 1), "altitude"),
-        ("truncated.ron", good[..good.len() / 2].to_owned(), "truncated.ron:"),
+        (
+            "unknown-field.ron",
+            good.replacen("duration_s: 40.0,", "duration_s: 40.0, colour: 3,", 1),
+            "colour",
+        ),
+        (
+            "negative-time.ron",
+            good.replacen("sample_time_s: 0.001", "sample_time_s: -0.001", 1),
+            "sample_time_s",
+        ),
+        (
+            "singular-beta.ron",
+            good.replacen("beta_deg: 28.65", "beta_deg: 90.0", 1),
+            "initial.beta_deg",
+        ),
+        (
+            "bad-gain.ron",
+            good.replacen("p: 3.0, q: 2.0", "p: 1.0, q: 2.0", 1),
+            "observer",
+        ),
+        (
+            "nan.ron",
+            good.replacen("altitude_m: 30000.0", "altitude_m: NaN", 1),
+            "altitude",
+        ),
+        (
+            "truncated.ron",
+            good[..good.len() / 2].to_owned(),
+            "truncated.ron:",
+        ),
     ];
     for (file, text, needle) in cases {
         let p = dir.join(file);
         std::fs::write(&p, text).unwrap();
         for cmd in ["check", "run"] {
-            let (code, _, stderr) = rlv_sim(&[cmd, p.to_str().unwrap(), "--out", dir.join("o").to_str().unwrap()]);
+            let (code, _, stderr) = rlv_sim(&[
+                cmd,
+                p.to_str().unwrap(),
+                "--out",
+                dir.join("o").to_str().unwrap(),
+            ]);
             assert_eq!(code, 2, "{cmd} {file}: {stderr}");
-            assert!(stderr.contains(needle) && stderr.contains(file), "{cmd} {file}: expected `{needle}` in {stderr}");
+            assert!(
+                stderr.contains(needle) && stderr.contains(file),
+                "{cmd} {file}: expected `{needle}` in {stderr}"
+            );
             assert!(!stderr.contains("panicked"), "{stderr}");
         }
     }

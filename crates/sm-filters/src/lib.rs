@@ -18,6 +18,26 @@
 //! settles into bounded chattering where h·κ/(‖e‖^{1/2}+σ) ≈ 2, ‖e‖ ≈ 2·10⁻⁵ (paper notes,
 //! item 19). Sub-stepping moves the instability below the sub-step; the implicit (backward
 //! Euler) step is unconditionally stable and removes it, at the cost of one scalar root-find.
+//!
+//! # Example: a command and its derivative, without differentiating the command
+//!
+//! ```
+//! use cascade_core::{CommandFilter, Vec3};
+//! use sm_filters::{FilterScheme, IntegralSlidingFilter, StageGains};
+//!
+//! let f = IntegralSlidingFilter::new(StageGains::PAPER, StageGains::PAPER, FilterScheme::Implicit)?;
+//! let h = 1e-3;
+//! let command = |t: f64| Vec3::new(0.1 * t, (2.0 * t).sin(), -0.3);
+//! let mut st = f.init(&command(0.0));
+//! let (mut psi, mut psi_dot) = (Vec3::zeros(), Vec3::zeros());
+//! for k in 0..3000 {
+//!     (psi, psi_dot) = f.step(&mut st, &command(k as f64 * h), h);
+//! }
+//! let t = 2.999;
+//! assert!((psi - command(t)).norm() < 0.05);
+//! assert!((psi_dot - Vec3::new(0.1, 2.0 * (2.0 * t).cos(), 0.0)).norm() < 0.2);
+//! # Ok::<(), sm_filters::FilterError>(())
+//! ```
 
 use cascade_core::audit::{Audit, Condition, Relation};
 use cascade_core::{sig, CommandFilter, Vec3};

@@ -21,6 +21,29 @@
 //! implicit Euler step of the set-valued sign (Acary & Brogliato 2010; Huber, Acary &
 //! Brogliato 2016): inside the ball ‖Ā‖ ≤ hα it lands exactly on A = 0 and returns the
 //! equivalent injection, so the estimate stops chattering without changing the gains.
+//!
+//! # Example: one loop on a plant that is not an RLV
+//!
+//! A rate loop ẋ = u + d with an unknown constant d, sampled at 1 ms; the observer knows u.
+//!
+//! ```
+//! use cascade_core::Vec3;
+//! use sm_observers::{Discretization, FtsmdoGains, FtsmdoLoop};
+//!
+//! let obs = FtsmdoLoop::new(FtsmdoGains { alpha: 1.0, ..FtsmdoGains::PAPER }, Discretization::Implicit, None)?;
+//! let d = Vec3::new(0.4, -0.2, 0.1);
+//! let (h, mut x) = (1e-3, Vec3::zeros());
+//! let mut st = obs.init(&x);
+//! let mut estimate = Vec3::zeros();
+//! for k in 0..2000 {
+//!     let u = Vec3::new((k as f64 * h).sin(), 0.0, 0.5);
+//!     estimate = obs.correct(&mut st, &x, h);
+//!     obs.predict(&mut st, &u, h);
+//!     x += (u + d) * h; // the true plant over one sample
+//! }
+//! assert!((estimate - d).norm() < 1e-9);
+//! # Ok::<(), sm_observers::ObserverError>(())
+//! ```
 
 mod ftsmdo;
 mod linear;
