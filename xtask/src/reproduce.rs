@@ -390,7 +390,7 @@ fn report(runs: &BTreeMap<String, Run>, ablation: &Ablation) -> String {
             s,
             "| `{name}` | {} | {} | {} | {} | {:.3} | {:.4} | {} | {} | {} | {:.0} % |",
             if m.completed {
-                format!("yes")
+                "yes".to_owned()
             } else {
                 format!("stopped at {:.3} s", m.simulated_time_s)
             },

@@ -10,7 +10,7 @@
 //!
 //! and define the three traits that meet at that model: [`Plant`], [`Observer`] and
 //! [`Controller`]. It also holds the fractional-power helpers every finite-time law uses
-//! ([`sig`], [`sig_vec`], [`unit`], [`over_norm_pow`]).
+//! ([`sig`], [`sig_vec`], [`unit()`], [`over_norm_pow`]).
 //!
 //! What it deliberately does not do: it knows nothing of aerodynamics, atmospheres or
 //! vehicles, and nothing of how the blocks are discretized. The observer, filter and

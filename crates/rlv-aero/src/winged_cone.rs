@@ -224,41 +224,6 @@ pub fn polynomial(term: Term, mach: f64, alpha: f64, delta: f64) -> f64 {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Transcription check against `vehicle-data.md` §2.3 (2–3 significant figures).
-    #[test]
-    fn sanity_table_of_the_vehicle_data() {
-        let rows: [(f64, f64, [f64; 6]); 4] = [
-            (6.0, 5.0, [0.0775, 0.0151, -0.0039, -0.041, 0.038, -0.53]),
-            (10.0, 5.0, [0.0587, 0.0112, 0.0008, -0.026, -0.031, -0.43]),
-            (15.0, 10.0, [0.1119, 0.0280, 0.0016, -0.023, -0.070, -0.41]),
-            (20.0, 10.0, [0.1061, 0.0256, 0.0043, -0.020, -0.078, -0.39]),
-        ];
-        let terms = [
-            Term::ClAlpha,
-            Term::CdAlpha,
-            Term::CmAlpha,
-            Term::CRollBeta,
-            Term::CnBeta,
-            Term::CyBeta,
-        ];
-        for (m, a, want) in rows {
-            for (t, w) in terms.iter().zip(want) {
-                let got = polynomial(*t, m, a / DEG, 0.0);
-                // Half a unit in the last printed digit, plus 1 % for rounding of the inputs.
-                let tol = 0.5 * 10f64.powi(w.abs().log10().floor() as i32 - 1) + 0.01 * w.abs();
-                assert!(
-                    (got - w).abs() <= tol,
-                    "{t:?} at Ma {m}, α {a}°: {got} vs {w}"
-                );
-            }
-        }
-    }
-}
-
 /// The grid of the generated Winged-Cone database: Mach 2.5–24 by 0.5; α −4°…12° (the fit's
 /// validity range) by 0.5° for the basic terms, whose α⁴ and α⁵ terms curve strongly, and by 1°
 /// for the control increments; δ −40°…40° by 5° (an elevon carries flap ± aileron).
@@ -363,4 +328,39 @@ pub fn database_ron() -> String {
         .struct_names(true)
         .depth_limit(4);
     ron::ser::to_string_pretty(&generate_database(), cfg).expect("the database serializes") + "\n"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Transcription check against `vehicle-data.md` §2.3 (2–3 significant figures).
+    #[test]
+    fn sanity_table_of_the_vehicle_data() {
+        let rows: [(f64, f64, [f64; 6]); 4] = [
+            (6.0, 5.0, [0.0775, 0.0151, -0.0039, -0.041, 0.038, -0.53]),
+            (10.0, 5.0, [0.0587, 0.0112, 0.0008, -0.026, -0.031, -0.43]),
+            (15.0, 10.0, [0.1119, 0.0280, 0.0016, -0.023, -0.070, -0.41]),
+            (20.0, 10.0, [0.1061, 0.0256, 0.0043, -0.020, -0.078, -0.39]),
+        ];
+        let terms = [
+            Term::ClAlpha,
+            Term::CdAlpha,
+            Term::CmAlpha,
+            Term::CRollBeta,
+            Term::CnBeta,
+            Term::CyBeta,
+        ];
+        for (m, a, want) in rows {
+            for (t, w) in terms.iter().zip(want) {
+                let got = polynomial(*t, m, a / DEG, 0.0);
+                // Half a unit in the last printed digit, plus 1 % for rounding of the inputs.
+                let tol = 0.5 * 10f64.powi(w.abs().log10().floor() as i32 - 1) + 0.01 * w.abs();
+                assert!(
+                    (got - w).abs() <= tol,
+                    "{t:?} at Ma {m}, α {a}°: {got} vs {w}"
+                );
+            }
+        }
+    }
 }
