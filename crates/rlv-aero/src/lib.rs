@@ -321,11 +321,21 @@ pub enum Want {
 }
 
 /// A source of term values at one (Mach, α) and the three surface deflections.
+///
+/// The error type is the source's own: the shared-grid source cannot fail
+/// (`Infallible`), so its `Result<f64, _>` is a bare `f64` and the build-up moves no error values.
 trait TermSource {
-    fn basic(&mut self, term: Term) -> Result<f64, AeroError>;
+    type Error: Into<AeroError>;
+    fn basic(&mut self, term: Term) -> Result<f64, Self::Error>;
     /// `surface`: 0 right elevon, 1 left elevon, 2 rudder.
-    fn increment(&mut self, term: Term, surface: usize, delta: f64) -> Result<f64, AeroError>;
+    fn increment(&mut self, term: Term, surface: usize, delta: f64) -> Result<f64, Self::Error>;
     fn out_of_range(&self) -> bool;
+}
+
+impl From<core::convert::Infallible> for AeroError {
+    fn from(never: core::convert::Infallible) -> Self {
+        match never {}
+    }
 }
 
 struct Generic<'a> {
@@ -336,6 +346,7 @@ struct Generic<'a> {
 }
 
 impl TermSource for Generic<'_> {
+    type Error = AeroError;
     fn basic(&mut self, term: Term) -> Result<f64, AeroError> {
         let (v, o) = self.data.term(term, self.mach, self.alpha, 0.0)?;
         self.oor |= o;
@@ -394,12 +405,13 @@ impl<'a> GridTerms<'a> {
 }
 
 impl TermSource for GridTerms<'_> {
+    type Error = core::convert::Infallible;
     #[inline]
-    fn basic(&mut self, term: Term) -> Result<f64, AeroError> {
+    fn basic(&mut self, term: Term) -> Result<f64, Self::Error> {
         Ok(self.set.table(term).interpolate_located(&self.basic))
     }
     #[inline]
-    fn increment(&mut self, term: Term, surface: usize, _delta: f64) -> Result<f64, AeroError> {
+    fn increment(&mut self, term: Term, surface: usize, _delta: f64) -> Result<f64, Self::Error> {
         Ok(self.set.table(term).interpolate_located(&self.inc[surface]))
     }
     fn out_of_range(&self) -> bool {
@@ -414,6 +426,17 @@ fn build<S: TermSource>(
     d: &Deflections,
     want: Want,
 ) -> Result<Coefficients, AeroError> {
+    build_with(s, geometry, fc, d, want).map_err(Into::into)
+}
+
+#[inline]
+fn build_with<S: TermSource>(
+    s: &mut S,
+    geometry: &Geometry,
+    fc: &FlightCondition,
+    d: &Deflections,
+    want: Want,
+) -> Result<Coefficients, S::Error> {
     let (re, le, rud) = (d.flap + d.aileron, d.flap - d.aileron, d.tail);
     let mut c = Coefficients::default();
     if want != Want::Moments {

@@ -100,8 +100,8 @@ pub enum TableError {
 pub struct Axis {
     name: String,
     points: Vec<f64>,
-    /// Spacing of a uniform grid (for O(1) lookup), if the axis is uniform.
-    uniform_step: Option<f64>,
+    /// Reciprocal spacing of a uniform grid (for O(1) lookup), if the axis is uniform.
+    uniform_inv_step: Option<f64>,
 }
 
 impl Axis {
@@ -134,7 +134,7 @@ impl Axis {
         Ok(Self {
             name: name.to_owned(),
             points,
-            uniform_step: uniform.then_some(step),
+            uniform_inv_step: uniform.then_some(1.0 / step),
         })
     }
 
@@ -170,11 +170,13 @@ impl Axis {
         } else {
             x
         };
-        let i = match self.uniform_step {
+        if let Some(inv) = self.uniform_inv_step {
             // Truncation is floor for the non-negative argument (and avoids a libm call).
-            Some(h) => (((xq - lo) / h).max(0.0) as usize).min(n - 2),
-            None => self.points.partition_point(|p| *p <= xq).clamp(1, n - 1) - 1,
-        };
+            let u = (xq - lo) * inv;
+            let i = (u.max(0.0) as usize).min(n - 2);
+            return (i, u - i as f64, outside);
+        }
+        let i = self.points.partition_point(|p| *p <= xq).clamp(1, n - 1) - 1;
         let (a, b) = (self.points[i], self.points[i + 1]);
         (i, (xq - a) / (b - a), outside)
     }

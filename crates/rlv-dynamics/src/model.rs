@@ -139,6 +139,31 @@ pub struct Evaluation {
     pub aero_out_of_range: bool,
 }
 
+/// Sines and cosines of the state's angles, computed once per evaluation.
+#[derive(Debug, Clone, Copy)]
+struct Angles {
+    gamma: (f64, f64),
+    chi: (f64, f64),
+    lat: (f64, f64),
+    mu: (f64, f64),
+    alpha: (f64, f64),
+    beta: (f64, f64),
+}
+
+impl Angles {
+    #[inline]
+    fn of(x: &State) -> Self {
+        Self {
+            gamma: x[idx::GAMMA].sin_cos(),
+            chi: x[idx::CHI].sin_cos(),
+            lat: x[idx::LAT].sin_cos(),
+            mu: x[idx::MU].sin_cos(),
+            alpha: x[idx::ALPHA].sin_cos(),
+            beta: x[idx::BETA].sin_cos(),
+        }
+    }
+}
+
 /// The aeroservoelastic RLV as a [`Plant`].
 #[derive(Debug, Clone)]
 pub struct RlvPlant {
@@ -287,7 +312,7 @@ impl RlvPlant {
             forces,
             moment,
             generalized_forces,
-            f_omega: self.f_omega(x, &forces),
+            f_omega: self.f_omega_with(x, &forces, &Angles::of(x)),
             aero_out_of_range: c.out_of_range,
         })
     }
@@ -320,12 +345,16 @@ impl RlvPlant {
 
     /// F_Ω of Eq. (25) at state `x` with forces [L, D, Y], rad/s.
     pub fn f_omega(&self, x: &State, forces: &Vec3) -> Vec3 {
+        self.f_omega_with(x, forces, &Angles::of(x))
+    }
+
+    fn f_omega_with(&self, x: &State, forces: &Vec3, a: &Angles) -> Vec3 {
         let (g, _) = self.gravity(x[idx::H]);
         let (m, v) = (self.vehicle.mass, x[idx::V]);
         let (l, y) = (forces[0], forces[2]);
-        let (cg, tg) = (x[idx::GAMMA].cos(), x[idx::GAMMA].tan());
-        let (sm, cm) = x[idx::MU].sin_cos();
-        let (cb, tb) = (x[idx::BETA].cos(), x[idx::BETA].tan());
+        let (cg, tg) = (a.gamma.1, a.gamma.0 / a.gamma.1);
+        let (sm, cm) = a.mu;
+        let (cb, tb) = (a.beta.1, a.beta.0 / a.beta.1);
         let mg = m * g;
         Vec3::new(
             (mg * cg * cm - l) / (m * v * cb),
@@ -361,9 +390,10 @@ impl RlvPlant {
     ) -> Result<(State, Evaluation), DynamicsError> {
         let ev = self.evaluate(t, x, input, false)?;
         let mut dx = State::zeros();
-        self.translational(x, &ev.forces, &mut dx);
+        let angles = Angles::of(x);
+        self.translational(x, &ev.forces, &angles, &mut dx);
         let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
-        let omega_dot = g_omega(x[idx::ALPHA], x[idx::BETA]) * w
+        let omega_dot = g_omega_from(angles.alpha, angles.beta) * w
             + ev.f_omega * (1.0 + self.perturbations.f_omega_fraction);
         let w_dot = self.inertia_true_inv * (ev.moment - w.cross(&(self.inertia_true * w)))
             + self.paper_d_w(t);
@@ -389,28 +419,18 @@ impl RlvPlant {
 
     /// Eqs. (3)–(8), with latitude used consistently (paper notes, item 1) and the Earth-rotation
     /// terms kept (zero by default).
-    fn translational(&self, x: &State, forces: &Vec3, dx: &mut State) {
-        let (h, lat, v, chi, gam, mu) = (
-            x[idx::H],
-            x[idx::LAT],
-            x[idx::V],
-            x[idx::CHI],
-            x[idx::GAMMA],
-            x[idx::MU],
-        );
+    fn translational(&self, x: &State, forces: &Vec3, a: &Angles, dx: &mut State) {
+        let (h, v) = (x[idx::H], x[idx::V]);
         let (g, r) = self.gravity(h);
         let (m, we) = (self.vehicle.mass, self.earth.rotation);
         let (l, d, y) = (forces[0], forces[1], forces[2]);
-        let (sg, cg) = gam.sin_cos();
-        let (sc, cc) = chi.sin_cos();
-        let (sl, cl) = lat.sin_cos();
-        let (sm, cm) = mu.sin_cos();
+        let ((sg, cg), (sc, cc), (sl, cl), (sm, cm)) = (a.gamma, a.chi, a.lat, a.mu);
         dx[idx::H] = v * sg; // (3)
         dx[idx::LON] = v * cg * sc / (r * cl); // (4)
         dx[idx::LAT] = v * cg * cc / r; // (5)
         dx[idx::V] = -d / m - g * sg + we * we * r * cl * (sg * cl - cg * sl * cc); // (6)
         dx[idx::CHI] = (l * sm + y * cm) / (m * v * cg) + v / r * cg * sc * sl / cl // (7)
-            - 2.0 * we * (gam.tan() * cl * cc - sl)
+            - 2.0 * we * (sg / cg * cl * cc - sl)
             + we * we * r / (v * cg) * sl * cl * sc;
         dx[idx::GAMMA] = (l * cm - y * sm) / (m * v) - (g / v - v / r) * cg // (8)
             + 2.0 * we * cl * sc
@@ -431,9 +451,10 @@ impl RlvPlant {
         };
         let ev = self.nominal_forces(x, &input)?;
         let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
+        let angles = Angles::of(x);
         Ok(CascadeTerms {
-            g_omega: g_omega(x[idx::ALPHA], x[idx::BETA]),
-            f_omega: self.f_omega(x, &ev),
+            g_omega: g_omega_from(angles.alpha, angles.beta),
+            f_omega: self.f_omega_with(x, &ev, &angles),
             g_w: -self.inertia_inv * cross_matrix(&w) * self.vehicle.inertia,
             f_w: self.inertia_inv,
         })
@@ -442,8 +463,12 @@ impl RlvPlant {
 
 /// G_Ω of Eq. (23). Its determinant is −sec β, so it is invertible for |β| < 90°.
 pub fn g_omega(alpha: f64, beta: f64) -> Mat3 {
-    let (sa, ca) = alpha.sin_cos();
-    let (tb, sec) = (beta.tan(), 1.0 / beta.cos());
+    g_omega_from(alpha.sin_cos(), beta.sin_cos())
+}
+
+/// G_Ω from (sin α, cos α) and (sin β, cos β).
+fn g_omega_from((sa, ca): (f64, f64), (sb, cb): (f64, f64)) -> Mat3 {
+    let (tb, sec) = (sb / cb, 1.0 / cb);
     Mat3::new(
         -ca * tb,
         1.0,

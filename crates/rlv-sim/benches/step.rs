@@ -31,6 +31,40 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
+    {
+        let fc = rlv_aero::FlightCondition {
+            mach: 7.9,
+            speed: 2400.0,
+            alpha: 0.09,
+            beta: 0.1,
+            rates: [0.01, 0.02, 0.0],
+        };
+        let d = input.deflections;
+        c.bench_function("aero forces", |bench| {
+            bench.iter(|| {
+                black_box(
+                    b.plant
+                        .aero
+                        .evaluate(
+                            &b.plant.vehicle.geometry,
+                            black_box(&fc),
+                            black_box(&d),
+                            rlv_aero::Want::Forces,
+                        )
+                        .unwrap(),
+                )
+            })
+        });
+        c.bench_function("atmosphere", |bench| {
+            bench.iter(|| {
+                black_box(
+                    rlv_aero::atmosphere::Atmosphere::Us1976
+                        .air(black_box(30000.0))
+                        .unwrap(),
+                )
+            })
+        });
+    }
     c.bench_function("plant sample (model terms)", |bench| {
         bench.iter(|| black_box(b.plant.sample(black_box(0.1), black_box(&x)).unwrap()))
     });
