@@ -7,7 +7,8 @@
 //! - [`Levant`]: Levant's first-order robust exact differentiator (super-twisting form);
 //! - [`FirstOrder`]: a first-order low-pass, the command filter of conventional cascade SMC.
 //!
-//! Also [`audit_theorem3`] for condition (52) and the ball it guarantees.
+//! Also [`audit_theorem3`] for condition (52) and the ball it guarantees, and
+//! [`propose_stage_gains`] for gains that guarantee a requested ball.
 //!
 //! What it does not do: it does not know what the command means; it filters any 3-vector.
 //!
@@ -253,6 +254,33 @@ pub fn audit_theorem3(stage: &str, g: &StageGains, rate_bound: f64, error_norm: 
                 g.sigma + 1.0 / beta,
             ),
         ],
+    }
+}
+
+/// Stage gains whose ball (σ + bound/κ)² has radius at most `radius` (rad/s) for the rate bound
+/// `rate_bound`: κ is raised to bound/(√radius − σ) (with a relative `margin`) if needed; σ is
+/// halved until √radius > σ. Says which gains changed.
+pub fn propose_stage_gains(
+    g: &StageGains,
+    rate_bound: f64,
+    radius: f64,
+    margin: f64,
+) -> cascade_core::audit::Proposal<StageGains> {
+    let mut out = *g;
+    let mut changed = Vec::new();
+    let root = radius.max(0.0).sqrt();
+    while out.sigma >= root && out.sigma > 1e-12 {
+        changed.push(("σ".to_owned(), out.sigma, out.sigma / 2.0));
+        out.sigma /= 2.0;
+    }
+    let kappa_min = rate_bound / (root - out.sigma);
+    if !(out.kappa >= kappa_min * (1.0 + margin)) && kappa_min.is_finite() {
+        changed.push(("κ".to_owned(), out.kappa, kappa_min * (1.0 + margin)));
+        out.kappa = kappa_min * (1.0 + margin);
+    }
+    cascade_core::audit::Proposal {
+        gains: out,
+        changed,
     }
 }
 

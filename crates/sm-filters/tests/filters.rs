@@ -2,6 +2,7 @@
 
 use cascade_core::{CommandFilter, Vec3};
 use proptest::prelude::*;
+use sm_filters::propose_stage_gains;
 use sm_filters::{
     audit_theorem3, ball_radius, FilterScheme, FirstOrder, IntegralSlidingFilter, Levant,
     StageGains,
@@ -165,4 +166,18 @@ fn invalid_parameters_are_refused_by_name() {
         .to_string()
         .contains("L = -1"));
     assert!(FirstOrder::new(f64::NAN).is_err());
+}
+
+#[test]
+fn proposal_shrinks_the_ball_to_the_requested_radius() {
+    // The published κ = 10 with ‖ẇ_d‖ ≤ 1 rad/s² guarantees only a ball of 0.0102 rad/s.
+    let p = propose_stage_gains(&StageGains::PAPER, 1.0, 1e-4, 0.1);
+    assert!(ball_radius(&p.gains, 1.0) <= 1e-4, "{:?}", p.gains);
+    assert_eq!(p.changed.len(), 1);
+    assert_eq!(p.changed[0].0, "κ");
+    assert!(audit_theorem3("1", &p.gains, 1.0, 2e-4).holds());
+    // Already small enough: nothing changes.
+    assert!(propose_stage_gains(&StageGains::PAPER, 1.0, 0.02, 0.1)
+        .changed
+        .is_empty());
 }
