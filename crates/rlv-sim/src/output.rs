@@ -120,6 +120,7 @@ pub struct CsvRecorder<'a, W: Write> {
     h: f64,
     out: W,
     header_written: bool,
+    line: String,
 }
 
 impl<'a, W: Write> CsvRecorder<'a, W> {
@@ -130,6 +131,7 @@ impl<'a, W: Write> CsvRecorder<'a, W> {
             h,
             out,
             header_written: false,
+            line: String::with_capacity(50 * 17),
         }
     }
 
@@ -150,15 +152,14 @@ impl<W: Write> Recorder<RlvPlant> for CsvRecorder<'_, W> {
             writeln!(self.out, "{}", COLUMNS.join(",")).map_err(io)?;
             self.header_written = true;
         }
+        use std::fmt::Write as _;
         let row = row(self.plant, r, self.h);
-        let mut line = String::with_capacity(50 * 14);
+        self.line.clear();
         for (i, v) in row.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            line.push_str(&format!("{v:.9e}"));
+            let sep = if i > 0 { "," } else { "" };
+            let _ = write!(self.line, "{sep}{v:.9e}");
         }
-        writeln!(self.out, "{line}").map_err(io)?;
+        writeln!(self.out, "{}", self.line).map_err(io)?;
         Ok(true)
     }
 }
