@@ -205,6 +205,31 @@ mod tests {
         }
     }
 
+    /// More standard values (U.S. Standard Atmosphere 1976 tables), so that every layer below
+    /// 86 km is checked at two or more altitudes together with `REFERENCE`.
+    const MORE: [(f64, f64, f64, f64); 9] = [
+        (1000.0, 281.651, 89874.6, 1.11164),
+        (3000.0, 268.659, 70108.5, 0.909122),
+        (10000.0, 223.252, 26499.9, 0.413510),
+        (15000.0, 216.650, 12111.8, 0.194755),
+        (25000.0, 221.552, 2549.22, 0.0400837),
+        (45000.0, 264.164, 149.101, 0.00196631),
+        (50000.0, 270.650, 79.7787, 0.00102687),
+        (70000.0, 219.585, 5.22088, 8.28283e-5),
+        (85000.0, 188.893, 0.445632, 8.21890e-6),
+    ];
+
+    #[test]
+    fn matches_more_tabulated_values_per_layer() {
+        for (z, t, p, rho) in MORE {
+            let s = Atmosphere::Us1976.air(z).unwrap();
+            let rel = |x: f64, y: f64| ((x - y) / y).abs();
+            assert!(rel(s.temperature, t) < 1e-4, "T at {z}: {}", s.temperature);
+            assert!(rel(s.pressure, p) < 1e-3, "p at {z}: {}", s.pressure);
+            assert!(rel(s.density, rho) < 1e-3, "ρ at {z}: {}", s.density);
+        }
+    }
+
     #[test]
     fn continuous_at_86_km_and_monotone_above() {
         let below = Atmosphere::Us1976.air(86_000.0 - 1e-6).unwrap();

@@ -148,6 +148,45 @@ pub enum CommandSpec {
     },
 }
 
+/// Line and column (1-based) of a field in scenario text: the first non-comment occurrence of
+/// `name:` for the path's last segment (searched after its parent's `parent:` when there is one).
+pub fn locate_field(text: &str, field: &str) -> Option<(usize, usize)> {
+    let first = field.split([' ', '/']).next()?;
+    let mut parts: Vec<&str> = first.split('.').collect();
+    let leaf = parts.pop()?;
+    let mut from = 0;
+    for parent in parts {
+        from = find_key(text, parent, from)?.0 + parent.len();
+    }
+    let (offset, _) = find_key(text, leaf, from)?;
+    let line = text[..offset].matches('\n').count() + 1;
+    let column = offset - text[..offset].rfind('\n').map_or(0, |i| i + 1) + 1;
+    Some((line, column))
+}
+
+fn find_key(text: &str, key: &str, from: usize) -> Option<(usize, ())> {
+    let mut start = from;
+    while let Some(i) = text.get(start..)?.find(key) {
+        let at = start + i;
+        let before = text[..at].chars().next_back();
+        let after = text[at + key.len()..].trim_start();
+        let line_start = text[..at].rfind('\n').map_or(0, |j| j + 1);
+        let prefix = &text[line_start..at];
+        let in_comment = prefix.contains("//");
+        let in_string = prefix.matches('"').count() % 2 == 1;
+        let word_start = before.is_none_or(|c| !(c.is_alphanumeric() || c == '_'));
+        if word_start
+            && !in_comment
+            && !in_string
+            && (after.starts_with(':') || after.starts_with('('))
+        {
+            return Some((at, ()));
+        }
+        start = at + key.len();
+    }
+    None
+}
+
 /// The sine commands at run time (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SineCommands {
@@ -381,10 +420,12 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value is out of range.
-    #[error("{file}: field `{field}`: {problem}")]
+    #[error("{file}{at}: field `{field}`: {problem}")]
     Invalid {
         /// File.
         file: String,
+        /// `:line:column` of the field in the file when known (see [`Scenario::load_and_build`]).
+        at: String,
         /// Field path.
         field: String,
         /// What is wrong and what to do.
@@ -429,11 +470,40 @@ impl Scenario {
         Self::from_ron(&file, &text)
     }
 
+    /// Reads, parses, checks and builds a scenario file; value errors carry the line and column
+    /// of the offending field. Relative vehicle and aero paths are resolved against the file's
+    /// folder.
+    pub fn load_and_build(path: &Path) -> Result<(Self, Built), ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        let s = Self::from_ron(&file, &text)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        match s.build(&file, base) {
+            Ok(b) => Ok((s, b)),
+            Err(ScenarioError::Invalid {
+                file,
+                field,
+                problem,
+                ..
+            }) => Err(ScenarioError::Invalid {
+                at: locate_field(&text, &field).map_or(String::new(), |(l, c)| format!(":{l}:{c}")),
+                file,
+                field,
+                problem,
+            }),
+            Err(e) => Err(e),
+        }
+    }
+
     /// Checks values and builds the runtime objects. `file` names the scenario in errors;
     /// relative vehicle and aero paths are resolved against `base`.
     pub fn build(&self, file: &str, base: &Path) -> Result<Built, ScenarioError> {
         let inv = |field: &str, problem: String| ScenarioError::Invalid {
             file: file.to_owned(),
+            at: String::new(),
             field: field.to_owned(),
             problem,
         };
@@ -540,6 +610,7 @@ impl Scenario {
         let d = &self.disturbances;
         let bad = |field: &str| ScenarioError::Invalid {
             file: file.to_owned(),
+            at: String::new(),
             field: format!("disturbances.{field}"),
             problem: "must be finite (scales must be > 0)".into(),
         };
@@ -609,6 +680,7 @@ impl Scenario {
                 .unwrap_or("initial");
             ScenarioError::Invalid {
                 file: file.to_owned(),
+                at: String::new(),
                 field: format!("initial.{field}"),
                 problem: e.to_string(),
             }
@@ -616,6 +688,7 @@ impl Scenario {
         if !(0.0..=120_000.0).contains(&i.altitude_m) {
             return Err(ScenarioError::Invalid {
                 file: file.to_owned(),
+                at: String::new(),
                 field: "initial.altitude_m".into(),
                 problem: format!(
                     "{} must be in [0, 120000] m (the atmosphere model's range)",
@@ -640,6 +713,7 @@ impl Scenario {
         {
             return Err(ScenarioError::Invalid {
                 file: file.to_owned(),
+                at: String::new(),
                 field: "commands".into(),
                 problem: "means and amplitudes must be finite and period_s > 0".into(),
             });
@@ -655,6 +729,7 @@ impl Scenario {
     fn observer(&self, file: &str) -> Result<AnyObserver, ScenarioError> {
         let bad = |e: sm_observers::ObserverError| ScenarioError::Invalid {
             file: file.to_owned(),
+            at: String::new(),
             field: "observer".into(),
             problem: e.to_string(),
         };
@@ -691,6 +766,7 @@ impl Scenario {
     fn filter(&self, file: &str) -> Result<AnyFilter, ScenarioError> {
         let bad = |e: sm_filters::FilterError| ScenarioError::Invalid {
             file: file.to_owned(),
+            at: String::new(),
             field: "filter".into(),
             problem: e.to_string(),
         };
@@ -720,6 +796,7 @@ impl Scenario {
     fn controller(&self, file: &str) -> Result<AnyController, ScenarioError> {
         let bad = |e: st_control::ControlError| ScenarioError::Invalid {
             file: file.to_owned(),
+            at: String::new(),
             field: "controller".into(),
             problem: e.to_string(),
         };

@@ -65,11 +65,7 @@ fn real_main() -> Result<ExitCode> {
 }
 
 fn load(path: &Path) -> Result<(Scenario, rlv_sim::Built)> {
-    let file = path.display().to_string();
-    let s = Scenario::load(path)?;
-    let base = path.parent().unwrap_or(Path::new("."));
-    let b = s.build(&file, base)?;
-    Ok((s, b))
+    Ok(Scenario::load_and_build(path)?)
 }
 
 fn check(path: &Path) -> Result<ExitCode> {
