@@ -465,6 +465,9 @@ fn report(runs: &BTreeMap<String, Run>, ablation: &Ablation) -> String {
     s
 }
 
+/// Figures also written as PNG (shown in the README).
+const README_PNG: [&str; 2] = ["fig1-attitude", "fig2-tracking-error"];
+
 const FIGURES: [(&str, &str); 9] = [
     ("fig1-attitude", "Fig. 1: attitude angles α, β, μ and their commands (paper.ron)"),
     ("fig2-tracking-error", "Fig. 2: tracking errors, proposed design vs conventional SMC (y-range set by t ≥ 2 s; the start-up transient from β₀ = 28.65° is clipped)"),
@@ -521,7 +524,14 @@ fn figures(root: &Path, runs: &BTreeMap<String, Run>) -> Result<()> {
     };
     let deg = |v: f64| v.to_degrees();
     let id = |v: f64| v;
-    let write = |name: &str, svg: String| std::fs::write(dir.join(format!("{name}.svg")), svg);
+    // SVG for the docs; PNG as well for the two figures the README shows.
+    let write = |name: &str, svg: String| -> Result<()> {
+        std::fs::write(dir.join(format!("{name}.svg")), &svg)?;
+        if README_PNG.contains(&name) {
+            crate::svg::to_png(&svg, &dir.join(format!("{name}.png")))?;
+        }
+        Ok(())
+    };
     write(
         "fig1-attitude",
         render(

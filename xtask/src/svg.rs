@@ -205,3 +205,22 @@ fn panel(s: &mut String, p: &Panel<'_>, top: f64, k: usize, last: bool, xlabel: 
         );
     }
 }
+
+/// Rasterizes an SVG to PNG with an embedded font (DejaVu Sans), so no system font is needed.
+pub fn to_png(svg: &str, path: &std::path::Path) -> anyhow::Result<()> {
+    use resvg::{tiny_skia, usvg};
+    let mut opt = usvg::Options {
+        font_family: "DejaVu Sans".into(),
+        ..usvg::Options::default()
+    };
+    let db = opt.fontdb_mut();
+    db.load_font_data(dejavu::sans::regular().to_vec());
+    db.set_sans_serif_family("DejaVu Sans");
+    let tree = usvg::Tree::from_str(svg, &opt)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| anyhow::anyhow!("empty image"))?;
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    pixmap.save_png(path)?;
+    Ok(())
+}

@@ -1,7 +1,7 @@
 //! The paper's cascade super-twisting controller, Theorems 2 and 4.
 
 use cascade_core::{
-    over_norm_pow, pow_abs, sig_vec, unit, BlockError, CascadeSample, CommandFilter, ControlOutput,
+    over_norm_pow, pow_abs, unit, BlockError, CascadeSample, CommandFilter, ControlOutput,
     Controller, DisturbanceEstimate, Mat3, Reference, Vec3,
 };
 use serde::{Deserialize, Serialize};
@@ -69,18 +69,32 @@ impl StLoop {
 
     /// The fast surface S(E) of Eq. (37)/(60).
     pub fn surface(&self, e: &Vec3) -> Vec3 {
+        self.surface_from(e, &self.powers(e))
+    }
+
+    /// |E_i|^{m/n} and |E_i|^{n/m}: the two powers both S and D(E) are built from, since
+    /// sig^{(m+n)/n}(E) = E|E|^{m/n} and d/dE of it is ((m+n)/n)|E|^{m/n}.
+    fn powers(&self, e: &Vec3) -> (Vec3, Vec3) {
         let g = &self.surface;
-        g.l0 * e + g.l1 * sig_vec(e, (g.m + g.n) / g.n) + g.l2 * sig_vec(e, (g.n + g.m) / g.m)
+        (
+            e.map(|x| pow_abs(x.abs(), g.m / g.n)),
+            e.map(|x| pow_abs(x.abs(), g.n / g.m)),
+        )
+    }
+
+    fn surface_from(&self, e: &Vec3, (p1, p2): &(Vec3, Vec3)) -> Vec3 {
+        let g = &self.surface;
+        g.l0 * e + g.l1 * e.component_mul(p1) + g.l2 * e.component_mul(p2)
     }
 
     /// The diagonal of D(E), where Ṡ = (l₀I + D(E))Ė.
-    fn d_diag(&self, e: &Vec3) -> Vec3 {
+    fn d_diag(&self, (p1, p2): &(Vec3, Vec3)) -> Vec3 {
         let g = &self.surface;
         let (c1, c2) = match self.derivative {
             SurfaceDerivative::Corrected => ((g.m + g.n) / g.n, (g.n + g.m) / g.m),
             SurfaceDerivative::AsPrinted => (g.m / g.n, g.n / g.m),
         };
-        e.map(|x| g.l1 * c1 * pow_abs(x.abs(), g.m / g.n) + g.l2 * c2 * pow_abs(x.abs(), g.n / g.m))
+        g.l1 * c1 * p1 + g.l2 * c2 * p2
     }
 
     /// The reaching-law value ρ = −λ₁S − λ₂S/‖S‖^{1/2} + z of Eq. (38)/(61).
@@ -96,8 +110,13 @@ impl StLoop {
 
     /// The Ė that the command must produce, given the tracking error E, the reaching-law value
     /// ρ and (for MeasuredRate) the error rate Ė at the measured state.
-    fn commanded_error_rate(&self, e: &Vec3, rho: &Vec3, e_dot_measured: &Vec3) -> Vec3 {
-        let d = self.d_diag(e);
+    fn commanded_error_rate(
+        &self,
+        powers: &(Vec3, Vec3),
+        rho: &Vec3,
+        e_dot_measured: &Vec3,
+    ) -> Vec3 {
+        let d = self.d_diag(powers);
         let l0 = self.surface.l0;
         match self.algebraic_loop {
             AlgebraicLoop::Exact => rho.component_div(&d.add_scalar(l0)),
@@ -151,10 +170,13 @@ impl<F: CommandFilter> SuperTwistingCascade<F> {
         d_hat: &DisturbanceEstimate,
     ) -> Result<(Vec3, Vec3), BlockError> {
         let e = y.omega - r.omega_d;
-        let s = self.outer.surface(&e);
+        let powers = self.outer.powers(&e);
+        let s = self.outer.surface_from(&e, &powers);
         let rho = self.outer.reaching_law(&s, z_omega);
         let e_dot_measured = y.terms.attitude_drift(&y.w) + d_hat.d_omega - r.omega_d_dot;
-        let e_dot = self.outer.commanded_error_rate(&e, &rho, &e_dot_measured);
+        let e_dot = self
+            .outer
+            .commanded_error_rate(&powers, &rho, &e_dot_measured);
         let g_inv = invert(&y.terms.g_omega, "G_Ω", y.t)?;
         Ok((
             g_inv * (e_dot - y.terms.f_omega - d_hat.d_omega + r.omega_d_dot),
@@ -173,10 +195,13 @@ impl<F: CommandFilter> SuperTwistingCascade<F> {
         d_hat: &DisturbanceEstimate,
     ) -> Result<(Vec3, Vec3), BlockError> {
         let e = y.w - psi;
-        let s = self.inner.surface(&e);
+        let powers = self.inner.powers(&e);
+        let s = self.inner.surface_from(&e, &powers);
         let rho = self.inner.reaching_law(&s, z_w);
         let e_dot_measured = y.terms.rate_drift(&y.w, last_u) + d_hat.d_w - psi_dot;
-        let e_dot = self.inner.commanded_error_rate(&e, &rho, &e_dot_measured);
+        let e_dot = self
+            .inner
+            .commanded_error_rate(&powers, &rho, &e_dot_measured);
         let f_inv = invert(&y.terms.f_w, "F_w", y.t)?;
         Ok((f_inv * (e_dot - y.terms.g_w * y.w - d_hat.d_w + psi_dot), s))
     }

@@ -109,3 +109,17 @@ proptest! {
         prop_assert!(worst_after < 10.0, "left the ball after reaching it: {worst_after}");
     }
 }
+
+proptest! {
+    /// S(E) of Eq. (37) built from the shared powers equals its definition with sig.
+    #[test]
+    fn surface_matches_equation_37(e in prop::array::uniform3(-2.0..2.0f64)) {
+        use cascade_core::sig_vec;
+        use st_control::{AlgebraicLoop, StLoop, SurfaceDerivative, SurfaceGains};
+        let g = SurfaceGains::PAPER_OUTER;
+        let l = StLoop::new("t", g, ReachingGains::PAPER_OUTER, SurfaceDerivative::Corrected, AlgebraicLoop::Exact).unwrap();
+        let e = Vec3::from(e);
+        let def = g.l0 * e + g.l1 * sig_vec(&e, (g.m + g.n) / g.n) + g.l2 * sig_vec(&e, (g.n + g.m) / g.m);
+        prop_assert!((l.surface(&e) - def).norm() <= 1e-12 * (1.0 + def.norm()));
+    }
+}
