@@ -205,3 +205,35 @@ fn elastic_sizing_matches_the_documented_argument() {
         );
     }
 }
+
+#[test]
+fn vehicle_units_are_converted_once_at_load() {
+    // vehicle-data.md §1–2: the slug·ft² inertia and slug mass of the file, in SI.
+    let v = Vehicle::winged_cone().unwrap();
+    for (got, want) in [
+        (v.inertia[(0, 0)], 588_791.0),
+        (v.inertia[(1, 1)], 1_303_239.0),
+        (v.inertia[(2, 2)], 1_534_164.0),
+        (-v.inertia[(0, 2)], 24_242.0),
+        (v.mass, 136_820.0),
+    ] {
+        assert!((got / want - 1.0).abs() < 1e-4, "{got} vs {want}");
+    }
+    assert!((v.surface_limit - 20f64.to_radians()).abs() < 1e-15);
+    // The same vehicle in SI units loads to the same numbers.
+    let si = rlv_dynamics::vehicle::WINGED_CONE_VEHICLE
+        .replace("mass_unit: Slug,", "mass_unit: Kg,")
+        .replace("mass: 9375.0,", &format!("mass: {},", v.mass))
+        .replace(
+            "inertia: (unit: SlugFt2, ixx: 434270.0, iyy: 961220.0, izz: 1131541.0, ixz: 17880.0,",
+            &format!(
+                "inertia: (unit: KgM2, ixx: {}, iyy: {}, izz: {}, ixz: {},",
+                v.inertia[(0, 0)],
+                v.inertia[(1, 1)],
+                v.inertia[(2, 2)],
+                -v.inertia[(0, 2)]
+            ),
+        );
+    let w = Vehicle::from_ron("si.ron", &si).unwrap();
+    assert!((w.inertia - v.inertia).norm() < 1e-6 && (w.mass - v.mass).abs() < 1e-9);
+}
