@@ -62,9 +62,13 @@ fn a_diverging_run_stops_with_when_where_and_why_and_keeps_its_log() {
     s.log_every = 1;
     let t = run(&s);
     let stop = t.summary.stop.clone().expect("this run diverges");
-    for needle in ["t = ", "sample", "during", "beta"] {
+    for needle in ["t = ", "sample", "during"] {
         assert!(stop.contains(needle), "`{needle}` in: {stop}");
     }
+    assert!(
+        ["alpha", "beta", "gamma"].iter().any(|q| stop.contains(q)),
+        "names the quantity: {stop}"
+    );
     assert!(t.summary.samples > 10);
     assert_eq!(t.rows.len() as u64, t.summary.samples);
 }

@@ -377,6 +377,25 @@ fn report(runs: &BTreeMap<String, Run>, ablation: &Ablation) -> String {
         literal.summary.stop.as_deref().unwrap_or("completed"),
         verdict_text(if literal.summary.completed { Verdict::Holds } else { Verdict::DoesNotHold })
     );
+    let (auth, dw_roll) = roll_authority(paper);
+    let _ = writeln!(
+        s,
+        "Notes on the verdicts. *Estimates:* the attitude-loop disturbance the plant experiences is small (RMS {:.2e} rad/s), and the sampled estimate misses it by {:.2e} rad/s RMS; the causes of that residual have not been separated (the one-step prediction of the Euler-discretized observer (30) is one candidate). The rate-loop estimate tracks a disturbance four orders of magnitude larger to {:.2} %. *Moments:* the controller cancels d_w, which grows over the run, so the late roll and pitch moments exceed the start-up ones. *Elastic modes:* the allocated deflections keep forcing the modes through Eq. (2); the peak |η| over the last 5 s is {} of the peak over the first 5 s. *Surface mode:* the roll authority of ±20° of aileron at the reference condition is {:.2e} N·m, while the roll part of the paper's d_w reaches {:.2e} N·m within the run: `paper-surfaces` saturates from the first sample and tumbles (it stops at t = {:.2} s when |α| reaches 90°), and so does `small-beta0-surfaces`.\n",
+        paper.summary.d_omega_estimate.rms_truth,
+        paper.summary.d_omega_estimate.rms_error,
+        100.0 * paper.summary.d_w_estimate.relative,
+        paper
+            .summary
+            .elastic
+            .iter()
+            .enumerate()
+            .map(|(i, e)| format!("{:.0} % for η{}", 100.0 * e.peak_last_5s / e.peak_first_5s, i + 1))
+            .collect::<Vec<_>>()
+            .join(", "),
+        auth,
+        dw_roll,
+        runs["paper-surfaces"].summary.simulated_time_s,
+    );
     let _ = writeln!(s, "## Metrics\n");
     let _ = writeln!(s, "Settling: the last entry into the ±{}° band; RMS/max error after settling (or over the last quarter when a channel never settles). Moment variation: Σ|Δu| per second after the first second, a chattering index. Estimate errors: RMS ‖d̂ − d‖ from 1 s on, where d is the lumped disturbance the plant actually experienced (Ω̇ − G_Ω w − F_Ω and ẇ − G_w w − F_w u).\n", paper.summary.settle_band_deg);
     let _ = writeln!(s, "| scenario | completed | settle α/β/μ (s) | RMS error α/β/μ (°) | residual α/β/μ (°, Hz) | d̂_Ω rel. err. | d̂_w rel. err. | peak L/M/N (N·m) | variation L/M/N (N·m/s) | peak η₁/η₂/η₃ | saturated (any) |");
@@ -467,6 +486,58 @@ fn report(runs: &BTreeMap<String, Run>, ablation: &Ablation) -> String {
 
 /// Figures also written as PNG (shown in the README).
 const README_PNG: [&str; 2] = ["fig1-attitude", "fig2-tracking-error"];
+
+/// Roll moment of ±(surface limit) aileron at the reference condition (β = 0), N·m, and the
+/// largest roll moment of the paper's d_w over the run, Ixx · d_w,1, N·m.
+fn roll_authority(paper: &Run) -> (f64, f64) {
+    use rlv_sim::scenario::ActuationSpec;
+    let built = match paper.scenario.build("paper", Path::new(".")) {
+        Ok(b) => b,
+        Err(_) => return (f64::NAN, f64::NAN),
+    };
+    let p = &built.plant;
+    let mut x = built.x0;
+    x[rlv_dynamics::idx::BETA] = 0.0;
+    let limit = match paper.scenario.actuation {
+        ActuationSpec::Paper {
+            surface_limit_deg, ..
+        }
+        | ActuationSpec::Surfaces {
+            surface_limit_deg, ..
+        } => surface_limit_deg.to_radians(),
+    };
+    let air = match p.air_data(x[rlv_dynamics::idx::H], x[rlv_dynamics::idx::V]) {
+        Ok(a) => a,
+        Err(_) => return (f64::NAN, f64::NAN),
+    };
+    let fc = rlv_aero::FlightCondition {
+        mach: air.mach,
+        speed: x[rlv_dynamics::idx::V],
+        alpha: x[rlv_dynamics::idx::ALPHA],
+        beta: 0.0,
+        rates: [0.0; 3],
+    };
+    let g = &p.vehicle.geometry;
+    let m = |da: f64| {
+        rlv_aero::allocation::moments(
+            &p.aero,
+            g,
+            &fc,
+            &rlv_aero::Deflections {
+                aileron: da,
+                ..Default::default()
+            },
+            air.qbar,
+        )
+        .map(|v| v[0])
+        .unwrap_or(f64::NAN)
+    };
+    let n = (paper.scenario.duration_s / 0.01) as usize;
+    let dw_roll = (0..=n)
+        .map(|k| p.paper_d_w(k as f64 * 0.01)[0] * p.vehicle.inertia[(0, 0)])
+        .fold(0.0, f64::max);
+    ((m(limit) - m(-limit)).abs() / 2.0, dw_roll)
+}
 
 const FIGURES: [(&str, &str); 9] = [
     ("fig1-attitude", "Fig. 1: attitude angles α, β, μ and their commands (paper.ron)"),

@@ -55,7 +55,8 @@ pub const NAMES: [&str; 18] = [
 /// How close to a singular angle the model still evaluates (|β|, |γ|, |latitude| < 90° − margin).
 pub const SINGULARITY_MARGIN: f64 = 1.0 * core::f64::consts::PI / 180.0;
 
-/// Checks that every component is finite and the state is inside the model's domain.
+/// Checks that every component is finite and the state is inside the model's domain
+/// (including |α| < 90°: beyond it the vehicle tumbles and no aerodynamic data applies).
 ///
 /// The model's equations divide by cos β (Eqs. (12), (14), (23)), cos γ (Eq. (7)), cos(lat)
 /// (Eq. (4)) and v (Eqs. (7), (8), (12)–(14)); each has to stay away from zero.
@@ -80,6 +81,13 @@ pub fn check(x: &State) -> Result<(), DynamicsError> {
                 why,
             });
         }
+    }
+    if x[idx::ALPHA].abs() >= core::f64::consts::FRAC_PI_2 {
+        return Err(DynamicsError::Domain {
+            quantity: "alpha",
+            value: x[idx::ALPHA],
+            hint: "|α| must stay below 90°: the vehicle is tumbling and the aerodynamic model has no meaning there",
+        });
     }
     if x[idx::V] <= 1.0 {
         return Err(DynamicsError::Domain {

@@ -77,7 +77,8 @@ fn err_at(f: impl FnOnce(&mut State)) -> DynamicsError {
 #[test]
 fn singular_and_invalid_states_are_named_errors() {
     type Case = (fn(&mut State), &'static str);
-    let cases: [Case; 7] = [
+    let cases: [Case; 8] = [
+        (|x| x[idx::ALPHA] = 95f64.to_radians(), "alpha"),
         (|x| x[idx::BETA] = 89.5f64.to_radians(), "beta"),
         (|x| x[idx::GAMMA] = -89.5f64.to_radians(), "gamma"),
         (|x| x[idx::LAT] = 89.5f64.to_radians(), "latitude"),
