@@ -32,19 +32,17 @@ fn root() -> PathBuf {
 
 /// Writes `text` to `path`, or with `check` fails if the file differs.
 pub(crate) fn write_or_check(path: &Path, text: &str, check: bool) -> Result<()> {
+    let root = root();
+    let shown = path.strip_prefix(&root).unwrap_or(path).display();
     if check {
-        let old =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let old = std::fs::read_to_string(path).with_context(|| format!("reading {shown}"))?;
         if old != text {
-            bail!(
-                "{} is out of date; run the command without --check and commit the result",
-                path.display()
-            );
+            bail!("{shown} is out of date; run the command without --check and commit the result");
         }
-        println!("{} is up to date", path.display());
+        println!("{shown} is up to date");
     } else {
-        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
-        println!("wrote {}", path.display());
+        std::fs::write(path, text).with_context(|| format!("writing {shown}"))?;
+        println!("wrote {shown}");
     }
     Ok(())
 }
