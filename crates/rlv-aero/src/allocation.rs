@@ -74,6 +74,10 @@ pub struct Allocator {
     pub limits: [f64; 3],
     /// Newton iterations (each one Jacobian and one moment evaluation).
     pub iterations: usize,
+    /// Evaluate the moment actually achieved at the final deflections (`true`), or predict it
+    /// from the last Newton step's linear model (`false`, one moment evaluation fewer; exact
+    /// within a table cell, first-order otherwise).
+    pub exact_achieved: bool,
     /// Recompute the effectiveness every n-th allocation and reuse it in between (1: always).
     /// The effectiveness varies with the flight condition on the time scale of seconds, so a
     /// sampled allocator can refresh it at a fraction of the sample rate.
@@ -87,6 +91,7 @@ impl Default for Allocator {
         Self {
             limits: [l, l, l],
             iterations: 2,
+            exact_achieved: true,
             jacobian_every: 1,
         }
     }
@@ -125,17 +130,24 @@ impl Allocator {
             delta[k] = delta[k].clamp(-self.limits[k], self.limits[k]);
         }
         let mut b = Matrix3::zeros();
+        let mut predicted = *command;
         for it in 0..self.iterations {
             let d = Deflections::from_array(delta.into());
-            let residual = command - moments(aero, geometry, fc, &d, qbar)?;
+            let at_start = moments(aero, geometry, fc, &d, qbar)?;
             b = match (it, effectiveness_hint) {
                 (0, Some(h)) => *h,
                 _ => effectiveness(aero, geometry, fc, &d, qbar)?,
             };
-            delta = self.constrained_step(&b, residual, delta);
+            let next = self.constrained_step(&b, command - at_start, delta);
+            predicted = at_start + b * (next - delta);
+            delta = next;
         }
         let deflections = Deflections::from_array(delta.into());
-        let achieved = moments(aero, geometry, fc, &deflections, qbar)?;
+        let achieved = if self.exact_achieved || self.iterations == 0 {
+            moments(aero, geometry, fc, &deflections, qbar)?
+        } else {
+            predicted
+        };
         let saturated = [0, 1, 2].map(|k| delta[k].abs() >= self.limits[k] * (1.0 - 1e-9));
         Ok(Allocation {
             deflections,

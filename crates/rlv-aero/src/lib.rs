@@ -314,6 +314,8 @@ impl AeroData {
 pub enum Want {
     /// Lift, drag and side force.
     Forces,
+    /// Lift and side force only (what F_Ω of Eq. (25) needs).
+    LiftAndSide,
     /// Roll, pitch and yaw moments.
     Moments,
     /// All six.
@@ -443,15 +445,17 @@ fn build_with<S: TermSource>(
         c.lift = s.basic(Term::ClAlpha)?
             + s.increment(Term::ClElevon, 0, re)?
             + s.increment(Term::ClElevon, 1, le)?;
-        c.drag = s.basic(Term::CdAlpha)?
-            + s.increment(Term::CdElevon, 0, re)?
-            + s.increment(Term::CdElevon, 1, le)?
-            + s.increment(Term::CdRudder, 2, rud)?;
+        if want != Want::LiftAndSide {
+            c.drag = s.basic(Term::CdAlpha)?
+                + s.increment(Term::CdElevon, 0, re)?
+                + s.increment(Term::CdElevon, 1, le)?
+                + s.increment(Term::CdRudder, 2, rud)?;
+        }
         c.side = s.basic(Term::CyBeta)? * fc.beta + s.increment(Term::CyElevon, 0, re)?
             - s.increment(Term::CyElevon, 1, le)?
             + s.increment(Term::CyRudder, 2, rud)?;
     }
-    if want != Want::Forces {
+    if matches!(want, Want::Moments | Want::All) {
         let half_v = 2.0 * fc.speed;
         let (p_hat, q_hat, r_hat) = (
             fc.rates[0] * geometry.span_m / half_v,

@@ -70,3 +70,44 @@ fn infeasible_commands_saturate_and_report_the_moment_error() {
         assert!(d.abs() <= 20.0 * DEG + 1e-12);
     }
 }
+
+#[test]
+fn predicted_achieved_moment_is_close_to_the_evaluated_one() {
+    // As in a sampled loop: warm-started from the previous sample's deflections, with a small
+    // change of command, one Newton step with the linear prediction of the achieved moment.
+    let (aero, g, fc, qbar) = reference();
+    let c1 = Vector3::new(8e5, -1.5e6, 4e5);
+    let settle = Allocator {
+        iterations: 4,
+        ..Allocator::default()
+    };
+    let previous = settle
+        .allocate(&aero, &g, &fc, qbar, &c1, &Deflections::default())
+        .unwrap();
+    let c2 = c1 + Vector3::new(2e4, -3e4, 1e4);
+    let exact = Allocator {
+        iterations: 1,
+        ..Allocator::default()
+    };
+    let predicted = Allocator {
+        exact_achieved: false,
+        ..exact
+    };
+    let a = exact
+        .allocate(&aero, &g, &fc, qbar, &c2, &previous.deflections)
+        .unwrap();
+    let b = predicted
+        .allocate(&aero, &g, &fc, qbar, &c2, &previous.deflections)
+        .unwrap();
+    assert_eq!(
+        a.deflections, b.deflections,
+        "the same deflections either way"
+    );
+    let gap = (a.achieved - b.achieved).norm();
+    assert!(
+        gap < 1e-3 * c2.norm(),
+        "{} vs {} (gap {gap:e})",
+        a.achieved,
+        b.achieved
+    );
+}

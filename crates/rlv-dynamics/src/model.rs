@@ -207,6 +207,7 @@ impl RlvPlant {
             allocator: Allocator {
                 limits: [l; 3],
                 iterations: 1,
+                exact_achieved: true,
                 jacobian_every: 1,
             },
             perturbations: Perturbations::NONE,
@@ -317,7 +318,8 @@ impl RlvPlant {
         })
     }
 
-    /// Nominal lift, drag, side force (with elastic increments) at a state, N.
+    /// Nominal lift and side force (with elastic increments) at a state, N; drag is not needed
+    /// by the model terms and is left at 0.
     fn nominal_forces(&self, x: &State, input: &RlvInput) -> Result<Vec3, DynamicsError> {
         state::check(x)?;
         let air = self.air_data(x[idx::H], x[idx::V])?;
@@ -325,17 +327,13 @@ impl RlvPlant {
         let g = &self.vehicle.geometry;
         let c = self
             .aero
-            .evaluate(g, &fc, &input.deflections, Want::Forces)?;
+            .evaluate(g, &fc, &input.deflections, Want::LiftAndSide)?;
         let inc = self
             .vehicle
             .elastic
             .increments(&[x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]]);
         let qs = air.qbar * g.area_m2;
-        Ok(Vec3::new(
-            qs * (c.lift + inc.lift),
-            qs * (c.drag + inc.drag),
-            qs * c.side,
-        ))
+        Ok(Vec3::new(qs * (c.lift + inc.lift), 0.0, qs * c.side))
     }
 
     fn gravity(&self, h: f64) -> (f64, f64) {

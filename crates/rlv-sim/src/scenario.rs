@@ -582,6 +582,9 @@ impl Scenario {
             return Err(inv("actuation.jacobian_every", "must be at least 1".into()));
         }
         plant.allocator.jacobian_every = every;
+        // In paper mode the commanded moment is applied as such; the allocation error is only a
+        // diagnostic there, and its linear prediction saves one moment evaluation per sample.
+        plant.allocator.exact_achieved = actuation == Actuation::Surfaces;
         if !(limit_deg > 0.0 && limit_deg <= 45.0) {
             return Err(inv(
                 "actuation.surface_limit_deg",
