@@ -148,6 +148,15 @@ pub enum CommandSpec {
     },
 }
 
+/// The file's name (for errors) and its text.
+fn read(path: &Path) -> Result<(String, String), ScenarioError> {
+    let file = path.display().to_string();
+    match std::fs::read_to_string(path) {
+        Ok(text) => Ok((file, text)),
+        Err(source) => Err(ScenarioError::Io { file, source }),
+    }
+}
+
 /// Line and column (1-based) of a field in scenario text: the first non-comment occurrence of
 /// `name:` for the path's last segment (searched after its parent's `parent:` when there is one).
 pub fn locate_field(text: &str, field: &str) -> Option<(usize, usize)> {
@@ -462,11 +471,7 @@ impl Scenario {
 
     /// Reads and parses a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            file: file.clone(),
-            source,
-        })?;
+        let (file, text) = read(path)?;
         Self::from_ron(&file, &text)
     }
 
@@ -474,11 +479,7 @@ impl Scenario {
     /// of the offending field. Relative vehicle and aero paths are resolved against the file's
     /// folder.
     pub fn load_and_build(path: &Path) -> Result<(Self, Built), ScenarioError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            file: file.clone(),
-            source,
-        })?;
+        let (file, text) = read(path)?;
         let s = Self::from_ron(&file, &text)?;
         let base = path.parent().unwrap_or(Path::new("."));
         match s.build(&file, base) {
