@@ -520,6 +520,13 @@ impl Scenario {
         if self.sample_time_s > self.duration_s {
             return Err(inv("sample_time_s", "must not exceed duration_s".into()));
         }
+        let samples = self.duration_s / self.sample_time_s;
+        if samples > 1e8 {
+            return Err(inv(
+                "duration_s",
+                format!("{samples:.3e} samples is more than the 1e8 a run keeps metrics for; shorten the run or lengthen sample_time_s"),
+            ));
+        }
         if self.plant_substeps == 0 || self.log_every == 0 {
             return Err(inv(
                 "plant_substeps / log_every",
