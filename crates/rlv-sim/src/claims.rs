@@ -86,20 +86,31 @@ pub fn evaluate(paper: &Summary, smc: &Summary) -> Vec<Claim> {
             .join("; "),
         verdict: verdict(better, 3),
     });
-    let calm = (0..3)
+    let calm_moments = (0..3)
         .filter(|&i| paper.moments[i].peak_first_2s_nm > 2.0 * paper.moments[i].peak_after_5s_nm)
         .count();
+    let calm_rates = (0..3)
+        .filter(|&i| paper.rate_peak_first_2s_radps[i] > 2.0 * paper.rate_peak_after_5s_radps[i])
+        .count();
+    let moments = ["L", "M", "N"].iter().zip(&paper.moments).map(|(n, m)| {
+        format!(
+            "{n}: {:.3e} N·m in 0–2 s vs {:.3e} N·m after 5 s",
+            m.peak_first_2s_nm, m.peak_after_5s_nm
+        )
+    });
+    let rates = ["p", "q", "r"].iter().enumerate().map(|(i, n)| {
+        format!(
+            "{n}: {:.3} °/s in 0–2 s vs {:.3} °/s after 5 s",
+            paper.rate_peak_first_2s_radps[i].to_degrees(),
+            paper.rate_peak_after_5s_radps[i].to_degrees()
+        )
+    });
     out.push(Claim {
         figures: "Figs. 3, 6",
         claim: "Angular rates and control moments vary dramatically at the beginning, then stay within an appropriate range.",
-        criterion: "for each moment, the peak over the first 2 s exceeds twice the peak after 5 s".into(),
-        measured: ["L", "M", "N"]
-            .iter()
-            .zip(&paper.moments)
-            .map(|(n, m)| format!("{n}: {:.3e} N·m in 0–2 s vs {:.3e} N·m after 5 s", m.peak_first_2s_nm, m.peak_after_5s_nm))
-            .collect::<Vec<_>>()
-            .join("; "),
-        verdict: verdict(calm, 3),
+        criterion: "for each rate and each moment, the peak over the first 2 s exceeds twice the peak after 5 s".into(),
+        measured: rates.chain(moments).collect::<Vec<_>>().join("; "),
+        verdict: verdict(calm_moments + calm_rates, 6),
     });
     let est_ok = [&paper.d_omega_estimate, &paper.d_w_estimate]
         .iter()
