@@ -266,8 +266,19 @@ impl RlvPlant {
         input: &RlvInput,
         nominal: bool,
     ) -> Result<Evaluation, DynamicsError> {
-        state::check(x)?;
         let _ = t;
+        self.evaluate_with(x, input, nominal, &Angles::of(x))
+    }
+
+    /// [`RlvPlant::evaluate`] with the state's sines and cosines already computed.
+    fn evaluate_with(
+        &self,
+        x: &State,
+        input: &RlvInput,
+        nominal: bool,
+        angles: &Angles,
+    ) -> Result<Evaluation, DynamicsError> {
+        state::check(x)?;
         let air = self.air_data(x[idx::H], x[idx::V])?;
         let fc = Self::flight_condition(x, air.mach);
         let g = &self.vehicle.geometry;
@@ -313,7 +324,7 @@ impl RlvPlant {
             forces,
             moment,
             generalized_forces,
-            f_omega: self.f_omega_with(x, &forces, &Angles::of(x)),
+            f_omega: self.f_omega_with(x, &forces, angles),
             aero_out_of_range: c.out_of_range,
         })
     }
@@ -386,9 +397,9 @@ impl RlvPlant {
         x: &State,
         input: &RlvInput,
     ) -> Result<(State, Evaluation), DynamicsError> {
-        let ev = self.evaluate(t, x, input, false)?;
-        let mut dx = State::zeros();
         let angles = Angles::of(x);
+        let ev = self.evaluate_with(x, input, false, &angles)?;
+        let mut dx = State::zeros();
         self.translational(x, &ev.forces, &angles, &mut dx);
         let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
         let omega_dot = g_omega_from(angles.alpha, angles.beta) * w

@@ -53,3 +53,16 @@ pub enum ControlError {
         requirement: &'static str,
     },
 }
+
+/// The inverse of a model matrix (G_Ω or F_w), or the error that names it.
+pub(crate) fn invert(
+    m: &cascade_core::Mat3,
+    name: &'static str,
+    t: f64,
+) -> Result<cascade_core::Mat3, cascade_core::BlockError> {
+    m.try_inverse().ok_or(cascade_core::BlockError::Singular {
+        matrix: name,
+        t,
+        hint: "the model matrix must be invertible along the trajectory (for the RLV, |β| < 90°)",
+    })
+}

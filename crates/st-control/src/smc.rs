@@ -12,7 +12,7 @@ use cascade_core::{
 };
 use serde::{Deserialize, Serialize};
 
-use crate::ControlError;
+use crate::{invert, ControlError};
 
 /// Gains of one SMC loop.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -77,12 +77,7 @@ impl<F: CommandFilter> ConventionalSmc<F> {
 
     fn rate_command(&self, y: &CascadeSample, r: &Reference) -> Result<Vec3, BlockError> {
         let sigma = y.omega - r.omega_d;
-        let g_inv = y.terms.g_omega.try_inverse().ok_or(BlockError::Singular {
-            matrix: "G_Ω",
-            t: y.t,
-            hint:
-                "the model matrix must be invertible along the trajectory (for the RLV, |β| < 90°)",
-        })?;
+        let g_inv = invert(&y.terms.g_omega, "G_Ω", y.t)?;
         Ok(g_inv * (r.omega_d_dot - y.terms.f_omega + self.outer.law(&sigma)))
     }
 }
@@ -111,11 +106,7 @@ impl<F: CommandFilter> Controller for ConventionalSmc<F> {
     ) -> Result<ControlOutput, BlockError> {
         let w_d = self.rate_command(y, r)?;
         let (psi, psi_dot) = self.filter.step(&mut st.filter, &w_d, dt);
-        let f_inv = y.terms.f_w.try_inverse().ok_or(BlockError::Singular {
-            matrix: "F_w",
-            t: y.t,
-            hint: "the inertia must be invertible",
-        })?;
+        let f_inv = invert(&y.terms.f_w, "F_w", y.t)?;
         let u = f_inv * (psi_dot - y.terms.g_w * y.w + self.inner.law(&(y.w - psi)));
         Ok(ControlOutput {
             u,

@@ -2,11 +2,11 @@
 
 use cascade_core::{
     over_norm_pow, pow_abs, unit, BlockError, CascadeSample, CommandFilter, ControlOutput,
-    Controller, DisturbanceEstimate, Mat3, Reference, Vec3,
+    Controller, DisturbanceEstimate, Reference, Vec3,
 };
 use serde::{Deserialize, Serialize};
 
-use crate::{ControlError, ReachingGains, SurfaceGains};
+use crate::{invert, ControlError, ReachingGains, SurfaceGains};
 
 /// Which derivative of the fast surface the law uses (paper notes, item 11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -150,14 +150,6 @@ pub struct StState<S> {
     pub filter: S,
     /// The input of the previous sample (for [`AlgebraicLoop::MeasuredRate`] in the inner loop).
     pub last_u: Vec3,
-}
-
-fn invert(m: &Mat3, name: &'static str, t: f64) -> Result<Mat3, BlockError> {
-    m.try_inverse().ok_or(BlockError::Singular {
-        matrix: name,
-        t,
-        hint: "the model matrix must be invertible along the trajectory (for the RLV, |β| < 90°)",
-    })
 }
 
 impl<F: CommandFilter> SuperTwistingCascade<F> {
