@@ -380,7 +380,7 @@ fn report(runs: &BTreeMap<String, Run>, ablation: &Ablation) -> String {
     let (auth, dw_roll) = roll_authority(paper);
     let _ = writeln!(
         s,
-        "Notes on the verdicts. *Estimates:* the attitude-loop disturbance the plant experiences is small (RMS {:.2e} rad/s), and the sampled estimate misses it by {:.2e} rad/s RMS; the causes of that residual have not been separated (the one-step prediction of the Euler-discretized observer (30) is one candidate). The rate-loop estimate tracks a disturbance four orders of magnitude larger to {:.2} %. *Moments:* the controller cancels d_w, which grows over the run, so the late roll and pitch moments exceed the start-up ones. *Elastic modes:* the allocated deflections keep forcing the modes through Eq. (2); the peak |η| over the last 5 s is {} of the peak over the first 5 s. *Surface mode:* the roll authority of ±20° of aileron at the reference condition is {:.2e} N·m, while the roll part of the paper's d_w reaches {:.2e} N·m within the run: `paper-surfaces` saturates from the first sample and tumbles (it stops at t = {:.2} s when |α| reaches 90°), and so does `small-beta0-surfaces`.\n",
+        "Notes on the verdicts. *Estimates:* the attitude-loop disturbance the plant experiences is small (RMS {:.2e} rad/s), and the sampled estimate misses it by {:.2e} rad/s RMS; the causes of that residual have not been separated (the one-step prediction of the Euler-discretized observer (30) is one candidate). The rate-loop estimate tracks a disturbance four orders of magnitude larger to {:.2} %. *Moments:* the controller cancels d_w, which grows over the run, so the late roll and pitch moments exceed the start-up ones. *Elastic modes:* the allocated deflections keep forcing the modes through Eq. (2); the peak |η| over the last 5 s is {} of the peak over the first 5 s. *Surface mode:* the roll authority of ±20° of aileron at the reference condition is {:.2e} N·m, while the roll part of the paper's d_w reaches {:.2e} N·m within the run: `paper-surfaces` saturates from the first sample and loses attitude control ({}), and so does `small-beta0-surfaces` ({}).\n",
         paper.summary.d_omega_estimate.rms_truth,
         paper.summary.d_omega_estimate.rms_error,
         100.0 * paper.summary.d_w_estimate.relative,
@@ -394,7 +394,8 @@ fn report(runs: &BTreeMap<String, Run>, ablation: &Ablation) -> String {
             .join(", "),
         auth,
         dw_roll,
-        runs["paper-surfaces"].summary.simulated_time_s,
+        loss_of_control(&runs["paper-surfaces"]),
+        loss_of_control(&runs["small-beta0-surfaces"]),
     );
     let _ = writeln!(s, "## Metrics\n");
     let _ = writeln!(s, "Settling: the last entry into the ±{}° band; RMS/max error after settling (or over the last quarter when a channel never settles). Moment variation: Σ|Δu| per second after the first second, a chattering index. Estimate errors: RMS ‖d̂ − d‖ from 1 s on, where d is the lumped disturbance the plant actually experienced (Ω̇ − G_Ω w − F_Ω and ẇ − G_w w − F_w u).\n", paper.summary.settle_band_deg);
@@ -489,6 +490,28 @@ const README_PNG: [&str; 2] = ["fig1-attitude", "fig2-tracking-error"];
 
 /// Roll moment of ±(surface limit) aileron at the reference condition (β = 0), N·m, and the
 /// largest roll moment of the paper's d_w over the run, Ixx · d_w,1, N·m.
+/// How a run that lost attitude control ended, for the notes.
+fn loss_of_control(run: &Run) -> String {
+    let m = &run.summary;
+    if m.completed {
+        let rms: Vec<String> = m
+            .channels
+            .iter()
+            .map(|c| format!("{:.0}°", c.rms_error_deg))
+            .collect();
+        format!(
+            "it runs the {:.0} s without holding the attitude: RMS error α/β/μ {}",
+            m.simulated_time_s,
+            rms.join(" / ")
+        )
+    } else {
+        format!(
+            "it leaves the model's valid domain at t = {:.2} s",
+            m.simulated_time_s
+        )
+    }
+}
+
 fn roll_authority(paper: &Run) -> (f64, f64) {
     use rlv_sim::scenario::ActuationSpec;
     let built = match paper.scenario.build("paper", Path::new(".")) {

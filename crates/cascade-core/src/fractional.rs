@@ -23,14 +23,28 @@ pub fn pow_abs(x: f64, a: f64) -> f64 {
     // `as` truncates: the test is "2a is a whole number in range", without a libm call.
     if (0.0..=32.0).contains(&two_a) && (two_a as i32) as f64 == two_a {
         let n = two_a as i32;
-        let whole = x.powi(n / 2);
+        let whole = powi_small(x, n / 2);
         return if n % 2 == 0 { whole } else { whole * x.sqrt() };
     }
     let three_a = 3.0 * a;
     if (0.0..=48.0).contains(&three_a) && (three_a as i32) as f64 == three_a {
-        return x.cbrt().powi(three_a as i32);
+        return powi_small(x.cbrt(), three_a as i32);
     }
     x.powf(a)
+}
+
+/// x^n for n ≥ 0, by multiplication inline for n ≤ 4 (the exponents of the laws here), by
+/// `powi` beyond.
+#[inline]
+fn powi_small(x: f64, n: i32) -> f64 {
+    match n {
+        0 => 1.0,
+        1 => x,
+        2 => x * x,
+        3 => x * x * x,
+        4 => (x * x) * (x * x),
+        _ => x.powi(n),
+    }
 }
 
 /// Element-wise sig^a of a 3-vector.
@@ -54,14 +68,21 @@ pub fn unit(x: &Vec3) -> Vec3 {
 pub fn over_norm_pow(x: &Vec3, a: f64) -> Vec3 {
     let n = x.norm();
     if n == 0.0 || !n.is_finite() {
-        if n.is_infinite() {
-            // Scale first so that the direction survives an infinite norm.
-            let m = x.amax();
-            return over_norm_pow(&(x / m), a) * m.powf(1.0 - a);
-        }
-        return Vec3::zeros();
+        return over_norm_pow_degenerate(x, a, n);
     }
     x / pow_abs(n, a)
+}
+
+/// [`over_norm_pow`] at a zero, infinite or NaN norm (kept out of line: the common path inlines).
+#[cold]
+#[inline(never)]
+fn over_norm_pow_degenerate(x: &Vec3, a: f64, n: f64) -> Vec3 {
+    if n.is_infinite() {
+        // Scale first so that the direction survives an infinite norm.
+        let m = x.amax();
+        return over_norm_pow(&(x / m), a) * m.powf(1.0 - a);
+    }
+    Vec3::zeros()
 }
 
 #[cfg(test)]

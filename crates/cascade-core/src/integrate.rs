@@ -21,6 +21,22 @@ where
     X: Copy + Add<Output = X> + Mul<f64, Output = X>,
 {
     let k1 = f(t, x)?;
+    rk4_step_from(f, t, x, k1, h)
+}
+
+/// [`rk4_step`] with the first stage k₁ = f(t, x) already evaluated by the caller (for
+/// instance with quantities shared with a sample at the same state).
+#[inline]
+pub fn rk4_step_from<X, E>(
+    f: &mut impl FnMut(f64, &X) -> Result<X, E>,
+    t: f64,
+    x: &X,
+    k1: X,
+    h: f64,
+) -> Result<(X, X), E>
+where
+    X: Copy + Add<Output = X> + Mul<f64, Output = X>,
+{
     let k2 = f(t + 0.5 * h, &(*x + k1 * (0.5 * h)))?;
     let k3 = f(t + 0.5 * h, &(*x + k2 * (0.5 * h)))?;
     let k4 = f(t + h, &(*x + k3 * h))?;

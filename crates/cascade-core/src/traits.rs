@@ -4,7 +4,8 @@
 //!
 //! A simulator (or a flight computer) runs, at every sample k with period `dt`:
 //!
-//! 1. `y_k = plant.sample(t_k, x_k)`: measurement and model terms at the sample;
+//! 1. `y_k = plant.sample(t_k, x_k)`: measurement and model terms at the sample (a simulator
+//!    calls `plant.point` once and the `*_at` forms, which share it; see [`Plant`]);
 //! 2. `d̂_k = observer.correct(&mut obs, &y_k, dt)`: the estimate available now;
 //! 3. `out_k = controller.step(&mut ctl, &y_k, &r_k, &d̂_k, dt)`: the input u_k;
 //! 4. `observer.predict(&mut obs, &y_k, &out_k.u, dt)`: advance the observer to t_{k+1};
@@ -18,12 +19,21 @@ use core::ops::{Add, Mul};
 use crate::{BlockError, CascadeSample, ControlOutput, DisturbanceEstimate, Reference, Vec3};
 
 /// A continuous-time plant with a cascade structure (21)–(22).
+///
+/// At a sample the simulator calls [`Plant::point`] once and passes the result to
+/// [`Plant::sample_at`], [`Plant::actuate_at`] and [`Plant::derivative_at`] (the first
+/// integration stage, at the same state), so that what they have in common is evaluated once.
+/// [`Plant::sample`] and [`Plant::actuate`] do both steps for callers that need one of them.
 pub trait Plant {
     /// The continuous state, integrated with a fixed step. Derivatives have the same type.
     type State: Copy + Add<Output = Self::State> + Mul<f64, Output = Self::State>;
     /// What is held constant over one sample (for the RLV: the commanded moment and the
     /// surface deflections chosen for it).
     type Input: Copy;
+    /// What the plant evaluates once at a sampled state and reuses there (for the RLV:
+    /// the state's sines and cosines, the air data and the deflection-independent aerodynamic
+    /// terms). A plant with nothing to share uses `()`.
+    type Point: Copy;
     /// Why an evaluation failed: the state left the model's valid domain, or a value was not
     /// finite. Errors name the quantity and what to change.
     type Error: std::error::Error + Send + Sync + 'static;
@@ -36,19 +46,60 @@ pub trait Plant {
         input: &Self::Input,
     ) -> Result<Self::State, Self::Error>;
 
-    /// What the sampled blocks see at a sample: Ω, w and the known terms of Eqs. (21)–(25).
-    fn sample(&self, t: f64, x: &Self::State) -> Result<CascadeSample, Self::Error>;
+    /// The state-only quantities at (t, x) that the sample, the actuation and the first
+    /// integration stage share. Fails when x is outside the model's domain.
+    fn point(&self, t: f64, x: &Self::State) -> Result<Self::Point, Self::Error>;
+
+    /// What the sampled blocks see at a sample: Ω, w and the known terms of Eqs. (21)–(25);
+    /// `at` is [`Plant::point`] at the same (t, x).
+    fn sample_at(
+        &self,
+        t: f64,
+        x: &Self::State,
+        at: &Self::Point,
+    ) -> Result<CascadeSample, Self::Error>;
 
     /// Turns the controller's input u into what the plant holds over the next sample
     /// (for the RLV, control allocation from moments to surface deflections). `previous` is
-    /// the input held over the last sample, if any (a warm start for iterative allocation).
+    /// the input held over the last sample, if any (a warm start for iterative allocation);
+    /// `at` is [`Plant::point`] at the same (t, x).
+    fn actuate_at(
+        &self,
+        t: f64,
+        x: &Self::State,
+        at: &Self::Point,
+        u: &Vec3,
+        previous: Option<&Self::Input>,
+    ) -> Result<Self::Input, Self::Error>;
+
+    /// The derivative at the sampled state itself, reusing `at` ([`Plant::point`] at the same
+    /// (t, x)). It must equal [`Plant::derivative`] there, which is the default.
+    fn derivative_at(
+        &self,
+        t: f64,
+        x: &Self::State,
+        at: &Self::Point,
+        input: &Self::Input,
+    ) -> Result<Self::State, Self::Error> {
+        let _ = at;
+        self.derivative(t, x, input)
+    }
+
+    /// [`Plant::sample_at`] with the point evaluated here.
+    fn sample(&self, t: f64, x: &Self::State) -> Result<CascadeSample, Self::Error> {
+        self.sample_at(t, x, &self.point(t, x)?)
+    }
+
+    /// [`Plant::actuate_at`] with the point evaluated here.
     fn actuate(
         &self,
         t: f64,
         x: &Self::State,
         u: &Vec3,
         previous: Option<&Self::Input>,
-    ) -> Result<Self::Input, Self::Error>;
+    ) -> Result<Self::Input, Self::Error> {
+        self.actuate_at(t, x, &self.point(t, x)?, u, previous)
+    }
 
     /// The (Ω, w) components of a state, or of a state derivative (Ω̇, ẇ).
     fn cascade_part(&self, x: &Self::State) -> (Vec3, Vec3);

@@ -7,7 +7,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::{AeroData, AeroError, Deflections, FlightCondition, Geometry, Want};
+use crate::{AeroData, AeroError, AeroPoint, Deflections, FlightCondition, Geometry, Want};
 
 /// The aerodynamic moments [L̄, M̄, N̄] in N·m at dynamic pressure `qbar` (Pa), Eqs. (18)–(20),
 /// without elastic increments.
@@ -18,7 +18,18 @@ pub fn moments(
     d: &Deflections,
     qbar: f64,
 ) -> Result<Vector3<f64>, AeroError> {
-    let c = aero.evaluate(geometry, fc, d, Want::Moments)?;
+    moments_at(aero, geometry, &aero.point(fc)?, d, qbar)
+}
+
+/// [`moments`] at a flight condition whose deflection-independent terms are in `at`.
+pub fn moments_at(
+    aero: &AeroData,
+    geometry: &Geometry,
+    at: &AeroPoint,
+    d: &Deflections,
+    qbar: f64,
+) -> Result<Vector3<f64>, AeroError> {
+    let c = aero.evaluate_at(geometry, at, d, Want::Moments)?;
     let qs = qbar * geometry.area_m2;
     Ok(Vector3::new(
         qs * geometry.span_m * c.roll,
@@ -27,11 +38,9 @@ pub fn moments(
     ))
 }
 
-/// Finite-difference step for the effectiveness Jacobian, rad (0.05°).
-const FD_STEP: f64 = 0.05 * core::f64::consts::PI / 180.0;
-
-/// The control effectiveness ∂[L̄, M̄, N̄]/∂[δ_a, δ_f, δ_t] at deflections `d`, N·m/rad
-/// (central differences of step 0.05°). Column k is the moment per radian of surface k.
+/// The control effectiveness ∂[L̄, M̄, N̄]/∂[δ_a, δ_f, δ_t] at deflections `d`, N·m/rad.
+/// Column k is the moment per radian of surface k. From [`AeroData::moment_slopes`]: the exact
+/// derivative of the table interpolant, or central differences for the polynomials.
 pub fn effectiveness(
     aero: &AeroData,
     geometry: &Geometry,
@@ -39,17 +48,51 @@ pub fn effectiveness(
     d: &Deflections,
     qbar: f64,
 ) -> Result<Matrix3<f64>, AeroError> {
-    let mut b = Matrix3::zeros();
-    let base = d.to_array();
-    for k in 0..3 {
-        let (mut plus, mut minus) = (base, base);
-        plus[k] += FD_STEP;
-        minus[k] -= FD_STEP;
-        let mp = moments(aero, geometry, fc, &Deflections::from_array(plus), qbar)?;
-        let mm = moments(aero, geometry, fc, &Deflections::from_array(minus), qbar)?;
-        b.set_column(k, &((mp - mm) / (2.0 * FD_STEP)));
+    effectiveness_at(aero, geometry, &aero.point(fc)?, d, qbar)
+}
+
+/// [`effectiveness`] at a flight condition whose deflection-independent terms are in `at`.
+pub fn effectiveness_at(
+    aero: &AeroData,
+    geometry: &Geometry,
+    at: &AeroPoint,
+    d: &Deflections,
+    qbar: f64,
+) -> Result<Matrix3<f64>, AeroError> {
+    let c = aero.moment_slopes(at, d)?;
+    let qs = qbar * geometry.area_m2;
+    let arm = [geometry.span_m, geometry.chord_m, geometry.span_m];
+    Ok(Matrix3::from_fn(|i, k| qs * arm[i] * c[i][k]))
+}
+
+/// A control effectiveness matrix with its inverse, kept together so that an effectiveness
+/// reused over several allocations is inverted once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Effectiveness {
+    /// ∂[L̄, M̄, N̄]/∂[δ_a, δ_f, δ_t], N·m/rad.
+    pub matrix: Matrix3<f64>,
+    /// Its inverse; `None` when the matrix is singular or nearly so (|det B| below 10⁻⁹ of
+    /// the product of its column norms), and the allocation then solves a regularized least
+    /// squares problem instead.
+    pub inverse: Option<Matrix3<f64>>,
+}
+
+impl Effectiveness {
+    /// No effectiveness (zero matrix, no inverse).
+    pub const ZERO: Effectiveness = Effectiveness {
+        matrix: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        inverse: None,
+    };
+
+    /// The matrix and, when it is well conditioned, its inverse.
+    pub fn new(matrix: Matrix3<f64>) -> Self {
+        let scale: f64 = matrix.column_iter().map(|c| c.norm()).product();
+        let regular = scale > 0.0 && matrix.determinant().abs() > 1e-9 * scale;
+        Self {
+            matrix,
+            inverse: if regular { matrix.try_inverse() } else { None },
+        }
     }
-    Ok(b)
 }
 
 /// The result of one allocation.
@@ -63,8 +106,8 @@ pub struct Allocation {
     pub error: Vector3<f64>,
     /// Which surfaces [δ_a, δ_f, δ_t] sit at a limit.
     pub saturated: [bool; 3],
-    /// The effectiveness matrix used by the last Newton step, N·m/rad.
-    pub effectiveness: Matrix3<f64>,
+    /// The effectiveness used by the last Newton step.
+    pub effectiveness: Effectiveness,
 }
 
 /// Moment-to-deflection allocation within position limits.
@@ -109,42 +152,43 @@ impl Allocator {
         command: &Vector3<f64>,
         start: &Deflections,
     ) -> Result<Allocation, AeroError> {
-        self.allocate_reusing(aero, geometry, fc, qbar, command, start, None)
+        self.allocate_at(aero, geometry, &aero.point(fc)?, qbar, command, start, None)
     }
 
-    /// [`Allocator::allocate`] with an effectiveness matrix to use for the first Newton step
-    /// instead of recomputing it (`None`: compute it).
+    /// [`Allocator::allocate`] at a flight condition whose deflection-independent terms are in
+    /// `at`, with an effectiveness to use for the first Newton step instead of recomputing it
+    /// (`None`: compute it).
     #[allow(clippy::too_many_arguments)]
-    pub fn allocate_reusing(
+    pub fn allocate_at(
         &self,
         aero: &AeroData,
         geometry: &Geometry,
-        fc: &FlightCondition,
+        at: &AeroPoint,
         qbar: f64,
         command: &Vector3<f64>,
         start: &Deflections,
-        effectiveness_hint: Option<&Matrix3<f64>>,
+        effectiveness_hint: Option<&Effectiveness>,
     ) -> Result<Allocation, AeroError> {
         let mut delta = Vector3::from(start.to_array());
         for k in 0..3 {
             delta[k] = delta[k].clamp(-self.limits[k], self.limits[k]);
         }
-        let mut b = Matrix3::zeros();
+        let mut b = Effectiveness::ZERO;
         let mut predicted = *command;
         for it in 0..self.iterations {
             let d = Deflections::from_array(delta.into());
-            let at_start = moments(aero, geometry, fc, &d, qbar)?;
+            let at_start = moments_at(aero, geometry, at, &d, qbar)?;
             b = match (it, effectiveness_hint) {
                 (0, Some(h)) => *h,
-                _ => effectiveness(aero, geometry, fc, &d, qbar)?,
+                _ => Effectiveness::new(effectiveness_at(aero, geometry, at, &d, qbar)?),
             };
             let next = self.constrained_step(&b, command - at_start, delta);
-            predicted = at_start + b * (next - delta);
+            predicted = at_start + b.matrix * (next - delta);
             delta = next;
         }
         let deflections = Deflections::from_array(delta.into());
         let achieved = if self.exact_achieved || self.iterations == 0 {
-            moments(aero, geometry, fc, &deflections, qbar)?
+            moments_at(aero, geometry, at, &deflections, qbar)?
         } else {
             predicted
         };
@@ -158,23 +202,27 @@ impl Allocator {
         })
     }
 
-    /// One Newton step with an active set: surfaces that would pass a limit are fixed there
-    /// and the remaining ones solve the reduced least-squares problem.
+    /// One Newton step on the linear model B Δ = residual within the limits: the unconstrained
+    /// step (B⁻¹ residual, or least squares when B has no usable inverse), then an active set
+    /// that fixes each surface the step would push past its limit and re-solves for the rest.
     fn constrained_step(
         &self,
-        b: &Matrix3<f64>,
+        b: &Effectiveness,
         mut residual: Vector3<f64>,
         mut delta: Vector3<f64>,
     ) -> Vector3<f64> {
         let mut fixed = [false; 3];
-        for _ in 0..3 {
-            let step = masked_least_squares(b, &residual, &fixed);
+        for pass in 0..3 {
+            let step = match (pass, &b.inverse) {
+                (0, Some(inv)) => inv * residual,
+                _ => masked_least_squares(&b.matrix, &residual, &fixed),
+            };
             let trial = delta + step;
             let mut changed = false;
             for k in 0..3 {
                 if !fixed[k] && trial[k].abs() > self.limits[k] {
                     let target = self.limits[k].copysign(trial[k]);
-                    residual -= b.column(k) * (target - delta[k]);
+                    residual -= b.matrix.column(k) * (target - delta[k]);
                     delta[k] = target;
                     fixed[k] = true;
                     changed = true;
@@ -188,22 +236,88 @@ impl Allocator {
     }
 }
 
-/// Least-squares step for the free columns of `b` (fixed columns get a zero step).
+/// Least-squares step for the free columns of `b` (fixed columns get a zero step): the normal
+/// equations of the free columns with a ridge of 10⁻¹² of their largest diagonal (which keeps a
+/// rank-deficient free set solvable), solved in closed form for one, two or three free columns.
 fn masked_least_squares(b: &Matrix3<f64>, r: &Vector3<f64>, fixed: &[bool; 3]) -> Vector3<f64> {
-    let mut bf = *b;
-    for (k, f) in fixed.iter().enumerate() {
-        if *f {
-            bf.column_mut(k).fill(0.0);
+    let mut free = [0usize; 3];
+    let mut m = 0;
+    for (k, _) in fixed.iter().enumerate().filter(|(_, f)| !**f) {
+        free[m] = k;
+        m += 1;
+    }
+    let col = |k: usize| b.column(k);
+    let mut step = Vector3::zeros();
+    match m {
+        0 => {}
+        1 => {
+            let k = free[0];
+            let n = col(k).norm_squared();
+            if n > 0.0 {
+                step[k] = col(k).dot(r) / (n * (1.0 + 1e-12));
+            }
+        }
+        2 => {
+            let (i, k) = (free[0], free[1]);
+            let (a, c) = (col(i).norm_squared(), col(k).norm_squared());
+            let ridge = 1e-12 * a.max(c);
+            let (a, c, off) = (a + ridge, c + ridge, col(i).dot(&col(k)));
+            let det = a * c - off * off;
+            if det > 0.0 {
+                let (ri, rk) = (col(i).dot(r), col(k).dot(r));
+                step[i] = (c * ri - off * rk) / det;
+                step[k] = (a * rk - off * ri) / det;
+            }
+        }
+        _ => {
+            let mut n = b.transpose() * b;
+            let ridge = 1e-12 * n.diagonal().amax();
+            for k in 0..3 {
+                n[(k, k)] += ridge;
+            }
+            if let Some(inv) = n.try_inverse() {
+                step = inv * (b.transpose() * r);
+            }
         }
     }
-    let mut n = bf.transpose() * bf;
-    let scale = n.diagonal().amax().max(1e-300);
-    for (k, f) in fixed.iter().enumerate() {
-        // A fixed column has a zero row and column; a unit diagonal keeps the system regular.
-        // A tiny relative ridge keeps a rank-deficient free set solvable.
-        n[(k, k)] += if *f { scale } else { 1e-12 * scale };
+    step
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The closed-form solves of the free set equal the least-squares solution over the
+        /// free columns (computed here by SVD of the reduced matrix), for every free set.
+        #[test]
+        fn masked_least_squares_solves_the_free_columns(
+            m in prop::array::uniform9(-1e6..1e6f64), r in prop::array::uniform3(-1e6..1e6f64),
+            mask in 0u8..8,
+        ) {
+            let b = Matrix3::from_row_slice(&m);
+            let r = Vector3::from(r);
+            let fixed = [mask & 1 != 0, mask & 2 != 0, mask & 4 != 0];
+            let free: Vec<usize> = (0..3).filter(|k| !fixed[*k]).collect();
+            prop_assume!(!free.is_empty());
+            let reduced = nalgebra::DMatrix::from_fn(3, free.len(), |i, j| b[(i, free[j])]);
+            // Only well-conditioned free sets: the ridge is then negligible.
+            let sv = reduced.singular_values();
+            prop_assume!(sv.min() > 1e-6 * sv.max());
+            let rhs = nalgebra::DVector::from_column_slice(r.as_slice());
+            let expected = reduced.svd(true, true).solve(&rhs, 0.0).unwrap();
+            let got = masked_least_squares(&b, &r, &fixed);
+            for (j, k) in free.iter().enumerate() {
+                let scale = expected.amax().max(1e-300);
+                prop_assert!((got[*k] - expected[j]).abs() <= 1e-6 * scale,
+                    "column {k}: {} vs {}", got[*k], expected[j]);
+            }
+            for k in 0..3 {
+                if fixed[k] {
+                    prop_assert_eq!(got[k], 0.0);
+                }
+            }
+        }
     }
-    n.lu()
-        .solve(&(bf.transpose() * r))
-        .unwrap_or_else(Vector3::zeros)
 }

@@ -307,6 +307,177 @@ impl AeroData {
             want,
         )
     }
+
+    /// The deflection-independent terms at a flight condition, for [`AeroData::evaluate_at`].
+    pub fn point(&self, fc: &FlightCondition) -> Result<AeroPoint, AeroError> {
+        check_condition(fc)?;
+        let mut basic = [0.0; BASIC_TERMS];
+        let terms = Term::ALL.iter().zip(basic.iter_mut());
+        let mut increment_cells_at = None;
+        let out_of_range = match self {
+            AeroData::Polynomials => {
+                for (term, v) in terms {
+                    *v = winged_cone::polynomial(*term, fc.mach, fc.alpha, 0.0);
+                }
+                false
+            }
+            AeroData::Tables(t) => match basic_cells(t, fc).filter(|_| t.shared_grids()) {
+                Some((cells, outside)) => {
+                    for (term, v) in terms {
+                        *v = t.table(*term).interpolate_located(&cells);
+                    }
+                    increment_cells_at = Some(increment_cells(t, fc));
+                    outside
+                }
+                None => {
+                    let mut src = Generic {
+                        data: self,
+                        mach: fc.mach,
+                        alpha: fc.alpha,
+                        oor: false,
+                    };
+                    for (term, v) in terms {
+                        *v = src.basic(*term)?;
+                    }
+                    src.oor
+                }
+            },
+        };
+        Ok(AeroPoint {
+            fc: *fc,
+            basic,
+            out_of_range,
+            increment_cells: increment_cells_at,
+        })
+    }
+
+    /// [`AeroData::evaluate`] at a flight condition whose deflection-independent terms are
+    /// already in `at`: only the deflection increments are looked up. The result is the same,
+    /// to the last bit, as [`AeroData::evaluate`] at `at.condition()`.
+    pub fn evaluate_at(
+        &self,
+        geometry: &Geometry,
+        at: &AeroPoint,
+        d: &Deflections,
+        want: Want,
+    ) -> Result<Coefficients, AeroError> {
+        let fc = &at.fc;
+        if let AeroData::Tables(t) = self {
+            if let Some(grid) = GridTerms::at_point(t, at, d) {
+                return build(&mut AtPoint { at, inner: grid }, geometry, fc, d, want);
+            }
+        }
+        let inner = Generic {
+            data: self,
+            mach: fc.mach,
+            alpha: fc.alpha,
+            oor: false,
+        };
+        build(&mut AtPoint { at, inner }, geometry, fc, d, want)
+    }
+}
+
+impl AeroData {
+    /// ∂[C_l, C_m, C_n]/∂[δ_a, δ_f, δ_t] at a point and deflections, per rad (rows: moments,
+    /// columns: surfaces). Tables on the shared grid give the exact derivative of their
+    /// interpolant (one-sided at a breakpoint, 0 beyond a clamped grid); the polynomials and
+    /// other tables give central differences of step [`SLOPE_FD_STEP`]. Only the deflection
+    /// increments depend on δ, so the basic terms of `at` are not needed.
+    pub fn moment_slopes(
+        &self,
+        at: &AeroPoint,
+        d: &Deflections,
+    ) -> Result<[[f64; 3]; 3], AeroError> {
+        let fc = &at.fc;
+        if let AeroData::Tables(t) = self {
+            if let Some(mut grid) = GridTerms::at_point(t, at, d) {
+                return slopes(&mut grid, d).map_err(Into::into);
+            }
+        }
+        let mut generic = Generic {
+            data: self,
+            mach: fc.mach,
+            alpha: fc.alpha,
+            oor: false,
+        };
+        slopes(&mut generic, d)
+    }
+}
+
+/// The moment slopes of the build-up: C = E(δ_RE) ± E(δ_LE) [+ R(δ_r)] with δ_RE = δ_f + δ_a
+/// and δ_LE = δ_f − δ_a.
+#[inline]
+fn slopes<S: TermSource>(s: &mut S, d: &Deflections) -> Result<[[f64; 3]; 3], S::Error> {
+    let (re, le, rud) = (d.flap + d.aileron, d.flap - d.aileron, d.tail);
+    let rows = [
+        (Term::CRollElevon, -1.0, Some(Term::CRollRudder)),
+        (Term::CmElevon, 1.0, None),
+        (Term::CnElevon, -1.0, Some(Term::CnRudder)),
+    ];
+    let mut out = [[0.0; 3]; 3];
+    for (row, (elevon, sign, rudder)) in out.iter_mut().zip(rows) {
+        let r = s.increment_slope(elevon, 0, re)?;
+        let l = s.increment_slope(elevon, 1, le)?;
+        row[0] = r - sign * l;
+        row[1] = r + sign * l;
+        if let Some(term) = rudder {
+            row[2] = s.increment_slope(term, 2, rud)?;
+        }
+    }
+    Ok(out)
+}
+
+/// Number of deflection-independent terms (the first entries of [`Term::ALL`]).
+const BASIC_TERMS: usize = Term::ClElevon as usize;
+
+/// The deflection-independent terms of the coefficient build-up (CL_α, CD_α, Cm_α, the β and
+/// rate derivatives) at one flight condition, evaluated once so that evaluations at several
+/// deflection sets at that condition (a model sample, an allocation and its finite-difference
+/// effectiveness, the first integration stage) look up only the deflection increments.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroPoint {
+    fc: FlightCondition,
+    basic: [f64; BASIC_TERMS],
+    out_of_range: bool,
+    /// Mach and α located on the increment grid, for tables on shared grids.
+    increment_cells: Option<[table::Located; 2]>,
+}
+
+impl AeroPoint {
+    /// The flight condition the terms were evaluated at.
+    pub fn condition(&self) -> &FlightCondition {
+        &self.fc
+    }
+}
+
+/// A term source with the basic terms taken from an [`AeroPoint`].
+struct AtPoint<'a, S> {
+    at: &'a AeroPoint,
+    inner: S,
+}
+
+impl<S: TermSource> TermSource for AtPoint<'_, S> {
+    type Error = S::Error;
+    #[inline]
+    fn basic(&mut self, term: Term) -> Result<f64, Self::Error> {
+        Ok(self.at.basic[term as usize])
+    }
+    #[inline]
+    fn increment(&mut self, term: Term, surface: usize, delta: f64) -> Result<f64, Self::Error> {
+        self.inner.increment(term, surface, delta)
+    }
+    #[inline]
+    fn increment_slope(
+        &mut self,
+        term: Term,
+        surface: usize,
+        delta: f64,
+    ) -> Result<f64, Self::Error> {
+        self.inner.increment_slope(term, surface, delta)
+    }
+    fn out_of_range(&self) -> bool {
+        self.at.out_of_range || self.inner.out_of_range()
+    }
 }
 
 /// Which coefficients to evaluate.
@@ -331,8 +502,19 @@ trait TermSource {
     fn basic(&mut self, term: Term) -> Result<f64, Self::Error>;
     /// `surface`: 0 right elevon, 1 left elevon, 2 rudder.
     fn increment(&mut self, term: Term, surface: usize, delta: f64) -> Result<f64, Self::Error>;
+    /// ∂/∂δ of [`TermSource::increment`], per rad.
+    fn increment_slope(
+        &mut self,
+        term: Term,
+        surface: usize,
+        delta: f64,
+    ) -> Result<f64, Self::Error>;
     fn out_of_range(&self) -> bool;
 }
+
+/// Finite-difference step for slopes of terms that are not tables on the shared grid, rad
+/// (0.05°).
+pub const SLOPE_FD_STEP: f64 = 0.05 * core::f64::consts::PI / 180.0;
 
 impl From<core::convert::Infallible> for AeroError {
     fn from(never: core::convert::Infallible) -> Self {
@@ -359,6 +541,17 @@ impl TermSource for Generic<'_> {
         self.oor |= o;
         Ok(v)
     }
+    fn increment_slope(
+        &mut self,
+        term: Term,
+        _surface: usize,
+        delta: f64,
+    ) -> Result<f64, AeroError> {
+        let h = SLOPE_FD_STEP;
+        let (plus, _) = self.data.term(term, self.mach, self.alpha, delta + h)?;
+        let (minus, _) = self.data.term(term, self.mach, self.alpha, delta - h)?;
+        Ok((plus - minus) / (2.0 * h))
+    }
     fn out_of_range(&self) -> bool {
         self.oor
     }
@@ -375,26 +568,38 @@ struct GridTerms<'a> {
 impl<'a> GridTerms<'a> {
     /// None when the grids are not shared, or a query is off-grid under an `Error` policy
     /// (the generic path then reports it).
+    #[inline(always)]
     fn new(set: &'a TableSet, fc: &FlightCondition, d: &Deflections) -> Option<Self> {
         if !set.shared_grids() {
             return None;
         }
-        let (b, i) = (set.table(Term::ClAlpha), set.table(Term::ClElevon));
-        let (pb, pi) = (b.policy(), i.policy());
-        let basic = [
-            b.axes()[0].locate_point(fc.mach, pb),
-            b.axes()[1].locate_point(fc.alpha, pb),
+        Self::with_cells(set, basic_cells(set, fc)?, increment_cells(set, fc), d)
+    }
+
+    /// A source at a point whose basic terms and increment-grid (Mach, α) cells are known:
+    /// only the deflections are located, and `basic` must not be called ([`AtPoint`] answers
+    /// it).
+    #[inline(always)]
+    fn at_point(set: &'a TableSet, at: &AeroPoint, d: &Deflections) -> Option<Self> {
+        Self::with_cells(set, (UNLOCATED, false), at.increment_cells?, d)
+    }
+
+    #[inline(always)]
+    fn with_cells(
+        set: &'a TableSet,
+        (basic, oor_b): ([table::Located; 2], bool),
+        [m, a]: [table::Located; 2],
+        d: &Deflections,
+    ) -> Option<Self> {
+        let pi = set.table(Term::ClElevon).policy();
+        let d_axis = &set.table(Term::ClElevon).axes()[2];
+        let inc = [
+            [m, a, d_axis.locate_point(d.flap + d.aileron, pi)],
+            [m, a, d_axis.locate_point(d.flap - d.aileron, pi)],
+            [m, a, d_axis.locate_point(d.tail, pi)],
         ];
-        let (m, a) = (
-            i.axes()[0].locate_point(fc.mach, pi),
-            i.axes()[1].locate_point(fc.alpha, pi),
-        );
-        let deltas = [d.flap + d.aileron, d.flap - d.aileron, d.tail];
-        let inc = deltas.map(|x| [m, a, i.axes()[2].locate_point(x, pi)]);
-        let outside = |l: &[table::Located]| l.iter().any(|l| l.outside);
-        let oor_b = outside(&basic);
-        let oor_i = inc.iter().any(|l| outside(l));
-        if (oor_b && pb == table::OutOfRange::Error) || (oor_i && pi == table::OutOfRange::Error) {
+        let oor_i = inc.iter().any(|l| l.iter().any(|l| l.outside));
+        if oor_i && pi == table::OutOfRange::Error {
             return None;
         }
         Some(Self {
@@ -406,6 +611,41 @@ impl<'a> GridTerms<'a> {
     }
 }
 
+/// Mach and α located on the increment tables' shared grid (off-grid flags inside).
+#[inline(always)]
+fn increment_cells(set: &TableSet, fc: &FlightCondition) -> [table::Located; 2] {
+    let i = set.table(Term::ClElevon);
+    let pi = i.policy();
+    [
+        i.axes()[0].locate_point(fc.mach, pi),
+        i.axes()[1].locate_point(fc.alpha, pi),
+    ]
+}
+
+/// Placeholder cells for a [`GridTerms`] whose basic terms come from elsewhere.
+const UNLOCATED: [table::Located; 2] = [table::Located {
+    index: 0,
+    frac: 0.0,
+    outside: false,
+}; 2];
+
+/// Mach and α located on the basic tables' shared grid, and whether either is off-grid; None
+/// when off-grid under an `Error` policy (the generic path then reports it).
+#[inline(always)]
+fn basic_cells(set: &TableSet, fc: &FlightCondition) -> Option<([table::Located; 2], bool)> {
+    let b = set.table(Term::ClAlpha);
+    let pb = b.policy();
+    let cells = [
+        b.axes()[0].locate_point(fc.mach, pb),
+        b.axes()[1].locate_point(fc.alpha, pb),
+    ];
+    let outside = cells.iter().any(|l| l.outside);
+    if outside && pb == table::OutOfRange::Error {
+        return None;
+    }
+    Some((cells, outside))
+}
+
 impl TermSource for GridTerms<'_> {
     type Error = core::convert::Infallible;
     #[inline]
@@ -415,6 +655,20 @@ impl TermSource for GridTerms<'_> {
     #[inline]
     fn increment(&mut self, term: Term, surface: usize, _delta: f64) -> Result<f64, Self::Error> {
         Ok(self.set.table(term).interpolate_located(&self.inc[surface]))
+    }
+    #[inline]
+    fn increment_slope(
+        &mut self,
+        term: Term,
+        surface: usize,
+        _delta: f64,
+    ) -> Result<f64, Self::Error> {
+        // Shared grids have three-axis increment tables (checked at load).
+        Ok(self
+            .set
+            .table(term)
+            .slope_last_axis(&self.inc[surface])
+            .unwrap_or(0.0))
     }
     fn out_of_range(&self) -> bool {
         self.oor
@@ -431,7 +685,7 @@ fn build<S: TermSource>(
     build_with(s, geometry, fc, d, want).map_err(Into::into)
 }
 
-#[inline]
+#[inline(always)]
 fn build_with<S: TermSource>(
     s: &mut S,
     geometry: &Geometry,

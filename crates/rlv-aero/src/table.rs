@@ -331,6 +331,32 @@ impl Table {
         value
     }
 
+    /// The derivative along the last axis of the trilinear interpolant at coordinates already
+    /// located on this table's three axes: exact inside a cell, the slope of the lower-index
+    /// cell at a breakpoint, the end cell's slope when extrapolating, and 0 beyond a clamped
+    /// grid (where the interpolant is constant). None for tables with other than three axes.
+    #[inline]
+    pub fn slope_last_axis(&self, locs: &[Located; 3]) -> Option<f64> {
+        if self.axes.len() != 3 {
+            return None;
+        }
+        let (a, b, c) = (&locs[0], &locs[1], &locs[2]);
+        if c.outside && self.policy == OutOfRange::Clamp {
+            return Some(0.0);
+        }
+        let (s0, s1) = (self.strides[0], self.strides[1]);
+        let i = a.index * s0 + b.index * s1 + c.index;
+        let v = &self.values;
+        let diff = |j: usize| v[j + 1] - v[j];
+        let plane = |j: usize| {
+            let lo = diff(j);
+            lo + b.frac * (diff(j + s1) - lo)
+        };
+        let lo = plane(i);
+        let p = &self.axes[2].points;
+        Some((lo + a.frac * (plane(i + s0) - lo)) / (p[c.index + 1] - p[c.index]))
+    }
+
     /// Multilinear interpolation at `x` (one coordinate per axis, in the table's units).
     pub fn lookup(&self, x: &[f64]) -> Result<Lookup, TableError> {
         let d = self.axes.len();

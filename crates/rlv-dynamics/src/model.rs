@@ -2,9 +2,9 @@
 //! elastic Eq. (1), and the control-oriented terms (21)–(25).
 
 use cascade_core::{CascadeSample, CascadeTerms, Mat3, Plant, Vec3};
-use rlv_aero::allocation::Allocator;
+use rlv_aero::allocation::{Allocator, Effectiveness};
 use rlv_aero::atmosphere::Atmosphere;
-use rlv_aero::{AeroData, Deflections, FlightCondition, Want};
+use rlv_aero::{AeroData, AeroPoint, Coefficients, Deflections, FlightCondition, Want};
 
 use crate::state::{self, idx, State};
 use crate::{DynamicsError, Vehicle};
@@ -88,9 +88,9 @@ pub struct RlvInput {
     pub saturated: [bool; 3],
     /// Commanded minus rigid aerodynamic moment at the allocated deflections, N·m.
     pub allocation_error: Vec3,
-    /// The control effectiveness the allocation used, N·m/rad, and how many allocations ago it
-    /// was computed (for [`Allocator::jacobian_every`]).
-    pub effectiveness: (Mat3, u32),
+    /// The control effectiveness the allocation used (with its inverse), and how many
+    /// allocations ago it was computed (for [`Allocator::jacobian_every`]).
+    pub effectiveness: (Effectiveness, u32),
 }
 
 impl RlvInput {
@@ -104,10 +104,7 @@ impl RlvInput {
         },
         saturated: [false; 3],
         allocation_error: Vec3::new(0.0, 0.0, 0.0),
-        effectiveness: (
-            Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-            u32::MAX,
-        ),
+        effectiveness: (Effectiveness::ZERO, u32::MAX),
     };
 }
 
@@ -164,7 +161,25 @@ impl Angles {
     }
 }
 
+/// What the RLV plant evaluates once at a sampled state ([`Plant::point`]): the state's sines
+/// and cosines, the air data and the deflection-independent aerodynamic terms, shared by the
+/// model terms of the sample, the allocation and the first RK4 stage.
+#[derive(Debug, Clone, Copy)]
+pub struct RlvPoint {
+    angles: Angles,
+    air: AirData,
+    aero: AeroPoint,
+}
+
+impl RlvPoint {
+    /// The air data at the point.
+    pub fn air(&self) -> &AirData {
+        &self.air
+    }
+}
+
 /// The aeroservoelastic RLV as a [`Plant`].
+
 #[derive(Debug, Clone)]
 pub struct RlvPlant {
     /// The nominal vehicle (what the model terms use).
@@ -271,6 +286,7 @@ impl RlvPlant {
     }
 
     /// [`RlvPlant::evaluate`] with the state's sines and cosines already computed.
+    #[inline]
     fn evaluate_with(
         &self,
         x: &State,
@@ -281,13 +297,51 @@ impl RlvPlant {
         state::check(x)?;
         let air = self.air_data(x[idx::H], x[idx::V])?;
         let fc = Self::flight_condition(x, air.mach);
-        let g = &self.vehicle.geometry;
-        // Paper actuation applies the commanded moment: the moment coefficients are not needed.
-        let want = match self.actuation {
+        let c = self
+            .aero
+            .evaluate(&self.vehicle.geometry, &fc, &input.deflections, self.want())?;
+        Ok(self.evaluation_from(x, input, nominal, angles, air, &c))
+    }
+
+    /// [`RlvPlant::evaluate`] at the state of a [`RlvPoint`] (already checked).
+    #[inline]
+    fn evaluate_at(
+        &self,
+        x: &State,
+        at: &RlvPoint,
+        input: &RlvInput,
+        nominal: bool,
+    ) -> Result<Evaluation, DynamicsError> {
+        let c = self.aero.evaluate_at(
+            &self.vehicle.geometry,
+            &at.aero,
+            &input.deflections,
+            self.want(),
+        )?;
+        Ok(self.evaluation_from(x, input, nominal, &at.angles, at.air, &c))
+    }
+
+    /// The coefficients the derivative needs: paper actuation applies the commanded moment,
+    /// so the moment coefficients are not evaluated.
+    fn want(&self) -> Want {
+        match self.actuation {
             Actuation::Paper => Want::Forces,
             Actuation::Surfaces => Want::All,
-        };
-        let c = self.aero.evaluate(g, &fc, &input.deflections, want)?;
+        }
+    }
+
+    /// Forces, moments and generalized forces from the coefficients at a state.
+    #[inline]
+    fn evaluation_from(
+        &self,
+        x: &State,
+        input: &RlvInput,
+        nominal: bool,
+        angles: &Angles,
+        air: AirData,
+        c: &Coefficients,
+    ) -> Evaluation {
+        let g = &self.vehicle.geometry;
         let eta = [x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]];
         let inc = self.vehicle.elastic.increments(&eta);
         let s = if nominal {
@@ -319,32 +373,48 @@ impl RlvPlant {
             &input.deflections,
             &eta,
         );
-        Ok(Evaluation {
+        Evaluation {
             air,
             forces,
             moment,
             generalized_forces,
             f_omega: self.f_omega_with(x, &forces, angles),
             aero_out_of_range: c.out_of_range,
-        })
+        }
     }
 
-    /// Nominal lift and side force (with elastic increments) at a state, N; drag is not needed
+    /// Nominal lift and side force (with elastic increments) at a point, N; drag is not needed
     /// by the model terms and is left at 0.
-    fn nominal_forces(&self, x: &State, input: &RlvInput) -> Result<Vec3, DynamicsError> {
-        state::check(x)?;
-        let air = self.air_data(x[idx::H], x[idx::V])?;
-        let fc = Self::flight_condition(x, air.mach);
+    #[inline]
+    fn nominal_forces(
+        &self,
+        x: &State,
+        at: &RlvPoint,
+        deflections: &Deflections,
+    ) -> Result<Vec3, DynamicsError> {
         let g = &self.vehicle.geometry;
         let c = self
             .aero
-            .evaluate(g, &fc, &input.deflections, Want::LiftAndSide)?;
+            .evaluate_at(g, &at.aero, deflections, Want::LiftAndSide)?;
         let inc = self
             .vehicle
             .elastic
             .increments(&[x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]]);
-        let qs = air.qbar * g.area_m2;
+        let qs = at.air.qbar * g.area_m2;
         Ok(Vec3::new(qs * (c.lift + inc.lift), 0.0, qs * c.side))
+    }
+
+    /// The state-only quantities at `x` shared by the sample, the allocation and the first
+    /// integration stage ([`Plant::point`]).
+    pub fn point_at(&self, x: &State) -> Result<RlvPoint, DynamicsError> {
+        state::check(x)?;
+        let air = self.air_data(x[idx::H], x[idx::V])?;
+        let aero = self.aero.point(&Self::flight_condition(x, air.mach))?;
+        Ok(RlvPoint {
+            angles: Angles::of(x),
+            air,
+            aero,
+        })
     }
 
     fn gravity(&self, h: f64) -> (f64, f64) {
@@ -379,9 +449,12 @@ impl RlvPlant {
         if a == 0.0 {
             return Vec3::zeros();
         }
-        let pi = core::f64::consts::PI;
-        let (s100, c100) = (pi * t / 100.0).sin_cos();
-        let (s125, c125) = (pi * t / 125.0).sin_cos();
+        // sin and cos of πt/100 = 5θ and πt/125 = 4θ with θ = πt/500, from one sincos:
+        // (cos θ + i sin θ)^4 and ^5.
+        let (s1, c1) = (core::f64::consts::PI * t / 500.0).sin_cos();
+        let (c2, s2) = (c1 * c1 - s1 * s1, 2.0 * s1 * c1);
+        let (c125, s125) = (c2 * c2 - s2 * s2, 2.0 * s2 * c2);
+        let (c100, s100) = (c125 * c1 - s125 * s1, s125 * c1 + c125 * s1);
         let i = &self.vehicle.inertia;
         Vec3::new(
             a * (1.0 + s100 + s125) / i[(0, 0)],
@@ -391,6 +464,7 @@ impl RlvPlant {
     }
 
     /// The derivative with its intermediate evaluation.
+    #[inline]
     pub fn derivative_with(
         &self,
         t: f64,
@@ -399,8 +473,20 @@ impl RlvPlant {
     ) -> Result<(State, Evaluation), DynamicsError> {
         let angles = Angles::of(x);
         let ev = self.evaluate_with(x, input, false, &angles)?;
+        Ok((self.derivative_from(t, x, &angles, &ev)?, ev))
+    }
+
+    /// The derivative from the evaluation at a state.
+    #[inline]
+    fn derivative_from(
+        &self,
+        t: f64,
+        x: &State,
+        angles: &Angles,
+        ev: &Evaluation,
+    ) -> Result<State, DynamicsError> {
         let mut dx = State::zeros();
-        self.translational(x, &ev.forces, &angles, &mut dx);
+        self.translational(x, &ev.forces, angles, &mut dx);
         let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
         let omega_dot = g_omega_from(angles.alpha, angles.beta) * w
             + ev.f_omega * (1.0 + self.perturbations.f_omega_fraction);
@@ -417,13 +503,17 @@ impl RlvPlant {
                 - 2.0 * mode.damping * mode.frequency * eta_dot
                 - mode.frequency * mode.frequency * eta;
         }
-        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
-            return Err(DynamicsError::NonFinite {
-                quantity: state::NAMES[i],
-                value: dx[i],
-            });
+        // One sum finds a NaN or an infinity anywhere (a sum of finite values that overflows
+        // is searched and passes).
+        if !dx.sum().is_finite() {
+            if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+                return Err(DynamicsError::NonFinite {
+                    quantity: state::NAMES[i],
+                    value: dx[i],
+                });
+            }
         }
-        Ok((dx, ev))
+        Ok(dx)
     }
 
     /// Eqs. (3)–(8), with latitude used consistently (paper notes, item 1) and the Earth-rotation
@@ -454,16 +544,21 @@ impl RlvPlant {
         x: &State,
         deflections: &Deflections,
     ) -> Result<CascadeTerms, DynamicsError> {
-        let input = RlvInput {
-            deflections: *deflections,
-            ..RlvInput::ZERO
-        };
-        let ev = self.nominal_forces(x, &input)?;
+        self.terms_at(x, &self.point_at(x)?, deflections)
+    }
+
+    #[inline]
+    fn terms_at(
+        &self,
+        x: &State,
+        at: &RlvPoint,
+        deflections: &Deflections,
+    ) -> Result<CascadeTerms, DynamicsError> {
+        let forces = self.nominal_forces(x, at, deflections)?;
         let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
-        let angles = Angles::of(x);
         Ok(CascadeTerms {
-            g_omega: g_omega_from(angles.alpha, angles.beta),
-            f_omega: self.f_omega_with(x, &ev, &angles),
+            g_omega: g_omega_from(at.angles.alpha, at.angles.beta),
+            f_omega: self.f_omega_with(x, &forces, &at.angles),
             g_w: -self.inertia_inv * cross_matrix(&w) * self.vehicle.inertia,
             f_w: self.inertia_inv,
         })
@@ -499,14 +594,21 @@ pub fn cross_matrix(w: &Vec3) -> Mat3 {
 impl Plant for RlvPlant {
     type State = State;
     type Input = RlvInput;
+    type Point = RlvPoint;
     type Error = DynamicsError;
 
     fn derivative(&self, t: f64, x: &State, input: &RlvInput) -> Result<State, DynamicsError> {
-        self.derivative_with(t, x, input).map(|(dx, _)| dx)
+        let angles = Angles::of(x);
+        let ev = self.evaluate_with(x, input, false, &angles)?;
+        self.derivative_from(t, x, &angles, &ev)
     }
 
-    fn sample(&self, t: f64, x: &State) -> Result<CascadeSample, DynamicsError> {
-        let terms = self.terms_with(x, &Deflections::default())?;
+    fn point(&self, _t: f64, x: &State) -> Result<RlvPoint, DynamicsError> {
+        self.point_at(x)
+    }
+
+    fn sample_at(&self, t: f64, x: &State, at: &RlvPoint) -> Result<CascadeSample, DynamicsError> {
+        let terms = self.terms_at(x, at, &Deflections::default())?;
         Ok(CascadeSample {
             t,
             omega: Vec3::new(x[idx::ALPHA], x[idx::BETA], x[idx::MU]),
@@ -515,10 +617,11 @@ impl Plant for RlvPlant {
         })
     }
 
-    fn actuate(
+    fn actuate_at(
         &self,
         _t: f64,
         x: &State,
+        at: &RlvPoint,
         u: &Vec3,
         previous: Option<&RlvInput>,
     ) -> Result<RlvInput, DynamicsError> {
@@ -528,12 +631,11 @@ impl Plant for RlvPlant {
                 value: u.amax(),
             });
         }
-        let air = self.air_data(x[idx::H], x[idx::V])?;
-        let fc = Self::flight_condition(x, air.mach);
         let g = &self.vehicle.geometry;
         let eta = [x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]];
         let inc = self.vehicle.elastic.increments(&eta);
-        let qs = air.qbar * g.area_m2;
+        let qbar = at.air.qbar;
+        let qs = qbar * g.area_m2;
         // The rigid aerodynamic moment must supply the command less the elastic increment.
         let rigid = u - Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0);
         let start = previous.map(|p| p.deflections).unwrap_or_default();
@@ -543,7 +645,7 @@ impl Plant for RlvPlant {
         let hint = reuse.as_ref().map(|r| &r.0);
         let a = self
             .allocator
-            .allocate_reusing(&self.aero, g, &fc, air.qbar, &rigid, &start, hint)?;
+            .allocate_at(&self.aero, g, &at.aero, qbar, &rigid, &start, hint)?;
         Ok(RlvInput {
             moment: *u,
             deflections: a.deflections,
@@ -551,6 +653,17 @@ impl Plant for RlvPlant {
             allocation_error: a.error,
             effectiveness: (a.effectiveness, reuse.map_or(0, |(_, age)| age + 1)),
         })
+    }
+
+    fn derivative_at(
+        &self,
+        t: f64,
+        x: &State,
+        at: &RlvPoint,
+        input: &RlvInput,
+    ) -> Result<State, DynamicsError> {
+        let ev = self.evaluate_at(x, at, input, false)?;
+        self.derivative_from(t, x, &at.angles, &ev)
     }
 
     fn cascade_part(&self, x: &State) -> (Vec3, Vec3) {

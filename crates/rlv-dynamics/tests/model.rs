@@ -238,3 +238,66 @@ fn vehicle_units_are_converted_once_at_load() {
     let w = Vehicle::from_ron("si.ron", &si).unwrap();
     assert!((w.inertia - v.inertia).norm() < 1e-6 && (w.mass - v.mass).abs() < 1e-9);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// What the simulator computes through `Plant::point` (the sample's model terms, the
+    /// allocation, the first RK4 stage) is what the stand-alone calls compute, to the last bit,
+    /// in both actuation modes and with the true-plant perturbations on.
+    #[test]
+    fn evaluations_at_a_point_equal_the_stand_alone_calls(x in random_state(),
+        u in prop::array::uniform3(-3e6..3e6f64), d in prop::array::uniform3(-0.3..0.3f64),
+        t in 0.0..40.0f64) {
+        for actuation in [Actuation::Paper, Actuation::Surfaces] {
+            let mut p = plant();
+            p.actuation = actuation;
+            p.allocator.jacobian_every = 3;
+            p.set_perturbations(rlv_dynamics::Perturbations {
+                f_omega_fraction: 0.1,
+                d_w_amplitude: rlv_dynamics::Perturbations::PAPER_D_W_AMPLITUDE,
+                inertia_scale: [1.1, 0.9, 1.05],
+                aero_scale: [0.9, 1.1, 0.95, 1.05, 0.9, 1.1],
+            });
+            let at = p.point(t, &x).unwrap();
+            prop_assert_eq!(p.sample_at(t, &x, &at).unwrap(), p.sample(t, &x).unwrap());
+            let previous = RlvInput {
+                deflections: Deflections::from_array(d),
+                ..p.actuate(t, &x, &Vec3::from(u), None).unwrap()
+            };
+            let u = Vec3::from(u) * 0.9;
+            let held = p.actuate(t, &x, &u, Some(&previous)).unwrap();
+            prop_assert_eq!(p.actuate_at(t, &x, &at, &u, Some(&previous)).unwrap(), held);
+            prop_assert_eq!(p.derivative_at(t, &x, &at, &held).unwrap(),
+                p.derivative(t, &x, &held).unwrap());
+        }
+    }
+}
+
+/// The paper's d_w of Section 4.1 (computed from one sincos and angle multiplication) against
+/// its formula with the sines and cosines of πt/100 and πt/125 evaluated directly.
+#[test]
+fn paper_d_w_matches_its_formula() {
+    let mut p = plant();
+    let a = rlv_dynamics::Perturbations::PAPER_D_W_AMPLITUDE;
+    p.set_perturbations(rlv_dynamics::Perturbations {
+        d_w_amplitude: a,
+        ..rlv_dynamics::Perturbations::NONE
+    });
+    let i = p.vehicle.inertia;
+    let pi = core::f64::consts::PI;
+    for k in 0..=4000 {
+        let t = k as f64 * 0.05;
+        let (s100, c100) = (pi * t / 100.0).sin_cos();
+        let (s125, c125) = (pi * t / 125.0).sin_cos();
+        let direct = Vec3::new(
+            a * (1.0 + s100 + s125) / i[(0, 0)],
+            a * (1.0 + s100 + c125) / i[(1, 1)],
+            a * (1.0 + c100 + s125) / i[(2, 2)],
+        );
+        let d = p.paper_d_w(t);
+        assert!(
+            (d - direct).norm() <= 1e-13 * direct.norm(),
+            "t = {t}: {d} vs {direct}"
+        );
+    }
+}

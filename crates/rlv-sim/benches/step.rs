@@ -65,16 +65,28 @@ fn benches(c: &mut Criterion) {
             })
         });
     }
-    c.bench_function("plant sample (model terms)", |bench| {
-        bench.iter(|| black_box(b.plant.sample(black_box(0.1), black_box(&x)).unwrap()))
-    });
-    c.bench_function("allocation", |bench| {
+    let at = b.plant.point(0.1, &x).expect("point");
+    c.bench_function(
+        "plant point (shared by sample, allocation, first stage)",
+        |bench| bench.iter(|| black_box(b.plant.point(black_box(0.1), black_box(&x)).unwrap())),
+    );
+    c.bench_function("plant sample at the point (model terms)", |bench| {
         bench.iter(|| {
             black_box(
                 b.plant
-                    .actuate(
+                    .sample_at(black_box(0.1), black_box(&x), black_box(&at))
+                    .unwrap(),
+            )
+        })
+    });
+    c.bench_function("allocation at the point", |bench| {
+        bench.iter(|| {
+            black_box(
+                b.plant
+                    .actuate_at(
                         0.1,
                         black_box(&x),
+                        black_box(&at),
                         &cascade_core::Vec3::new(1e5, -2e5, 3e5),
                         Some(&input),
                     )
@@ -82,6 +94,43 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
+    c.bench_function("first RK4 stage at the point", |bench| {
+        bench.iter(|| {
+            black_box(
+                b.plant
+                    .derivative_at(black_box(0.1), black_box(&x), black_box(&at), &input)
+                    .unwrap(),
+            )
+        })
+    });
+    {
+        use cascade_core::{Controller, Observer};
+        use rlv_sim::engine::Commands;
+        let y = b.plant.sample_at(0.1, &x, &at).expect("sample");
+        let r = b.commands.reference(0.1);
+        let obs0 = b.observer.init(&y);
+        let d = b.observer.correct(&mut obs0.clone(), &y, 1e-3);
+        let ctl0 = b.controller.init(&y, &r, &d).expect("controller starts");
+        let u = cascade_core::Vec3::new(1e5, -2e5, 3e5);
+        c.bench_function("observer correct + predict", |bench| {
+            let mut o = obs0.clone();
+            bench.iter(|| {
+                let e = b.observer.correct(&mut o, black_box(&y), 1e-3);
+                b.observer.predict(&mut o, black_box(&y), &u, 1e-3);
+                black_box(e)
+            })
+        });
+        c.bench_function("controller step (with the command filter)", |bench| {
+            let mut st = ctl0.clone();
+            bench.iter(|| {
+                black_box(
+                    b.controller
+                        .step(&mut st, black_box(&y), black_box(&r), black_box(&d), 1e-3)
+                        .unwrap(),
+                )
+            })
+        });
+    }
     let mut short = s.clone();
     short.duration_s = 1.0;
     let bs = short.build("paper.ron", Path::new(".")).expect("builds");

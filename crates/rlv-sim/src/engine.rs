@@ -5,7 +5,7 @@
 //! dispatch: the step inlines). Decimated logging goes through `&mut dyn Recorder`, called once
 //! every `log_every` samples, off the per-step path.
 
-use cascade_core::integrate::rk4_step;
+use cascade_core::integrate::{rk4_step, rk4_step_from};
 use cascade_core::{
     CascadeSample, ControlOutput, Controller, DisturbanceEstimate, Observer, Plant, Reference,
 };
@@ -180,7 +180,12 @@ where
         let mut input: Option<P::Input> = None;
         for k in 0..n {
             let t = k as f64 * h;
-            let y = match self.plant.sample(t, &x) {
+            // The state-only quantities shared by the sample, the actuation and the first stage.
+            let at = match self.plant.point(t, &x) {
+                Ok(p) => p,
+                Err(e) => return self.stopped(x, k, stop(k, Stage::Sample, e.to_string())),
+            };
+            let y = match self.plant.sample_at(t, &x, &at) {
                 Ok(y) => y,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Sample, e.to_string())),
             };
@@ -191,28 +196,34 @@ where
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Control, e.to_string())),
             };
             self.observer.predict(&mut obs, &y, &control.u, h);
-            let held = match self.plant.actuate(t, &x, &control.u, input.as_ref()) {
+            let held = match self
+                .plant
+                .actuate_at(t, &x, &at, &control.u, input.as_ref())
+            {
                 Ok(i) => i,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Actuation, e.to_string())),
             };
             input = Some(held);
             let mut f = |tt: f64, xx: &P::State| self.plant.derivative(tt, xx, &held);
+            let first_stage = match self.plant.derivative_at(t, &x, &at, &held) {
+                Ok(k1) => k1,
+                Err(e) => return self.stopped(x, k, stop(k, Stage::Integration, e.to_string())),
+            };
             let mut next = x;
-            let mut first_stage = None;
             for j in 0..self.timing.substeps.max(1) {
-                match rk4_step(&mut f, t + j as f64 * hs, &next, hs) {
-                    Ok((xn, k1)) => {
-                        first_stage.get_or_insert(k1);
-                        next = xn;
-                    }
+                let step = if j == 0 {
+                    rk4_step_from(&mut f, t, &x, first_stage, hs)
+                } else {
+                    rk4_step(&mut f, t + j as f64 * hs, &next, hs)
+                };
+                match step {
+                    Ok((xn, _)) => next = xn,
                     Err(e) => {
                         return self.stopped(x, k, stop(k, Stage::Integration, e.to_string()))
                     }
                 }
             }
-            let (omega_dot, w_dot) = self
-                .plant
-                .cascade_part(&first_stage.expect("at least one sub-step"));
+            let (omega_dot, w_dot) = self.plant.cascade_part(&first_stage);
             let true_disturbance = DisturbanceEstimate {
                 d_omega: omega_dot - y.terms.attitude_drift(&y.w),
                 d_w: w_dot - y.terms.rate_drift(&y.w, &control.u),

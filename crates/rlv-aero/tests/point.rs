@@ -1,0 +1,145 @@
+//! Evaluation at a precomputed point: the same coefficients as a direct evaluation, to the last
+//! bit, and effectiveness slopes that agree with finite differences of the moments.
+
+use proptest::prelude::*;
+use rlv_aero::allocation::{effectiveness, moments, Effectiveness};
+use rlv_aero::{AeroData, Deflections, FlightCondition, Geometry, Want};
+
+const DEG: f64 = core::f64::consts::PI / 180.0;
+
+fn sources() -> [AeroData; 2] {
+    [AeroData::winged_cone().unwrap(), AeroData::Polynomials]
+}
+
+fn condition(mach: f64, alpha_deg: f64, beta_deg: f64, p: f64, q: f64, r: f64) -> FlightCondition {
+    FlightCondition {
+        mach,
+        speed: 300.0 * mach,
+        alpha: alpha_deg * DEG,
+        beta: beta_deg * DEG,
+        rates: [p, q, r],
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Everywhere on and off the grid (Mach 2–28 crosses both ends of the tables' Mach axis),
+    /// for every selection of coefficients.
+    #[test]
+    fn evaluate_at_a_point_equals_direct_evaluation_bitwise(
+        mach in 2.0..28.0f64, alpha in -4.0..24.0f64, beta in -5.0..5.0f64,
+        p in -0.2..0.2f64, q in -0.2..0.2f64, r in -0.2..0.2f64,
+        da in -25.0..25.0f64, df in -25.0..25.0f64, dt in -25.0..25.0f64,
+    ) {
+        let fc = condition(mach, alpha, beta, p, q, r);
+        let d = Deflections { aileron: da * DEG, flap: df * DEG, tail: dt * DEG };
+        let g = Geometry::WINGED_CONE;
+        for aero in sources() {
+            let at = aero.point(&fc).unwrap();
+            prop_assert_eq!(at.condition(), &fc);
+            for want in [Want::Forces, Want::LiftAndSide, Want::Moments, Want::All] {
+                let direct = aero.evaluate(&g, &fc, &d, want).unwrap();
+                let shared = aero.evaluate_at(&g, &at, &d, want).unwrap();
+                prop_assert_eq!(direct, shared, "{:?}", want);
+            }
+        }
+    }
+}
+
+/// Central differences of the moment model with a step small enough to stay inside one table
+/// cell (deflections chosen off the 1° breakpoints) agree with the analytic slopes.
+#[test]
+fn table_slopes_match_finite_differences_inside_a_cell() {
+    let aero = AeroData::winged_cone().unwrap();
+    let g = Geometry::WINGED_CONE;
+    let qbar = 53_000.0;
+    let h = 1e-4 * DEG;
+    for (fc, d) in [
+        (
+            condition(7.9, 5.3, 0.4, 0.01, -0.02, 0.005),
+            Deflections {
+                aileron: 2.37 * DEG,
+                flap: -4.61 * DEG,
+                tail: 1.29 * DEG,
+            },
+        ),
+        (
+            condition(12.3, 9.7, -1.1, 0.0, 0.0, 0.0),
+            Deflections {
+                aileron: -7.43 * DEG,
+                flap: 3.27 * DEG,
+                tail: -11.52 * DEG,
+            },
+        ),
+    ] {
+        let b = effectiveness(&aero, &g, &fc, &d, qbar).unwrap();
+        for k in 0..3 {
+            let shifted = |s: f64| {
+                let mut a = d.to_array();
+                a[k] += s;
+                moments(&aero, &g, &fc, &Deflections::from_array(a), qbar).unwrap()
+            };
+            let fd = (shifted(h) - shifted(-h)) / (2.0 * h);
+            let err = (fd - b.column(k)).norm();
+            assert!(
+                err <= 1e-6 * b.column(k).norm(),
+                "surface {k}: analytic {} vs finite difference {fd}",
+                b.column(k)
+            );
+        }
+    }
+}
+
+/// The polynomial form has no cells: its slopes are central differences, which agree with a
+/// much finer difference to the truncation error of the 0.05° step.
+#[test]
+fn polynomial_slopes_are_accurate() {
+    let aero = AeroData::Polynomials;
+    let g = Geometry::WINGED_CONE;
+    let fc = condition(7.9, 5.3, 0.4, 0.01, -0.02, 0.005);
+    let d = Deflections {
+        aileron: 2.0 * DEG,
+        flap: -4.0 * DEG,
+        tail: 1.0 * DEG,
+    };
+    let b = effectiveness(&aero, &g, &fc, &d, 53_000.0).unwrap();
+    let h = 1e-5 * DEG;
+    for k in 0..3 {
+        let shifted = |s: f64| {
+            let mut a = d.to_array();
+            a[k] += s;
+            moments(&aero, &g, &fc, &Deflections::from_array(a), 53_000.0).unwrap()
+        };
+        let fine = (shifted(h) - shifted(-h)) / (2.0 * h);
+        assert!(
+            (fine - b.column(k)).norm() <= 1e-5 * b.column(k).norm(),
+            "surface {k}"
+        );
+    }
+}
+
+#[test]
+fn effectiveness_inverse_is_kept_only_when_well_conditioned() {
+    let aero = AeroData::winged_cone().unwrap();
+    let fc = condition(7.9, 5.0, 0.5, 0.0, 0.0, 0.0);
+    let b = effectiveness(
+        &aero,
+        &Geometry::WINGED_CONE,
+        &fc,
+        &Deflections::default(),
+        5e4,
+    )
+    .unwrap();
+    let e = Effectiveness::new(b);
+    let inv = e.inverse.expect("the reference effectiveness is regular");
+    assert!((inv * b - nalgebra::Matrix3::identity()).norm() < 1e-9);
+    // Two equal columns: singular, and nearly equal ones: too ill-conditioned to invert.
+    let mut singular = b;
+    singular.set_column(2, &b.column(0));
+    assert_eq!(Effectiveness::new(singular).inverse, None);
+    let mut nearly = singular;
+    nearly[(0, 2)] *= 1.0 + 1e-12;
+    assert_eq!(Effectiveness::new(nearly).inverse, None);
+    assert_eq!(Effectiveness::new(nalgebra::Matrix3::zeros()).inverse, None);
+}
