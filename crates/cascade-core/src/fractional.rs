@@ -7,11 +7,7 @@ use crate::Vec3;
 /// Odd and continuous for a > 0; finite for every finite x and finite a ≥ 0.
 #[inline]
 pub fn sig(x: f64, a: f64) -> f64 {
-    if x == 0.0 {
-        0.0
-    } else {
-        pow_abs(x.abs(), a).copysign(x)
-    }
+    Power::new(a).sig(x)
 }
 
 /// |x|^a for x ≥ 0, with fast exact-form paths for the exponents finite-time laws use most:
@@ -19,18 +15,100 @@ pub fn sig(x: f64, a: f64) -> f64 {
 /// Deterministic: the same inputs give the same bits.
 #[inline]
 pub fn pow_abs(x: f64, a: f64) -> f64 {
-    let two_a = 2.0 * a;
-    // `as` truncates: the test is "2a is a whole number in range", without a libm call.
-    if (0.0..=32.0).contains(&two_a) && (two_a as i32) as f64 == two_a {
-        let n = two_a as i32;
-        let whole = powi_small(x, n / 2);
-        return if n % 2 == 0 { whole } else { whole * x.sqrt() };
+    Power::new(a).of_abs(x)
+}
+
+/// Element-wise sig^a of a 3-vector.
+#[inline]
+pub fn sig_vec(x: &Vec3, a: f64) -> Vec3 {
+    Power::new(a).sig_vec(x)
+}
+
+/// An exponent a classified once into the cheapest exact form of x^a (see [`pow_abs`]), so that a
+/// law applying the same exponent to several components, or at every sample, decides it once.
+/// Gives the same bits as [`pow_abs`] and [`sig`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Power(Form);
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Form {
+    /// x^n.
+    Whole(i32),
+    /// x^n √x.
+    WholeTimesSqrt(i32),
+    /// (∛x)^n.
+    CbrtPow(i32),
+    /// powf.
+    General(f64),
+}
+
+impl Power {
+    /// Classifies the exponent `a`.
+    #[inline]
+    pub fn new(a: f64) -> Self {
+        let two_a = 2.0 * a;
+        // `as` truncates: the test is "2a is a whole number in range", without a libm call.
+        if (0.0..=32.0).contains(&two_a) && (two_a as i32) as f64 == two_a {
+            let n = two_a as i32;
+            return Power(if n % 2 == 0 {
+                Form::Whole(n / 2)
+            } else {
+                Form::WholeTimesSqrt(n / 2)
+            });
+        }
+        let three_a = 3.0 * a;
+        if (0.0..=48.0).contains(&three_a) && (three_a as i32) as f64 == three_a {
+            return Power(Form::CbrtPow(three_a as i32));
+        }
+        Power(Form::General(a))
     }
-    let three_a = 3.0 * a;
-    if (0.0..=48.0).contains(&three_a) && (three_a as i32) as f64 == three_a {
-        return powi_small(x.cbrt(), three_a as i32);
+
+    /// x^a for x ≥ 0.
+    #[inline]
+    pub fn of_abs(self, x: f64) -> f64 {
+        match self.0 {
+            Form::Whole(n) => powi_small(x, n),
+            Form::WholeTimesSqrt(n) => powi_small(x, n) * x.sqrt(),
+            Form::CbrtPow(n) => powi_small(x.cbrt(), n),
+            Form::General(a) => x.powf(a),
+        }
     }
-    x.powf(a)
+
+    /// sig^a(x) = |x|^a · sign(x), 0 at x = 0.
+    #[inline]
+    pub fn sig(self, x: f64) -> f64 {
+        if x == 0.0 {
+            0.0
+        } else {
+            self.of_abs(x.abs()).copysign(x)
+        }
+    }
+
+    /// Element-wise sig^a of a 3-vector (the form chosen once for the three components).
+    #[inline]
+    pub fn sig_vec(self, x: &Vec3) -> Vec3 {
+        #[inline(always)]
+        fn each(x: &Vec3, f: impl Fn(f64) -> f64) -> Vec3 {
+            x.map(|v| {
+                if v == 0.0 {
+                    0.0
+                } else {
+                    f(v.abs()).copysign(v)
+                }
+            })
+        }
+        match self.0 {
+            Form::Whole(n) => each(x, |y| powi_small(y, n)),
+            Form::WholeTimesSqrt(1) => each(x, |y| y * y.sqrt()),
+            Form::WholeTimesSqrt(n) => each(x, |y| powi_small(y, n) * y.sqrt()),
+            Form::CbrtPow(2) => each(x, |y| {
+                let c = y.cbrt();
+                c * c
+            }),
+            Form::CbrtPow(n) => each(x, |y| powi_small(y.cbrt(), n)),
+            Form::General(a) => each(x, |y| y.powf(a)),
+        }
+    }
 }
 
 /// x^n for n ≥ 0, by multiplication inline for n ≤ 4 (the exponents of the laws here), by
@@ -45,12 +123,6 @@ fn powi_small(x: f64, n: i32) -> f64 {
         4 => (x * x) * (x * x),
         _ => x.powi(n),
     }
-}
-
-/// Element-wise sig^a of a 3-vector.
-#[inline]
-pub fn sig_vec(x: &Vec3, a: f64) -> Vec3 {
-    Vec3::new(sig(x[0], a), sig(x[1], a), sig(x[2], a))
 }
 
 /// The unit vector x/‖x‖, defined as 0 at x = 0 (paper notes, items 8 and 13).
@@ -132,6 +204,28 @@ mod tests {
             let a = if third { k as f64 / 3.0 } else { k as f64 / 2.0 };
             let (fast, slow) = (pow_abs(x, a), x.powf(a));
             prop_assert!((fast - slow).abs() <= 1e-13 * slow.abs().max(1e-300), "{x}^{a}: {fast} vs {slow}");
+        }
+    }
+
+    proptest! {
+        /// The vector form (one choice of form for three components, with its specialized
+        /// arms) gives the same bits as the scalar sig^a, for the exponents of the laws here
+        /// and for general ones.
+        #[test]
+        fn vector_sig_equals_scalar_sig_bitwise(
+            v in prop::array::uniform3(prop_oneof![Just(0.0), -1e3..1e3f64]),
+            a in prop_oneof![
+                Just(0.0), Just(0.5), Just(1.0), Just(1.5), Just(2.0), Just(2.5),
+                Just(1.0 / 3.0), Just(2.0 / 3.0), Just(4.0 / 3.0), Just(0.4), Just(0.75),
+                0.0..3.0f64,
+            ],
+        ) {
+            let p = Power::new(a);
+            let x = Vec3::from(v);
+            let vector = p.sig_vec(&x);
+            for k in 0..3 {
+                prop_assert_eq!(vector[k].to_bits(), sig(x[k], a).to_bits(), "a = {}, x = {}", a, x[k]);
+            }
         }
     }
 

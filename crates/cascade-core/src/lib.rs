@@ -31,7 +31,7 @@ mod fractional;
 pub mod integrate;
 mod traits;
 
-pub use fractional::{over_norm_pow, pow_abs, sig, sig_vec, unit};
+pub use fractional::{over_norm_pow, pow_abs, sig, sig_vec, unit, Power};
 pub use traits::{CommandFilter, Controller, NoObserver, Observer, Plant};
 
 /// A 3-vector of `f64` (attitude angles, rates, moments, disturbances).

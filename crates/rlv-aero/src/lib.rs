@@ -313,7 +313,6 @@ impl AeroData {
         check_condition(fc)?;
         let mut basic = [0.0; BASIC_TERMS];
         let terms = Term::ALL.iter().zip(basic.iter_mut());
-        let mut increment_cells_at = None;
         let out_of_range = match self {
             AeroData::Polynomials => {
                 for (term, v) in terms {
@@ -326,7 +325,6 @@ impl AeroData {
                     for (term, v) in terms {
                         *v = t.table(*term).interpolate_located(&cells);
                     }
-                    increment_cells_at = Some(increment_cells(t, fc));
                     outside
                 }
                 None => {
@@ -347,7 +345,6 @@ impl AeroData {
             fc: *fc,
             basic,
             out_of_range,
-            increment_cells: increment_cells_at,
         })
     }
 
@@ -439,8 +436,6 @@ pub struct AeroPoint {
     fc: FlightCondition,
     basic: [f64; BASIC_TERMS],
     out_of_range: bool,
-    /// Mach and α located on the increment grid, for tables on shared grids.
-    increment_cells: Option<[table::Located; 2]>,
 }
 
 impl AeroPoint {
@@ -576,12 +571,14 @@ impl<'a> GridTerms<'a> {
         Self::with_cells(set, basic_cells(set, fc)?, increment_cells(set, fc), d)
     }
 
-    /// A source at a point whose basic terms and increment-grid (Mach, α) cells are known:
-    /// only the deflections are located, and `basic` must not be called ([`AtPoint`] answers
-    /// it).
+    /// A source at a point whose basic terms are known: the basic cells are not located, and
+    /// `basic` must not be called ([`AtPoint`] answers it).
     #[inline(always)]
     fn at_point(set: &'a TableSet, at: &AeroPoint, d: &Deflections) -> Option<Self> {
-        Self::with_cells(set, (UNLOCATED, false), at.increment_cells?, d)
+        if !set.shared_grids() {
+            return None;
+        }
+        Self::with_cells(set, (UNLOCATED, false), increment_cells(set, &at.fc), d)
     }
 
     #[inline(always)]

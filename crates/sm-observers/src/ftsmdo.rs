@@ -1,7 +1,7 @@
 //! The fast-terminal sliding-mode disturbance observer of Theorem 1, Eqs. (27)–(31).
 
 use cascade_core::audit::{Audit, Condition, Proposal, Relation};
-use cascade_core::{sig_vec, unit, CascadeSample, DisturbanceEstimate, Observer, Vec3};
+use cascade_core::{unit, CascadeSample, DisturbanceEstimate, Observer, Power, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::ObserverError;
@@ -54,9 +54,15 @@ impl FtsmdoGains {
     }
 
     /// The injection of Eqs. (27)–(28) without its switching part: −k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A).
+    /// The exponents p/q and q/p of the continuous injection.
+    fn powers(&self) -> [Power; 2] {
+        [Power::new(self.p / self.q), Power::new(self.q / self.p)]
+    }
+
+    /// −k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A) with the exponents classified once.
     #[inline]
-    fn continuous_injection(&self, a: &Vec3) -> Vec3 {
-        -self.k1 * sig_vec(a, self.p / self.q) - self.k2 * sig_vec(a, self.q / self.p)
+    fn continuous_injection_with(&self, a: &Vec3, [pq, qp]: &[Power; 2]) -> Vec3 {
+        -self.k1 * pq.sig_vec(a) - self.k2 * qp.sig_vec(a)
     }
 }
 
@@ -73,12 +79,11 @@ pub enum Discretization {
 /// One loop (Ω or w) of the observer.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FtsmdoLoop {
-    /// Gains.
-    pub gains: FtsmdoGains,
-    /// Sampling of the switching term.
-    pub discretization: Discretization,
-    /// Time constant of optional first-order smoothing of the estimate, s (None: off).
-    pub smoothing: Option<f64>,
+    gains: FtsmdoGains,
+    discretization: Discretization,
+    smoothing: Option<f64>,
+    /// The exponents of the gains, classified once at construction.
+    powers: [Power; 2],
 }
 
 /// The evolving state of one loop.
@@ -118,7 +123,23 @@ impl FtsmdoLoop {
             gains,
             discretization,
             smoothing,
+            powers: gains.powers(),
         })
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &FtsmdoGains {
+        &self.gains
+    }
+
+    /// Sampling of the switching term.
+    pub fn discretization(&self) -> Discretization {
+        self.discretization
+    }
+
+    /// Time constant of the optional first-order smoothing of the estimate, s (None: off).
+    pub fn smoothing(&self) -> Option<f64> {
+        self.smoothing
     }
 
     /// Z(0) = x(0), so A(0) = 0 and d̂(0) = 0 (paper notes, item 10).
@@ -138,7 +159,7 @@ impl FtsmdoLoop {
         match self.discretization {
             Discretization::Explicit => {
                 st.a = st.z - x;
-                st.raw = -g.alpha * unit(&st.a) + g.continuous_injection(&st.a);
+                st.raw = -g.alpha * unit(&st.a) + g.continuous_injection_with(&st.a, &self.powers);
             }
             Discretization::Implicit => {
                 // Ā: error of the prediction made without the switching term.
@@ -168,7 +189,7 @@ impl FtsmdoLoop {
         match self.discretization {
             Discretization::Explicit => st.z += h * (st.raw + known),
             Discretization::Implicit => {
-                st.continuous = self.gains.continuous_injection(&st.a);
+                st.continuous = self.gains.continuous_injection_with(&st.a, &self.powers);
                 st.z += h * (known + st.continuous);
             }
         }

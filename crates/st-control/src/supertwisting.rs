@@ -1,8 +1,8 @@
 //! The paper's cascade super-twisting controller, Theorems 2 and 4.
 
 use cascade_core::{
-    over_norm_pow, pow_abs, unit, BlockError, CascadeSample, CommandFilter, ControlOutput,
-    Controller, DisturbanceEstimate, Reference, Vec3,
+    over_norm_pow, unit, BlockError, CascadeSample, CommandFilter, ControlOutput, Controller,
+    DisturbanceEstimate, Power, Reference, Vec3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -38,14 +38,12 @@ pub enum FilterStart {
 /// One loop: surface and reaching-law gains, and the two choices above.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StLoop {
-    /// Surface (37) or (60).
-    pub surface: SurfaceGains,
-    /// Reaching law (38) or (61).
-    pub reaching: ReachingGains,
-    /// Surface derivative.
-    pub derivative: SurfaceDerivative,
-    /// Algebraic loop.
-    pub algebraic_loop: AlgebraicLoop,
+    surface: SurfaceGains,
+    reaching: ReachingGains,
+    derivative: SurfaceDerivative,
+    algebraic_loop: AlgebraicLoop,
+    /// The exponents m/n and n/m, classified once at construction.
+    exponents: [Power; 2],
 }
 
 impl StLoop {
@@ -64,7 +62,31 @@ impl StLoop {
             reaching,
             derivative,
             algebraic_loop,
+            exponents: [
+                Power::new(surface.m / surface.n),
+                Power::new(surface.n / surface.m),
+            ],
         })
+    }
+
+    /// Surface (37) or (60).
+    pub fn surface_gains(&self) -> &SurfaceGains {
+        &self.surface
+    }
+
+    /// Reaching law (38) or (61).
+    pub fn reaching_gains(&self) -> &ReachingGains {
+        &self.reaching
+    }
+
+    /// Surface derivative.
+    pub fn derivative(&self) -> SurfaceDerivative {
+        self.derivative
+    }
+
+    /// Algebraic loop.
+    pub fn algebraic_loop(&self) -> AlgebraicLoop {
+        self.algebraic_loop
     }
 
     /// The fast surface S(E) of Eq. (37)/(60).
@@ -75,11 +97,8 @@ impl StLoop {
     /// |E_i|^{m/n} and |E_i|^{n/m}: the two powers both S and D(E) are built from, since
     /// sig^{(m+n)/n}(E) = E|E|^{m/n} and d/dE of it is ((m+n)/n)|E|^{m/n}.
     fn powers(&self, e: &Vec3) -> (Vec3, Vec3) {
-        let g = &self.surface;
-        (
-            e.map(|x| pow_abs(x.abs(), g.m / g.n)),
-            e.map(|x| pow_abs(x.abs(), g.n / g.m)),
-        )
+        let [mn, nm] = self.exponents;
+        (e.map(|x| mn.of_abs(x.abs())), e.map(|x| nm.of_abs(x.abs())))
     }
 
     fn surface_from(&self, e: &Vec3, (p1, p2): &(Vec3, Vec3)) -> Vec3 {
