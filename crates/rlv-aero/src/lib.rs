@@ -429,8 +429,8 @@ const BASIC_TERMS: usize = Term::ClElevon as usize;
 
 /// The deflection-independent terms of the coefficient build-up (CL_α, CD_α, Cm_α, the β and
 /// rate derivatives) at one flight condition, evaluated once so that evaluations at several
-/// deflection sets at that condition (a model sample, an allocation and its finite-difference
-/// effectiveness, the first integration stage) look up only the deflection increments.
+/// deflection sets at that condition (a model sample, an allocation and its effectiveness, the
+/// first integration stage) look up only the deflection increments.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AeroPoint {
     fc: FlightCondition,
