@@ -692,19 +692,27 @@ fn build_with<S: TermSource>(
 ) -> Result<Coefficients, S::Error> {
     let (re, le, rud) = (d.flap + d.aileron, d.flap - d.aileron, d.tail);
     let mut c = Coefficients::default();
+    // With no aileron the two elevons sit at the same deflection: each elevon table is looked
+    // up once and its value used for both (the same value, so the same bits).
+    let symmetric = re == le;
+    let pair = |s: &mut S, term: Term| -> Result<(f64, f64), S::Error> {
+        let r = s.increment(term, 0, re)?;
+        Ok(if symmetric {
+            (r, r)
+        } else {
+            (r, s.increment(term, 1, le)?)
+        })
+    };
     if want != Want::Moments {
-        c.lift = s.basic(Term::ClAlpha)?
-            + s.increment(Term::ClElevon, 0, re)?
-            + s.increment(Term::ClElevon, 1, le)?;
+        let (l_re, l_le) = pair(s, Term::ClElevon)?;
+        c.lift = s.basic(Term::ClAlpha)? + l_re + l_le;
         if want != Want::LiftAndSide {
-            c.drag = s.basic(Term::CdAlpha)?
-                + s.increment(Term::CdElevon, 0, re)?
-                + s.increment(Term::CdElevon, 1, le)?
-                + s.increment(Term::CdRudder, 2, rud)?;
+            let (d_re, d_le) = pair(s, Term::CdElevon)?;
+            c.drag = s.basic(Term::CdAlpha)? + d_re + d_le + s.increment(Term::CdRudder, 2, rud)?;
         }
-        c.side = s.basic(Term::CyBeta)? * fc.beta + s.increment(Term::CyElevon, 0, re)?
-            - s.increment(Term::CyElevon, 1, le)?
-            + s.increment(Term::CyRudder, 2, rud)?;
+        let (y_re, y_le) = pair(s, Term::CyElevon)?;
+        c.side =
+            s.basic(Term::CyBeta)? * fc.beta + y_re - y_le + s.increment(Term::CyRudder, 2, rud)?;
     }
     if matches!(want, Want::Moments | Want::All) {
         let half_v = 2.0 * fc.speed;

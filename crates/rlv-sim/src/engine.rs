@@ -200,12 +200,11 @@ where
                 .plant
                 .actuate_at(t, &x, &at, &control.u, input.as_ref())
             {
-                Ok(i) => i,
+                Ok(i) => &*input.insert(i),
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Actuation, e.to_string())),
             };
-            input = Some(held);
-            let mut f = |tt: f64, xx: &P::State| self.plant.derivative(tt, xx, &held);
-            let first_stage = match self.plant.derivative_at(t, &x, &at, &held) {
+            let mut f = |tt: f64, xx: &P::State| self.plant.derivative(tt, xx, held);
+            let first_stage = match self.plant.derivative_at(t, &x, &at, held) {
                 Ok(k1) => k1,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Integration, e.to_string())),
             };
@@ -235,7 +234,7 @@ where
                 reference: &reference,
                 estimate: &estimate,
                 control: &control,
-                input: &held,
+                input: held,
                 true_disturbance,
             };
             monitor.observe(&rec);
