@@ -4,7 +4,8 @@
 use cascade_core::{CascadeSample, CascadeTerms, Mat3, Plant, Vec3};
 use rlv_aero::allocation::{Allocator, Effectiveness};
 use rlv_aero::atmosphere::Atmosphere;
-use rlv_aero::{AeroData, AeroPoint, Coefficients, Deflections, FlightCondition, Want};
+use rlv_aero::elastic::ElasticIncrements;
+use rlv_aero::{AeroData, AeroPoint, Coefficients, Deflections, FlightCondition, Geometry, Want};
 
 use crate::state::{self, idx, State};
 use crate::{DynamicsError, Vehicle};
@@ -171,13 +172,6 @@ pub struct RlvPoint {
     aero: AeroPoint,
 }
 
-impl RlvPoint {
-    /// The air data at the point.
-    pub fn air(&self) -> &AirData {
-        &self.air
-    }
-}
-
 /// The aeroservoelastic RLV as a [`Plant`].
 
 #[derive(Debug, Clone)]
@@ -321,6 +315,12 @@ impl RlvPlant {
         Ok(self.evaluation_from(x, input, nominal, &at.angles, at.air, &c))
     }
 
+    /// The moment of the Remark 1 elastic increments at q̄S = `qs`, N·m.
+    #[inline]
+    fn elastic_moment(g: &Geometry, qs: f64, inc: &ElasticIncrements) -> Vec3 {
+        Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0)
+    }
+
     /// The coefficients the derivative needs: paper actuation applies the commanded moment,
     /// so the moment coefficients are not evaluated.
     fn want(&self) -> Want {
@@ -355,7 +355,7 @@ impl RlvPlant {
             qs * s[1] * (c.drag + inc.drag),
             qs * s[2] * c.side,
         );
-        let elastic_moment = Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0);
+        let elastic_moment = Self::elastic_moment(g, qs, &inc);
         let moment = match self.actuation {
             Actuation::Paper => input.moment + elastic_moment,
             Actuation::Surfaces => {
@@ -406,7 +406,7 @@ impl RlvPlant {
 
     /// The state-only quantities at `x` shared by the sample, the allocation and the first
     /// integration stage ([`Plant::point`]).
-    pub fn point_at(&self, x: &State) -> Result<RlvPoint, DynamicsError> {
+    fn point_at(&self, x: &State) -> Result<RlvPoint, DynamicsError> {
         state::check(x)?;
         let air = self.air_data(x[idx::H], x[idx::V])?;
         let aero = self.aero.point(&Self::flight_condition(x, air.mach))?;
@@ -637,7 +637,7 @@ impl Plant for RlvPlant {
         let qbar = at.air.qbar;
         let qs = qbar * g.area_m2;
         // The rigid aerodynamic moment must supply the command less the elastic increment.
-        let rigid = u - Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0);
+        let rigid = u - Self::elastic_moment(g, qs, &inc);
         let start = previous.map(|p| p.deflections).unwrap_or_default();
         let reuse = previous
             .map(|p| p.effectiveness)
