@@ -184,4 +184,13 @@ pub trait CommandFilter {
 
     /// Output and derivative at this sample; advances by `dt` with the command held.
     fn step(&self, state: &mut Self::State, command: &Vec3, dt: f64) -> (Vec3, Vec3);
+
+    /// The output ψ_k that `step` will return from `state`, when it depends on the state only
+    /// (not on the current command): then a controller can start on the inner loop before the
+    /// outer loop has produced the command. `None` (the default) when it is not known in
+    /// advance; a filter that answers `Some` must return exactly that ψ from `step`.
+    fn output(&self, state: &Self::State) -> Option<Vec3> {
+        let _ = state;
+        None
+    }
 }

@@ -123,6 +123,24 @@ pub struct TableSet {
     name: String,
     tables: Vec<Table>,
     shared: bool,
+    zero: Option<ZeroSlices>,
+}
+
+/// The increment tables at zero deflection (see [`TableSet::zero_slices`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ZeroSlices {
+    /// One two-axis table per increment term, in [`Term::ALL`] order from [`Term::ClElevon`].
+    tables: Vec<Table>,
+}
+
+impl ZeroSlices {
+    /// The slice of an increment term (None for a deflection-independent term).
+    #[inline]
+    pub fn table(&self, term: Term) -> Option<&Table> {
+        (term as usize)
+            .checked_sub(Term::ClElevon as usize)
+            .and_then(|k| self.tables.get(k))
+    }
 }
 
 impl TableSet {
@@ -227,10 +245,12 @@ impl TableSet {
         };
         let shared =
             same(Term::ClAlpha, |t| !t.has_delta()) && same(Term::ClElevon, |t| t.has_delta());
+        let zero = shared.then(|| zero_slices(&tables)).flatten();
         Ok(Self {
             name: data.name,
             tables,
             shared,
+            zero,
         })
     }
 
@@ -245,8 +265,30 @@ impl TableSet {
         self.shared
     }
 
+    /// The increment tables at zero deflection, for the model terms of Eqs. (23)–(25), which are
+    /// evaluated with the surfaces at rest: on shared grids whose deflection axis spans δ = 0
+    /// (see [`Table::slice_last_axis`]). Interpolating a slice at
+    /// (Mach, α) gives the same bits as the increment table at (Mach, α, 0).
+    pub fn zero_slices(&self) -> Option<&ZeroSlices> {
+        self.zero.as_ref()
+    }
+
     /// The table of one term.
     pub fn table(&self, term: Term) -> &Table {
         &self.tables[term as usize]
     }
+}
+
+/// The zero-deflection slices of the increment tables, if δ = 0 is on every deflection axis.
+fn zero_slices(tables: &[Table]) -> Option<ZeroSlices> {
+    let tables = tables
+        .iter()
+        .zip(Term::ALL)
+        .filter(|(_, term)| term.has_delta())
+        .map(|(t, _)| match t.slice_last_axis(0.0) {
+            Some((slice, false)) => Some(slice),
+            _ => None,
+        })
+        .collect::<Option<Vec<Table>>>()?;
+    Some(ZeroSlices { tables })
 }

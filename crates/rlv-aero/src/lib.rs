@@ -25,7 +25,7 @@ pub mod elastic;
 pub mod table;
 pub mod winged_cone;
 
-pub use database::{DatabaseError, TableSet};
+pub use database::{DatabaseError, TableSet, ZeroSlices};
 
 use serde::{Deserialize, Serialize};
 
@@ -360,6 +360,9 @@ impl AeroData {
     ) -> Result<Coefficients, AeroError> {
         let fc = &at.fc;
         if let AeroData::Tables(t) = self {
+            if let Some(mut zero) = ZeroTerms::at_rest(t, at, d) {
+                return build(&mut zero, geometry, fc, d, want);
+            }
             if let Some(grid) = GridTerms::at_point(t, at, d) {
                 return build(&mut AtPoint { at, inner: grid }, geometry, fc, d, want);
             }
@@ -665,6 +668,70 @@ impl TermSource for GridTerms<'_> {
             .set
             .table(term)
             .slope_last_axis(&self.inc[surface])
+            .unwrap_or(0.0))
+    }
+    fn out_of_range(&self) -> bool {
+        self.oor
+    }
+}
+
+/// Shared-grid evaluation at a point with every surface at rest: the basic terms from the
+/// point, the increments from the zero-deflection slices of [`TableSet::zero_slices`] at Mach
+/// and α located once (no deflection is located). The same bits as [`GridTerms`] at δ = 0.
+struct ZeroTerms<'a> {
+    set: &'a TableSet,
+    at: &'a AeroPoint,
+    slices: &'a ZeroSlices,
+    cells: [table::Located; 2],
+    oor: bool,
+}
+
+impl<'a> ZeroTerms<'a> {
+    /// None unless every deflection is zero and the set has zero slices, or when Mach or α is
+    /// off-grid under an `Error` policy (the generic path then reports it).
+    #[inline(always)]
+    fn at_rest(set: &'a TableSet, at: &'a AeroPoint, d: &Deflections) -> Option<Self> {
+        if d.aileron != 0.0 || d.flap != 0.0 || d.tail != 0.0 {
+            return None;
+        }
+        let slices = set.zero_slices()?;
+        let cells = increment_cells(set, &at.fc);
+        let outside = cells.iter().any(|l| l.outside);
+        if outside && set.table(Term::ClElevon).policy() == table::OutOfRange::Error {
+            return None;
+        }
+        Some(Self {
+            set,
+            at,
+            slices,
+            cells,
+            oor: at.out_of_range || outside,
+        })
+    }
+}
+
+impl TermSource for ZeroTerms<'_> {
+    type Error = core::convert::Infallible;
+    #[inline]
+    fn basic(&mut self, term: Term) -> Result<f64, Self::Error> {
+        Ok(self.at.basic[term as usize])
+    }
+    #[inline]
+    fn increment(&mut self, term: Term, _surface: usize, _delta: f64) -> Result<f64, Self::Error> {
+        Ok(self
+            .slices
+            .table(term)
+            .map_or(0.0, |t| t.interpolate_located(&self.cells)))
+    }
+    fn increment_slope(
+        &mut self,
+        term: Term,
+        _surface: usize,
+        _delta: f64,
+    ) -> Result<f64, Self::Error> {
+        let t = self.set.table(term);
+        let zero = t.axes()[2].locate_point(0.0, t.policy());
+        Ok(t.slope_last_axis(&[self.cells[0], self.cells[1], zero])
             .unwrap_or(0.0))
     }
     fn out_of_range(&self) -> bool {

@@ -357,6 +357,31 @@ impl Table {
         Some((lo + a.frac * (plane(i + s0) - lo)) / (p[c.index + 1] - p[c.index]))
     }
 
+    /// This three-axis table at a fixed coordinate `x` of its last axis: a table over the first
+    /// two axes whose values are the interpolant along the last axis at `x`, and whether `x` is
+    /// off the last axis. Interpolating the slice at located (a, b) gives the same bits as
+    /// interpolating this table at (a, b, x), since trilinear interpolation first interpolates
+    /// along the last axis. None for tables with other than three axes, or when `x` is off the
+    /// last axis under the `Error` policy.
+    pub fn slice_last_axis(&self, x: f64) -> Option<(Table, bool)> {
+        if self.axes.len() != 3 {
+            return None;
+        }
+        let c = self.axes[2].locate_point(x, self.policy);
+        if c.outside && self.policy == OutOfRange::Error {
+            return None;
+        }
+        let (s0, s1) = (self.strides[0], self.strides[1]);
+        let v = &self.values;
+        let values = (0..self.axes[0].points.len())
+            .flat_map(|i| (0..self.axes[1].points.len()).map(move |j| i * s0 + j * s1 + c.index))
+            .map(|k| v[k] + c.frac * (v[k + 1] - v[k]))
+            .collect();
+        let axes = vec![self.axes[0].clone(), self.axes[1].clone()];
+        let slice = Table::new(&self.name, axes, values, self.policy).ok()?;
+        Some((slice, c.outside))
+    }
+
     /// Multilinear interpolation at `x` (one coordinate per axis, in the table's units).
     pub fn lookup(&self, x: &[f64]) -> Result<Lookup, TableError> {
         let d = self.axes.len();

@@ -47,6 +47,63 @@ proptest! {
     }
 }
 
+fn bits(c: &rlv_aero::Coefficients) -> ([u64; 6], bool) {
+    let v = [c.lift, c.drag, c.side, c.roll, c.pitch, c.yaw];
+    (v.map(f64::to_bits), c.out_of_range)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// With every surface at rest (as the model terms of Eqs. (23)–(25) are evaluated) the
+    /// zero-deflection slices give the same bits as the increment tables at δ = 0, on and off
+    /// the grid and for either sign of zero.
+    #[test]
+    fn surfaces_at_rest_equal_direct_evaluation_bitwise(
+        mach in 2.0..28.0f64, alpha in -6.0..24.0f64, beta in -5.0..5.0f64,
+        p in -0.2..0.2f64, q in -0.2..0.2f64, r in -0.2..0.2f64,
+        signs in 0u8..8,
+    ) {
+        let fc = condition(mach, alpha, beta, p, q, r);
+        let zero = |k: u8| if signs >> k & 1 == 1 { -0.0 } else { 0.0 };
+        let d = Deflections { aileron: zero(0), flap: zero(1), tail: zero(2) };
+        let g = Geometry::WINGED_CONE;
+        let aero = AeroData::winged_cone().unwrap();
+        let at = aero.point(&fc).unwrap();
+        for want in [Want::Forces, Want::LiftAndSide, Want::Moments, Want::All] {
+            let direct = aero.evaluate(&g, &fc, &d, want).unwrap();
+            let shared = aero.evaluate_at(&g, &at, &d, want).unwrap();
+            prop_assert_eq!(bits(&direct), bits(&shared), "{:?}", want);
+        }
+    }
+}
+
+/// The WINGED-CONE tables have zero-deflection slices, and a slice interpolates like its table
+/// at δ = 0.
+#[test]
+fn zero_slices_exist_and_interpolate_like_their_tables() {
+    let AeroData::Tables(set) = AeroData::winged_cone().unwrap() else {
+        panic!("the default data are tables");
+    };
+    let slices = set.zero_slices().expect("δ = 0 is on the deflection axis");
+    for term in rlv_aero::Term::ALL {
+        let Some(slice) = slices.table(term) else {
+            assert!(!term.has_delta(), "{term:?} has no slice");
+            continue;
+        };
+        let full = set.table(term);
+        for (mach, alpha) in [(3.1, -0.05), (7.9, 0.09), (19.4, 0.2)] {
+            let a = full.lookup(&[mach, alpha, 0.0]).unwrap();
+            let b = slice.lookup(&[mach, alpha]).unwrap();
+            assert_eq!(
+                a.value.to_bits(),
+                b.value.to_bits(),
+                "{term:?} at {mach}, {alpha}"
+            );
+        }
+    }
+}
+
 /// Central differences of the moment model with a step small enough to stay inside one table
 /// cell (deflections chosen off the 1° breakpoints) agree with the analytic slopes.
 #[test]

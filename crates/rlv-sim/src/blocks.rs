@@ -100,6 +100,16 @@ impl CommandFilter for AnyFilter {
             _ => (*v, Vec3::zeros()),
         }
     }
+
+    #[inline]
+    fn output(&self, s: &AnyFilterState) -> Option<Vec3> {
+        match (self, s) {
+            (AnyFilter::IntegralSliding(f), AnyFilterState::IntegralSliding(s)) => f.output(s),
+            (AnyFilter::Levant(f), AnyFilterState::Levant(s)) => f.output(s),
+            (AnyFilter::FirstOrder(f), AnyFilterState::FirstOrder(s)) => f.output(s),
+            _ => None,
+        }
+    }
 }
 
 /// Any controller a scenario can choose.
@@ -111,9 +121,11 @@ pub enum AnyController {
     Smc(ConventionalSmc<AnyFilter>),
 }
 
-/// State of [`AnyController`].
+/// State of [`AnyController`]. One exists per run, held in place by the engine; the variants'
+/// sizes differ (the super-twisting state keeps F_w⁻¹) and boxing would only add a pointer to
+/// the per-sample path.
 #[derive(Debug, Clone)]
-#[allow(missing_docs)]
+#[allow(missing_docs, clippy::large_enum_variant)]
 pub enum AnyControllerState {
     SuperTwisting(StState<AnyFilterState>),
     Smc(SmcState<AnyFilterState>),

@@ -181,30 +181,31 @@ where
         for k in 0..n {
             let t = k as f64 * h;
             // The state-only quantities shared by the sample, the actuation and the first stage.
-            let at = match self.plant.point(t, &x) {
+            // Borrowed in place, not moved out of the `Result`s: no copy of either.
+            let at = self.plant.point(t, &x);
+            let at = match &at {
                 Ok(p) => p,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Sample, e.to_string())),
             };
-            let y = match self.plant.sample_at(t, &x, &at) {
+            let y = self.plant.sample_at(t, &x, at);
+            let y = match &y {
                 Ok(y) => y,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Sample, e.to_string())),
             };
             let reference = self.commands.reference(t);
-            let estimate = self.observer.correct(&mut obs, &y, h);
-            let control = match self.controller.step(&mut ctl, &y, &reference, &estimate, h) {
+            let estimate = self.observer.correct(&mut obs, y, h);
+            let control = self.controller.step(&mut ctl, y, &reference, &estimate, h);
+            let control = match &control {
                 Ok(c) => c,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Control, e.to_string())),
             };
-            self.observer.predict(&mut obs, &y, &control.u, h);
-            let held = match self
-                .plant
-                .actuate_at(t, &x, &at, &control.u, input.as_ref())
-            {
+            self.observer.predict(&mut obs, y, &control.u, h);
+            let held = match self.plant.actuate_at(t, &x, at, &control.u, input.as_ref()) {
                 Ok(i) => &*input.insert(i),
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Actuation, e.to_string())),
             };
             let mut f = |tt: f64, xx: &P::State| self.plant.derivative(tt, xx, held);
-            let first_stage = match self.plant.derivative_at(t, &x, &at, held) {
+            let first_stage = match self.plant.derivative_at(t, &x, at, held) {
                 Ok(k1) => k1,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Integration, e.to_string())),
             };
@@ -230,10 +231,10 @@ where
             let rec = StepRecord {
                 k,
                 x: &x,
-                sample: &y,
+                sample: y,
                 reference: &reference,
                 estimate: &estimate,
-                control: &control,
+                control,
                 input: held,
                 true_disturbance,
             };

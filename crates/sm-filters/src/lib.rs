@@ -224,6 +224,11 @@ impl CommandFilter for IntegralSlidingFilter {
         st.psi1 = next1;
         (psi1, (next1 - psi1) / h)
     }
+
+    #[inline]
+    fn output(&self, st: &IsfState) -> Option<Vec3> {
+        Some(st.psi1)
+    }
 }
 
 /// Condition (52) of Theorem 3 for one stage, evaluated at the error norm `error_norm`.
@@ -359,6 +364,11 @@ impl CommandFilter for Levant {
         }
         (out.z0, (st.z0 - out.z0) / h)
     }
+
+    #[inline]
+    fn output(&self, st: &LevantState) -> Option<Vec3> {
+        Some(st.z0)
+    }
 }
 
 /// A first-order low-pass command filter ψ̇ = (v − ψ)/τ, backward Euler (stable for any h).
@@ -387,5 +397,10 @@ impl CommandFilter for FirstOrder {
         let out = *psi;
         *psi += (v - *psi) * (h / (self.tau + h));
         (out, (*psi - out) / h)
+    }
+
+    #[inline]
+    fn output(&self, psi: &Vec3) -> Option<Vec3> {
+        Some(*psi)
     }
 }

@@ -181,3 +181,47 @@ fn proposal_shrinks_the_ball_to_the_requested_radius() {
         .changed
         .is_empty());
 }
+
+/// Runs `filter` on `commands` and checks at every sample that `output` announced exactly the ψ
+/// that `step` then returned (the contract a controller relies on to start the inner loop
+/// before the command is known).
+fn output_announces_step<F: CommandFilter>(filter: &F, commands: &[Vec3]) -> Result<(), String> {
+    let mut st = filter.init(&commands[0]);
+    for (k, v) in commands.iter().enumerate() {
+        let announced = filter.output(&st).ok_or("the filter announces no output")?;
+        let (psi, _) = filter.step(&mut st, v, 1e-3);
+        if announced
+            .iter()
+            .zip(psi.iter())
+            .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            return Err(format!(
+                "sample {k}: announced {announced:?}, stepped {psi:?}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+    #[test]
+    fn every_filter_announces_the_output_it_steps(
+        a in prop::array::uniform3(-2.0..2.0f64), w in 0.5..20.0f64, jump in -1.0..1.0f64,
+    ) {
+        // A sine with a step in it, so the filters move in every regime.
+        let commands: Vec<Vec3> = (0..300)
+            .map(|k| {
+                let t = k as f64 * 1e-3;
+                Vec3::from(a) * (w * t).sin() + Vec3::repeat(if k > 150 { jump } else { 0.0 })
+            })
+            .collect();
+        let g = StageGains::PAPER;
+        for scheme in [FilterScheme::Explicit, FilterScheme::Substeps(4), FilterScheme::Implicit] {
+            let f = IntegralSlidingFilter::new(g, g, scheme).unwrap();
+            prop_assert_eq!(output_announces_step(&f, &commands), Ok(()), "{:?}", scheme);
+        }
+        prop_assert_eq!(output_announces_step(&Levant::new(50.0, 4).unwrap(), &commands), Ok(()));
+        prop_assert_eq!(output_announces_step(&FirstOrder::new(0.02).unwrap(), &commands), Ok(()));
+    }
+}

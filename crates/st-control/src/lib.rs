@@ -66,3 +66,66 @@ pub(crate) fn invert(
         hint: "the model matrix must be invertible along the trajectory (for the RLV, |β| < 90°)",
     })
 }
+
+/// The inverse of a model matrix that is often the same from one sample to the next (F_w = I⁻¹
+/// is constant for a vehicle of fixed inertia), kept with the matrix it inverts and recomputed
+/// only when the matrix changes. The matrices are compared bit for bit, so a kept inverse is
+/// exactly what inverting again would give.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct KeptInverse(Option<(cascade_core::Mat3, cascade_core::Mat3)>);
+
+impl KeptInverse {
+    /// The inverse of `m`, from the one kept if `m` is the matrix it inverts, else computed
+    /// (and kept); the error names `name` when `m` is singular.
+    #[inline]
+    pub fn of(
+        &mut self,
+        m: &cascade_core::Mat3,
+        name: &'static str,
+        t: f64,
+    ) -> Result<cascade_core::Mat3, cascade_core::BlockError> {
+        if let Some((of, inverse)) = &self.0 {
+            if of
+                .iter()
+                .zip(m.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+            {
+                return Ok(*inverse);
+            }
+        }
+        let inverse = invert(m, name, t)?;
+        self.0 = Some((*m, inverse));
+        Ok(inverse)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cascade_core::{BlockError, Mat3};
+
+    /// A kept inverse equals a fresh inversion bit for bit, follows a matrix that changes
+    /// (including a change of the sign of a zero entry), and names a singular matrix.
+    #[test]
+    fn kept_inverse_is_the_inverse_of_the_current_matrix() {
+        let a = Mat3::new(2.0, 0.3, 0.0, -0.1, 1.5, 0.2, 0.0, 0.4, 3.0);
+        let mut b = a;
+        b[(1, 1)] = 1.25;
+        let mut c = a;
+        c[(0, 2)] = -0.0;
+        let bits = |m: &Mat3| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let mut kept = KeptInverse::default();
+        for m in [a, a, b, b, a, c, a] {
+            let fresh = m.try_inverse().unwrap();
+            assert_eq!(bits(&kept.of(&m, "M", 0.0).unwrap()), bits(&fresh));
+            assert_eq!(kept.0.map(|(of, _)| bits(&of)), Some(bits(&m)));
+        }
+        let err = kept.of(&Mat3::zeros(), "F_w", 1.5).unwrap_err();
+        assert!(
+            matches!(err, BlockError::Singular { matrix: "F_w", .. }),
+            "{err}"
+        );
+        // A failed inversion does not replace the kept pair.
+        assert_eq!(kept.0.map(|(of, _)| bits(&of)), Some(bits(&a)));
+    }
+}

@@ -6,7 +6,7 @@ use cascade_core::{
 };
 use serde::{Deserialize, Serialize};
 
-use crate::{invert, ControlError, ReachingGains, SurfaceGains};
+use crate::{invert, ControlError, KeptInverse, ReachingGains, SurfaceGains};
 
 /// Which derivative of the fast surface the law uses (paper notes, item 11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -169,6 +169,8 @@ pub struct StState<S> {
     pub filter: S,
     /// The input of the previous sample (for [`AlgebraicLoop::MeasuredRate`] in the inner loop).
     pub last_u: Vec3,
+    /// F_w⁻¹ of Eq. (62), kept while F_w is unchanged.
+    pub f_w_inverse: KeptInverse,
 }
 
 impl<F: CommandFilter> SuperTwistingCascade<F> {
@@ -180,6 +182,9 @@ impl<F: CommandFilter> SuperTwistingCascade<F> {
         r: &Reference,
         d_hat: &DisturbanceEstimate,
     ) -> Result<(Vec3, Vec3), BlockError> {
+        // First in program order: the inversion depends on the sample only, so its divisions
+        // overlap the fractional powers of the surface.
+        let g_inv = invert(&y.terms.g_omega, "G_Ω", y.t)?;
         let e = y.omega - r.omega_d;
         let powers = self.outer.powers(&e);
         let s = self.outer.surface_from(&e, &powers);
@@ -188,34 +193,65 @@ impl<F: CommandFilter> SuperTwistingCascade<F> {
         let e_dot = self
             .outer
             .commanded_error_rate(&powers, &rho, &e_dot_measured);
-        let g_inv = invert(&y.terms.g_omega, "G_Ω", y.t)?;
         Ok((
             g_inv * (e_dot - y.terms.f_omega - d_hat.d_omega + r.omega_d_dot),
             s,
         ))
     }
 
-    /// The moment command u of Eq. (62) and the surface S_w, for the reference (ψ, ψ̇).
+    /// The moment command u of Eq. (62) and the surface S_w, for the reference (ψ, ψ̇), with
+    /// the integrator z_w, the previous input and the kept F_w⁻¹ of `st`.
     pub fn moment_command(
         &self,
-        z_w: &Vec3,
-        last_u: &Vec3,
+        st: &mut StState<F::State>,
         y: &CascadeSample,
         psi: &Vec3,
         psi_dot: &Vec3,
         d_hat: &DisturbanceEstimate,
     ) -> Result<(Vec3, Vec3), BlockError> {
+        let part = self.inner_surface(&st.z_w, y, psi);
+        Ok((self.inner_input(&part, st, y, psi_dot, d_hat)?, part.s))
+    }
+
+    /// The part of the inner loop (60)–(61) that needs the reference ψ but not ψ̇: the error,
+    /// its powers, the surface S_w and the reaching-law value.
+    fn inner_surface(&self, z_w: &Vec3, y: &CascadeSample, psi: &Vec3) -> InnerSurface {
         let e = y.w - psi;
         let powers = self.inner.powers(&e);
         let s = self.inner.surface_from(&e, &powers);
-        let rho = self.inner.reaching_law(&s, z_w);
-        let e_dot_measured = y.terms.rate_drift(&y.w, last_u) + d_hat.d_w - psi_dot;
+        InnerSurface {
+            psi: *psi,
+            rho: self.inner.reaching_law(&s, z_w),
+            powers,
+            s,
+        }
+    }
+
+    /// The input of Eq. (62) from the inner surface terms and ψ̇.
+    fn inner_input(
+        &self,
+        part: &InnerSurface,
+        st: &mut StState<F::State>,
+        y: &CascadeSample,
+        psi_dot: &Vec3,
+        d_hat: &DisturbanceEstimate,
+    ) -> Result<Vec3, BlockError> {
+        let e_dot_measured = y.terms.rate_drift(&y.w, &st.last_u) + d_hat.d_w - psi_dot;
         let e_dot = self
             .inner
-            .commanded_error_rate(&powers, &rho, &e_dot_measured);
-        let f_inv = invert(&y.terms.f_w, "F_w", y.t)?;
-        Ok((f_inv * (e_dot - y.terms.g_w * y.w - d_hat.d_w + psi_dot), s))
+            .commanded_error_rate(&part.powers, &part.rho, &e_dot_measured);
+        let f_inv = st.f_w_inverse.of(&y.terms.f_w, "F_w", y.t)?;
+        Ok(f_inv * (e_dot - y.terms.g_w * y.w - d_hat.d_w + psi_dot))
     }
+}
+
+/// The inner loop's terms that precede ψ̇ (see [`SuperTwistingCascade::moment_command`]).
+struct InnerSurface {
+    /// The reference they were computed for.
+    psi: Vec3,
+    powers: (Vec3, Vec3),
+    s: Vec3,
+    rho: Vec3,
 }
 
 impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
@@ -236,6 +272,7 @@ impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
             z_w: Vec3::zeros(),
             filter: self.filter.init(&start),
             last_u: Vec3::zeros(),
+            f_w_inverse: KeptInverse::default(),
         })
     }
 
@@ -247,9 +284,21 @@ impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
         d_hat: &DisturbanceEstimate,
         dt: f64,
     ) -> Result<ControlOutput, BlockError> {
+        // The filter's output at this sample does not depend on the command it is given now
+        // (`CommandFilter::output`), so the inner surface is computed first and its latency
+        // overlaps the outer loop's; the order of the arithmetic, hence every bit, is unchanged.
+        let early = self
+            .filter
+            .output(&st.filter)
+            .map(|psi| self.inner_surface(&st.z_w, y, &psi));
         let (w_d, s_omega) = self.virtual_rate_command(&st.z_omega, y, r, d_hat)?;
         let (psi, psi_dot) = self.filter.step(&mut st.filter, &w_d, dt);
-        let (u, s_w) = self.moment_command(&st.z_w, &st.last_u, y, &psi, &psi_dot, d_hat)?;
+        let inner = match early {
+            Some(part) if same_bits(&part.psi, &psi) => part,
+            _ => self.inner_surface(&st.z_w, y, &psi),
+        };
+        let u = self.inner_input(&inner, st, y, &psi_dot, d_hat)?;
+        let s_w = inner.s;
         if !cascade_core::all_finite(&u) {
             return Err(BlockError::NonFinite {
                 quantity: "moment command u",
@@ -267,4 +316,12 @@ impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
             rate_reference_dot: psi_dot,
         })
     }
+}
+
+/// Whether two vectors are the same bits.
+#[inline]
+fn same_bits(a: &Vec3, b: &Vec3) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
 }

@@ -273,3 +273,34 @@ fn exact_resolution_makes_the_surface_follow_the_reaching_law() {
         (s1 - s0) / h
     );
 }
+
+/// A filter that does not announce its output, so the controller takes the serial path.
+struct Unannounced<F>(F);
+
+impl<F: CommandFilter> CommandFilter for Unannounced<F> {
+    type State = F::State;
+    fn init(&self, psi0: &Vec3) -> F::State {
+        self.0.init(psi0)
+    }
+    fn step(&self, st: &mut F::State, v: &Vec3, dt: f64) -> (Vec3, Vec3) {
+        self.0.step(st, v, dt)
+    }
+}
+
+/// Starting the inner loop before the outer command (from the filter's announced output) is a
+/// reordering only: 8 s of closed loop give the same bits as the serial path, for both
+/// resolutions of the algebraic loop and both surface derivatives.
+#[test]
+fn inner_loop_started_early_gives_the_same_bits() {
+    for al in [AlgebraicLoop::Exact, AlgebraicLoop::MeasuredRate] {
+        for derivative in [SurfaceDerivative::Corrected, SurfaceDerivative::AsPrinted] {
+            let filter = isf(FilterScheme::Implicit);
+            let early = try_run(&proposed(filter, derivative, al), &observer());
+            let serial = try_run(&proposed(Unannounced(filter), derivative, al), &observer());
+            match (early, serial) {
+                (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "{al:?} {derivative:?}"),
+                (a, b) => assert_eq!(a.is_ok(), b.is_ok(), "{al:?} {derivative:?}: {a:?} {b:?}"),
+            }
+        }
+    }
+}
