@@ -173,18 +173,23 @@ impl Allocator {
         for k in 0..3 {
             delta[k] = delta[k].clamp(-self.limits[k], self.limits[k]);
         }
-        let mut b = Effectiveness::ZERO;
+        // The effectiveness of the last step: the hint (not copied) or one computed here.
+        let mut computed = None;
+        let mut last: Option<&Effectiveness> = None;
         let mut predicted = *command;
         for it in 0..self.iterations {
             let d = Deflections::from_array(delta.into());
             let at_start = moments_at(aero, geometry, at, &d, qbar)?;
-            b = match (it, effectiveness_hint) {
-                (0, Some(h)) => *h,
-                _ => Effectiveness::new(effectiveness_at(aero, geometry, at, &d, qbar)?),
+            let b = match (it, effectiveness_hint) {
+                (0, Some(h)) => h,
+                _ => &*computed.insert(Effectiveness::new(effectiveness_at(
+                    aero, geometry, at, &d, qbar,
+                )?)),
             };
-            let next = self.constrained_step(&b, command - at_start, delta);
+            let next = self.constrained_step(b, command - at_start, delta);
             predicted = at_start + b.matrix * (next - delta);
             delta = next;
+            last = Some(b);
         }
         let deflections = Deflections::from_array(delta.into());
         let achieved = if self.exact_achieved || self.iterations == 0 {
@@ -198,7 +203,7 @@ impl Allocator {
             achieved,
             error: command - achieved,
             saturated,
-            effectiveness: b,
+            effectiveness: last.copied().unwrap_or(Effectiveness::ZERO),
         })
     }
 

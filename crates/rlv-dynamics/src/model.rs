@@ -640,9 +640,9 @@ impl Plant for RlvPlant {
         let rigid = u - Self::elastic_moment(g, qs, &inc);
         let start = previous.map(|p| p.deflections).unwrap_or_default();
         let reuse = previous
-            .map(|p| p.effectiveness)
+            .map(|p| &p.effectiveness)
             .filter(|(_, age)| age.saturating_add(1) < self.allocator.jacobian_every);
-        let hint = reuse.as_ref().map(|r| &r.0);
+        let hint = reuse.map(|r| &r.0);
         let a = self
             .allocator
             .allocate_at(&self.aero, g, &at.aero, qbar, &rigid, &start, hint)?;

@@ -205,25 +205,24 @@ where
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Actuation, e.to_string())),
             };
             let mut f = |tt: f64, xx: &P::State| self.plant.derivative(tt, xx, held);
-            let first_stage = match self.plant.derivative_at(t, &x, at, held) {
+            let first_stage = self.plant.derivative_at(t, &x, at, held);
+            let first_stage = match &first_stage {
                 Ok(k1) => k1,
                 Err(e) => return self.stopped(x, k, stop(k, Stage::Integration, e.to_string())),
             };
-            let mut next = x;
-            for j in 0..self.timing.substeps.max(1) {
-                let step = if j == 0 {
-                    rk4_step_from(&mut f, t, &x, first_stage, hs)
-                } else {
-                    rk4_step(&mut f, t + j as f64 * hs, &next, hs)
-                };
-                match step {
+            let mut next = match rk4_step_from(&mut f, t, &x, *first_stage, hs) {
+                Ok((xn, _)) => xn,
+                Err(e) => return self.stopped(x, k, stop(k, Stage::Integration, e.to_string())),
+            };
+            for j in 1..self.timing.substeps.max(1) {
+                match rk4_step(&mut f, t + j as f64 * hs, &next, hs) {
                     Ok((xn, _)) => next = xn,
                     Err(e) => {
                         return self.stopped(x, k, stop(k, Stage::Integration, e.to_string()))
                     }
                 }
             }
-            let (omega_dot, w_dot) = self.plant.cascade_part(&first_stage);
+            let (omega_dot, w_dot) = self.plant.cascade_part(first_stage);
             let true_disturbance = DisturbanceEstimate {
                 d_omega: omega_dot - y.terms.attitude_drift(&y.w),
                 d_w: w_dot - y.terms.rate_drift(&y.w, &control.u),
