@@ -85,11 +85,7 @@ impl KeptInverse {
         t: f64,
     ) -> Result<cascade_core::Mat3, cascade_core::BlockError> {
         if let Some((of, inverse)) = &self.0 {
-            if of
-                .iter()
-                .zip(m.iter())
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-            {
+            if same_bits(of.as_slice(), m.as_slice()) {
                 return Ok(*inverse);
             }
         }
@@ -97,6 +93,13 @@ impl KeptInverse {
         self.0 = Some((*m, inverse));
         Ok(inverse)
     }
+}
+
+/// Whether two arrays hold the same bits (so that a value kept for one stands exactly for the
+/// other: no NaN or signed-zero ambiguity).
+#[inline]
+pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ use cascade_core::{
 };
 use serde::{Deserialize, Serialize};
 
-use crate::{invert, ControlError, KeptInverse, ReachingGains, SurfaceGains};
+use crate::{invert, same_bits, ControlError, KeptInverse, ReachingGains, SurfaceGains};
 
 /// Which derivative of the fast surface the law uses (paper notes, item 11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -294,7 +294,7 @@ impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
         let (w_d, s_omega) = self.virtual_rate_command(&st.z_omega, y, r, d_hat)?;
         let (psi, psi_dot) = self.filter.step(&mut st.filter, &w_d, dt);
         let inner = match early {
-            Some(part) if same_bits(&part.psi, &psi) => part,
+            Some(part) if same_bits(part.psi.as_slice(), psi.as_slice()) => part,
             _ => self.inner_surface(&st.z_w, y, &psi),
         };
         let u = self.inner_input(&inner, st, y, &psi_dot, d_hat)?;
@@ -316,12 +316,4 @@ impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
             rate_reference_dot: psi_dot,
         })
     }
-}
-
-/// Whether two vectors are the same bits.
-#[inline]
-fn same_bits(a: &Vec3, b: &Vec3) -> bool {
-    a.iter()
-        .zip(b.iter())
-        .all(|(x, y)| x.to_bits() == y.to_bits())
 }
