@@ -31,7 +31,12 @@ fn rk4_is_fourth_order_on_the_open_loop_plant() {
     x0[idx::BETA] = 0.05;
     x0[idx::P] = 0.02;
     let u = p
-        .actuate(0.0, &x0, &cascade_core::Vec3::new(2e5, -1e5, 5e4), None)
+        .actuate(
+            0.0,
+            &x0,
+            &cascade_core::Vec3::new(2e5, -1e5, 5e4),
+            &mut Default::default(),
+        )
         .unwrap();
     let integrate = |h: f64| -> State {
         let mut f = |t: f64, x: &State| p.derivative(t, x, &u);

@@ -25,8 +25,8 @@ pub fn scenario(name: &str) -> Scenario {
 pub struct Traced {
     /// Summary at the full sample rate.
     pub summary: Summary,
-    /// Decimated rows, in `rlv_sim::output::COLUMNS` order.
-    pub rows: Vec<rlv_sim::output::Row>,
+    /// Decimated rows, each in `rlv_sim::output::COLUMNS` order.
+    pub rows: Vec<[f64; rlv_sim::output::COLUMNS.len()]>,
 }
 
 /// Runs a scenario (optionally shortened) and keeps its decimated rows.
@@ -34,11 +34,11 @@ pub fn run(s: &Scenario) -> Traced {
     let b = s
         .build(&s.name, &root().join("scenarios"))
         .unwrap_or_else(|e| panic!("{e}"));
-    let mut rec = MemoryRecorder::new(&b.plant, b.timing.sample_time);
+    let mut rec = MemoryRecorder::new(&b.plant);
     let r = run_scenario(s, &b, &mut rec);
     Traced {
         summary: r.summary,
-        rows: rec.rows,
+        rows: rec.rows.iter().map(|row| row.values()).collect(),
     }
 }
 

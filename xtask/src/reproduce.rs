@@ -61,7 +61,7 @@ fn run_one(root: &Path, path: &Path, out_dir: Option<&Path>) -> Result<Run> {
         .to_string();
     let scenario = Scenario::load(path)?;
     let built = scenario.build(&file, path.parent().unwrap_or(root))?;
-    let mut rec = MemoryRecorder::new(&built.plant, built.timing.sample_time);
+    let mut rec = MemoryRecorder::new(&built.plant);
     let t0 = Instant::now();
     let report = run_scenario(&scenario, &built, &mut rec);
     let wall_s = t0.elapsed().as_secs_f64();
@@ -73,11 +73,7 @@ fn run_one(root: &Path, path: &Path, out_dir: Option<&Path>) -> Result<Run> {
         let dir = dir.join(&scenario.name);
         std::fs::create_dir_all(&dir)?;
         let f = std::fs::File::create(dir.join("trajectory.csv"))?;
-        let mut csv = CsvRecorder::new(
-            &built.plant,
-            built.timing.sample_time,
-            std::io::BufWriter::new(f),
-        );
+        let mut csv = CsvRecorder::new(&built.plant, std::io::BufWriter::new(f));
         let mut s2 = report.summary.clone();
         // Rerun into the CSV writer (the run is deterministic: same bits as the one above).
         let again = run_scenario(&scenario, &built, &mut csv);
@@ -261,7 +257,7 @@ fn ablation(root: &Path) -> Result<Ablation> {
                     }
                     let b =
                         s.build("scenarios/paper-literal.ron", path.parent().unwrap_or(root))?;
-                    let r = run_scenario(&s, &b, &mut rlv_sim::engine::NoRecorder);
+                    let r = run_scenario(&s, &b, &mut ());
                     rows.push((
                         derivative.into(),
                         algebraic.into(),
@@ -824,7 +820,7 @@ fn gain_study_figure(root: &Path, dir: &Path) -> Result<()> {
         s.duration_s = 1.0;
         s.log_every = 1;
         let b = s.build(file, path.parent().unwrap_or(root))?;
-        let mut rec = MemoryRecorder::new(&b.plant, b.timing.sample_time);
+        let mut rec = MemoryRecorder::new(&b.plant);
         let _ = run_scenario(&s, &b, &mut rec);
         data.push((
             label,

@@ -8,9 +8,10 @@
 //! ẇ = G_w w + F_w u + d_w      (22)   inner (rate) loop
 //! ```
 //!
-//! and define the three traits that meet at that model: [`Plant`], [`Observer`] and
-//! [`Controller`]. It also holds the fractional-power helpers every finite-time law uses
-//! ([`sig`], [`sig_vec`], [`unit()`], [`over_norm_pow`]).
+//! and define the traits that meet at that model: [`Plant`], [`Observer`], [`Controller`] and
+//! [`CommandFilter`], with two optional capabilities, [`SharedPoint`] and [`OutputAhead`]. It
+//! also holds the fractional-power helpers every finite-time law uses ([`sig`], [`sig_vec`],
+//! [`unit()`], [`over_norm_pow`]).
 //!
 //! What it deliberately does not do: it knows nothing of aerodynamics, atmospheres or
 //! vehicles, and nothing of how the blocks are discretized. The observer, filter and
@@ -32,7 +33,10 @@ pub mod integrate;
 mod traits;
 
 pub use fractional::{over_norm_pow, pow_abs, sig, sig_vec, unit, Power};
-pub use traits::{CommandFilter, Controller, NoObserver, Observer, Plant};
+pub use traits::{
+    CommandFilter, Controller, NoObserver, Observer, OutputAhead, Plant, Serial, SharedPoint,
+    Unshared,
+};
 
 /// A 3-vector of `f64` (attitude angles, rates, moments, disturbances).
 pub type Vec3 = Vector3<f64>;

@@ -1,39 +1,42 @@
-//! The three traits that meet at the cascade model (21)–(22).
+//! The traits that meet at the cascade model (21)–(22): [`Plant`], [`Observer`],
+//! [`Controller`] and [`CommandFilter`], and the two optional capabilities [`SharedPoint`]
+//! (a plant's fast path) and [`OutputAhead`] (a filter's output known before its command).
 //!
 //! # Calling sequence
 //!
 //! A simulator (or a flight computer) runs, at every sample k with period `dt`:
 //!
-//! 1. `y_k = plant.sample(t_k, x_k)`: measurement and model terms at the sample (a simulator
-//!    calls `plant.point` once and the `*_at` forms, which share it; see [`Plant`]);
+//! 1. `y_k = plant.sample(t_k, x_k)`: measurement and model terms at the sample;
 //! 2. `d̂_k = observer.correct(&mut obs, &y_k, dt)`: the estimate available now;
 //! 3. `out_k = controller.step(&mut ctl, &y_k, &r_k, &d̂_k, dt)`: the input u_k;
 //! 4. `observer.predict(&mut obs, &y_k, &out_k.u, dt)`: advance the observer to t_{k+1};
-//! 5. `input = plant.actuate(t_k, &x_k, &out_k.u, previous)`, held constant (zero-order hold) while
-//!    `plant.derivative` is integrated from t_k to t_{k+1} with a fixed step.
+//! 5. `input = plant.actuate(t_k, &x_k, &out_k.u, &mut act)`, held constant (zero-order hold)
+//!    while `plant.derivative` is integrated from t_k to t_{k+1} with a fixed step.
 //!
-//! The blocks never see the plant's state type; they see only [`CascadeSample`].
+//! A plant that implements [`SharedPoint`] evaluates once, at step 1, what steps 1 and 5 and the
+//! first integration stage have in common. The blocks never see the plant's state type; they
+//! see only [`CascadeSample`].
 
 use core::ops::{Add, Mul};
 
 use crate::{BlockError, CascadeSample, ControlOutput, DisturbanceEstimate, Reference, Vec3};
 
-/// A continuous-time plant with a cascade structure (21)–(22).
+/// A continuous-time plant with a cascade structure (21)–(22): what a person bringing their own
+/// plant implements.
 ///
-/// At a sample the simulator calls [`Plant::point`] once and passes the result to
-/// [`Plant::sample_at`], [`Plant::actuate_at`] and [`Plant::derivative_at`] (the first
-/// integration stage, at the same state), so that what they have in common is evaluated once.
-/// [`Plant::sample`] and [`Plant::actuate`] do both steps for callers that need one of them.
+/// The four methods are the plant's whole contract. A simulator that wants to share work
+/// between them at a sample uses the optional extension [`SharedPoint`]; a plant without one
+/// is wrapped in [`Unshared`], which bridges to it.
 pub trait Plant {
     /// The continuous state, integrated with a fixed step. Derivatives have the same type.
     type State: Copy + Add<Output = Self::State> + Mul<f64, Output = Self::State>;
     /// What is held constant over one sample (for the RLV: the commanded moment and the
     /// surface deflections chosen for it).
     type Input: Copy;
-    /// What the plant evaluates once at a sampled state and reuses there (for the RLV:
-    /// the state's sines and cosines, the air data and the deflection-independent aerodynamic
-    /// terms). A plant with nothing to share uses `()`.
-    type Point: Copy;
+    /// What the actuation remembers from one sample to the next, owned by the caller (for the
+    /// RLV: the last deflections, the warm start of the allocation, and the control
+    /// effectiveness kept between re-linearizations). A plant with no memory uses `()`.
+    type Actuator: Clone + Default;
     /// Why an evaluation failed: the state left the model's valid domain, or a value was not
     /// finite. Errors name the quantity and what to change.
     type Error: std::error::Error + Send + Sync + 'static;
@@ -46,12 +49,40 @@ pub trait Plant {
         input: &Self::Input,
     ) -> Result<Self::State, Self::Error>;
 
-    /// The state-only quantities at (t, x) that the sample, the actuation and the first
-    /// integration stage share. Fails when x is outside the model's domain.
+    /// What the sampled blocks see at a sample: Ω, w and the known terms of Eqs. (21)–(25).
+    /// Fails when x is outside the model's domain.
+    fn sample(&self, t: f64, x: &Self::State) -> Result<CascadeSample, Self::Error>;
+
+    /// Turns the controller's input u into what the plant holds over the next sample
+    /// (for the RLV, control allocation from moments to surface deflections), updating the
+    /// actuation's memory `actuator` (start it with `Default::default()`).
+    fn actuate(
+        &self,
+        t: f64,
+        x: &Self::State,
+        u: &Vec3,
+        actuator: &mut Self::Actuator,
+    ) -> Result<Self::Input, Self::Error>;
+
+    /// The (Ω, w) components of a state, or of a state derivative (Ω̇, ẇ).
+    fn cascade_part(&self, x: &Self::State) -> (Vec3, Vec3);
+}
+
+/// The optional fast path of a [`Plant`]: evaluate once, at a sampled state, what the sample,
+/// the actuation and the first integration stage share.
+///
+/// Contract: for every (t, x), `sample_at`, `actuate_at` and `derivative_at` with
+/// `at = point(t, x)` return exactly (bit for bit) what [`Plant::sample`], [`Plant::actuate`]
+/// and [`Plant::derivative`] return there; the conformance suite of `cascade-sim` checks it.
+pub trait SharedPoint: Plant {
+    /// What the plant evaluates once at a sampled state and reuses there (for the RLV: the
+    /// state's sines and cosines, the air data and the deflection-independent aerodynamic terms).
+    type Point;
+
+    /// The state-only quantities at (t, x). Fails when x is outside the model's domain.
     fn point(&self, t: f64, x: &Self::State) -> Result<Self::Point, Self::Error>;
 
-    /// What the sampled blocks see at a sample: Ω, w and the known terms of Eqs. (21)–(25);
-    /// `at` is [`Plant::point`] at the same (t, x).
+    /// [`Plant::sample`] from the point.
     fn sample_at(
         &self,
         t: f64,
@@ -59,21 +90,18 @@ pub trait Plant {
         at: &Self::Point,
     ) -> Result<CascadeSample, Self::Error>;
 
-    /// Turns the controller's input u into what the plant holds over the next sample
-    /// (for the RLV, control allocation from moments to surface deflections). `previous` is
-    /// the input held over the last sample, if any (a warm start for iterative allocation);
-    /// `at` is [`Plant::point`] at the same (t, x).
+    /// [`Plant::actuate`] from the point.
     fn actuate_at(
         &self,
         t: f64,
         x: &Self::State,
         at: &Self::Point,
         u: &Vec3,
-        previous: Option<&Self::Input>,
+        actuator: &mut Self::Actuator,
     ) -> Result<Self::Input, Self::Error>;
 
-    /// The derivative at the sampled state itself, reusing `at` ([`Plant::point`] at the same
-    /// (t, x)). It must equal [`Plant::derivative`] there, which is the default.
+    /// [`Plant::derivative`] at the sampled state itself, from the point (the default
+    /// evaluates it directly).
     fn derivative_at(
         &self,
         t: f64,
@@ -84,25 +112,128 @@ pub trait Plant {
         let _ = at;
         self.derivative(t, x, input)
     }
+}
 
-    /// [`Plant::sample_at`] with the point evaluated here.
-    fn sample(&self, t: f64, x: &Self::State) -> Result<CascadeSample, Self::Error> {
-        self.sample_at(t, x, &self.point(t, x)?)
+/// The bridge from a plain [`Plant`] to [`SharedPoint`]: shares nothing (`Point = ()`).
+///
+/// `Simulation::new(Unshared(my_plant), …)` runs any plant on the engine of `cascade-sim`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Unshared<P>(pub P);
+
+impl<P: Plant> Plant for Unshared<P> {
+    type State = P::State;
+    type Input = P::Input;
+    type Actuator = P::Actuator;
+    type Error = P::Error;
+
+    #[inline]
+    fn derivative(&self, t: f64, x: &P::State, input: &P::Input) -> Result<P::State, P::Error> {
+        self.0.derivative(t, x, input)
     }
-
-    /// [`Plant::actuate_at`] with the point evaluated here.
+    #[inline]
+    fn sample(&self, t: f64, x: &P::State) -> Result<CascadeSample, P::Error> {
+        self.0.sample(t, x)
+    }
+    #[inline]
     fn actuate(
         &self,
         t: f64,
-        x: &Self::State,
+        x: &P::State,
         u: &Vec3,
-        previous: Option<&Self::Input>,
-    ) -> Result<Self::Input, Self::Error> {
-        self.actuate_at(t, x, &self.point(t, x)?, u, previous)
+        actuator: &mut P::Actuator,
+    ) -> Result<P::Input, P::Error> {
+        self.0.actuate(t, x, u, actuator)
     }
+    #[inline]
+    fn cascade_part(&self, x: &P::State) -> (Vec3, Vec3) {
+        self.0.cascade_part(x)
+    }
+}
 
-    /// The (Ω, w) components of a state, or of a state derivative (Ω̇, ẇ).
-    fn cascade_part(&self, x: &Self::State) -> (Vec3, Vec3);
+impl<P: Plant> SharedPoint for Unshared<P> {
+    type Point = ();
+    #[inline]
+    fn point(&self, _t: f64, _x: &P::State) -> Result<(), P::Error> {
+        Ok(())
+    }
+    #[inline]
+    fn sample_at(&self, t: f64, x: &P::State, _at: &()) -> Result<CascadeSample, P::Error> {
+        self.0.sample(t, x)
+    }
+    #[inline]
+    fn actuate_at(
+        &self,
+        t: f64,
+        x: &P::State,
+        _at: &(),
+        u: &Vec3,
+        actuator: &mut P::Actuator,
+    ) -> Result<P::Input, P::Error> {
+        self.0.actuate(t, x, u, actuator)
+    }
+}
+
+impl<P: Plant> Plant for &P {
+    type State = P::State;
+    type Input = P::Input;
+    type Actuator = P::Actuator;
+    type Error = P::Error;
+
+    #[inline]
+    fn derivative(&self, t: f64, x: &P::State, input: &P::Input) -> Result<P::State, P::Error> {
+        (**self).derivative(t, x, input)
+    }
+    #[inline]
+    fn sample(&self, t: f64, x: &P::State) -> Result<CascadeSample, P::Error> {
+        (**self).sample(t, x)
+    }
+    #[inline]
+    fn actuate(
+        &self,
+        t: f64,
+        x: &P::State,
+        u: &Vec3,
+        actuator: &mut P::Actuator,
+    ) -> Result<P::Input, P::Error> {
+        (**self).actuate(t, x, u, actuator)
+    }
+    #[inline]
+    fn cascade_part(&self, x: &P::State) -> (Vec3, Vec3) {
+        (**self).cascade_part(x)
+    }
+}
+
+impl<P: SharedPoint> SharedPoint for &P {
+    type Point = P::Point;
+    #[inline]
+    fn point(&self, t: f64, x: &P::State) -> Result<P::Point, P::Error> {
+        (**self).point(t, x)
+    }
+    #[inline]
+    fn sample_at(&self, t: f64, x: &P::State, at: &P::Point) -> Result<CascadeSample, P::Error> {
+        (**self).sample_at(t, x, at)
+    }
+    #[inline]
+    fn actuate_at(
+        &self,
+        t: f64,
+        x: &P::State,
+        at: &P::Point,
+        u: &Vec3,
+        actuator: &mut P::Actuator,
+    ) -> Result<P::Input, P::Error> {
+        (**self).actuate_at(t, x, at, u, actuator)
+    }
+    #[inline]
+    fn derivative_at(
+        &self,
+        t: f64,
+        x: &P::State,
+        at: &P::Point,
+        input: &P::Input,
+    ) -> Result<P::State, P::Error> {
+        (**self).derivative_at(t, x, at, input)
+    }
 }
 
 /// A disturbance observer for both loops of the cascade, run as a sampled block.
@@ -184,13 +315,80 @@ pub trait CommandFilter {
 
     /// Output and derivative at this sample; advances by `dt` with the command held.
     fn step(&self, state: &mut Self::State, command: &Vec3, dt: f64) -> (Vec3, Vec3);
+}
 
-    /// The output ψ_k that `step` will return from `state`, when it depends on the state only
-    /// (not on the current command): then a controller can start on the inner loop before the
-    /// outer loop has produced the command. `None` (the default) when it is not known in
-    /// advance; a filter that answers `Some` must return exactly that ψ from `step`.
-    fn output(&self, state: &Self::State) -> Option<Vec3> {
-        let _ = state;
+/// The optional capability of a [`CommandFilter`] whose output at a sample depends on its
+/// state only, not on the current command: a controller can then start on the inner loop
+/// before the outer loop has produced the command.
+///
+/// Contract: when `output(state)` is `Some(ψ)`, the next `step` from `state` returns exactly
+/// that ψ (bit for bit); `None` means not known in advance. A filter without the capability is
+/// wrapped in [`Serial`], which always answers `None`.
+pub trait OutputAhead: CommandFilter {
+    /// The output ψ_k that `step` will return from `state`, if known in advance.
+    fn output(&self, state: &Self::State) -> Option<Vec3>;
+}
+
+/// The bridge from a plain [`CommandFilter`] to [`OutputAhead`]: never announces, so a
+/// controller computes its loops in series.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Serial<F>(pub F);
+
+impl<F: CommandFilter> CommandFilter for Serial<F> {
+    type State = F::State;
+    #[inline]
+    fn init(&self, psi0: &Vec3) -> F::State {
+        self.0.init(psi0)
+    }
+    #[inline]
+    fn step(&self, state: &mut F::State, command: &Vec3, dt: f64) -> (Vec3, Vec3) {
+        self.0.step(state, command, dt)
+    }
+}
+
+impl<F: CommandFilter> OutputAhead for Serial<F> {
+    #[inline]
+    fn output(&self, _state: &F::State) -> Option<Vec3> {
         None
+    }
+}
+
+impl<O: Observer> Observer for &O {
+    type State = O::State;
+    #[inline]
+    fn init(&self, y: &CascadeSample) -> O::State {
+        (**self).init(y)
+    }
+    #[inline]
+    fn correct(&self, state: &mut O::State, y: &CascadeSample, dt: f64) -> DisturbanceEstimate {
+        (**self).correct(state, y, dt)
+    }
+    #[inline]
+    fn predict(&self, state: &mut O::State, y: &CascadeSample, u: &Vec3, dt: f64) {
+        (**self).predict(state, y, u, dt)
+    }
+}
+
+impl<C: Controller> Controller for &C {
+    type State = C::State;
+    #[inline]
+    fn init(
+        &self,
+        y: &CascadeSample,
+        r: &Reference,
+        d_hat: &DisturbanceEstimate,
+    ) -> Result<C::State, BlockError> {
+        (**self).init(y, r, d_hat)
+    }
+    #[inline]
+    fn step(
+        &self,
+        state: &mut C::State,
+        y: &CascadeSample,
+        r: &Reference,
+        d_hat: &DisturbanceEstimate,
+        dt: f64,
+    ) -> Result<ControlOutput, BlockError> {
+        (**self).step(state, y, r, d_hat, dt)
     }
 }

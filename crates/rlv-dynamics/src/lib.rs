@@ -24,7 +24,9 @@ pub mod model;
 pub mod state;
 pub mod vehicle;
 
-pub use model::{Actuation, Earth, Perturbations, RlvInput, RlvPlant, RlvPoint, SpeedOfSound};
+pub use model::{
+    Actuation, Earth, Perturbations, RlvActuator, RlvInput, RlvPlant, RlvPoint, SpeedOfSound,
+};
 pub use state::{idx, State};
 pub use vehicle::Vehicle;
 

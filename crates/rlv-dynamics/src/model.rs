@@ -1,7 +1,7 @@
 //! The aeroservoelastic RLV model: translational Eqs. (3)–(8), rotational Eqs. (12)–(17),
 //! elastic Eq. (1), and the control-oriented terms (21)–(25).
 
-use cascade_core::{CascadeSample, CascadeTerms, Mat3, Plant, Vec3};
+use cascade_core::{CascadeSample, CascadeTerms, Mat3, Plant, SharedPoint, Vec3};
 use rlv_aero::allocation::{Allocator, Effectiveness};
 use rlv_aero::atmosphere::Atmosphere;
 use rlv_aero::elastic::ElasticIncrements;
@@ -89,9 +89,6 @@ pub struct RlvInput {
     pub saturated: [bool; 3],
     /// Commanded minus rigid aerodynamic moment at the allocated deflections, N·m.
     pub allocation_error: Vec3,
-    /// The control effectiveness the allocation used (with its inverse), and how many
-    /// allocations ago it was computed (for [`Allocator::jacobian_every`]).
-    pub effectiveness: (Effectiveness, u32),
 }
 
 impl RlvInput {
@@ -105,8 +102,22 @@ impl RlvInput {
         },
         saturated: [false; 3],
         allocation_error: Vec3::new(0.0, 0.0, 0.0),
-        effectiveness: (Effectiveness::ZERO, u32::MAX),
     };
+}
+
+/// What the allocation remembers from one sample to the next ([`Plant::Actuator`]): the last
+/// deflections (the warm start) and the control effectiveness it used, with its inverse and how
+/// many allocations ago it was computed (for [`Allocator::jacobian_every`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RlvActuator {
+    last: Option<(Deflections, Effectiveness, u32)>,
+}
+
+impl RlvActuator {
+    /// The deflections of the last allocation, if there was one.
+    pub fn last_deflections(&self) -> Option<Deflections> {
+        self.last.map(|(d, _, _)| d)
+    }
 }
 
 /// Air data at a state: what the aero model needs.
@@ -162,7 +173,7 @@ impl Angles {
     }
 }
 
-/// What the RLV plant evaluates once at a sampled state ([`Plant::point`]): the state's sines
+/// What the RLV plant evaluates once at a sampled state ([`SharedPoint::point`]): the state's sines
 /// and cosines, the air data and the deflection-independent aerodynamic terms, shared by the
 /// model terms of the sample, the allocation and the first RK4 stage.
 #[derive(Debug, Clone, Copy)]
@@ -405,7 +416,7 @@ impl RlvPlant {
     }
 
     /// The state-only quantities at `x` shared by the sample, the allocation and the first
-    /// integration stage ([`Plant::point`]).
+    /// integration stage ([`SharedPoint::point`]).
     fn point_at(&self, x: &State) -> Result<RlvPoint, DynamicsError> {
         state::check(x)?;
         let air = self.air_data(x[idx::H], x[idx::V])?;
@@ -594,7 +605,7 @@ pub fn cross_matrix(w: &Vec3) -> Mat3 {
 impl Plant for RlvPlant {
     type State = State;
     type Input = RlvInput;
-    type Point = RlvPoint;
+    type Actuator = RlvActuator;
     type Error = DynamicsError;
 
     fn derivative(&self, t: f64, x: &State, input: &RlvInput) -> Result<State, DynamicsError> {
@@ -602,6 +613,33 @@ impl Plant for RlvPlant {
         let ev = self.evaluate_with(x, input, false, &angles)?;
         self.derivative_from(t, x, &angles, &ev)
     }
+
+    fn sample(&self, t: f64, x: &State) -> Result<CascadeSample, DynamicsError> {
+        self.sample_at(t, x, &self.point_at(x)?)
+    }
+
+    fn actuate(
+        &self,
+        t: f64,
+        x: &State,
+        u: &Vec3,
+        actuator: &mut RlvActuator,
+    ) -> Result<RlvInput, DynamicsError> {
+        self.actuate_at(t, x, &self.point_at(x)?, u, actuator)
+    }
+
+    fn cascade_part(&self, x: &State) -> (Vec3, Vec3) {
+        (
+            Vec3::new(x[idx::ALPHA], x[idx::BETA], x[idx::MU]),
+            Vec3::new(x[idx::P], x[idx::Q], x[idx::R]),
+        )
+    }
+}
+
+/// The RLV's fast path: a sample, the allocation and the first RK4 stage share the state's
+/// trigonometry, the air data and the deflection-independent aerodynamic terms ([`RlvPoint`]).
+impl SharedPoint for RlvPlant {
+    type Point = RlvPoint;
 
     fn point(&self, _t: f64, x: &State) -> Result<RlvPoint, DynamicsError> {
         self.point_at(x)
@@ -623,7 +661,7 @@ impl Plant for RlvPlant {
         x: &State,
         at: &RlvPoint,
         u: &Vec3,
-        previous: Option<&RlvInput>,
+        actuator: &mut RlvActuator,
     ) -> Result<RlvInput, DynamicsError> {
         if !cascade_core::all_finite(u) {
             return Err(DynamicsError::NonFinite {
@@ -638,20 +676,22 @@ impl Plant for RlvPlant {
         let qs = qbar * g.area_m2;
         // The rigid aerodynamic moment must supply the command less the elastic increment.
         let rigid = u - Self::elastic_moment(g, qs, &inc);
-        let start = previous.map(|p| p.deflections).unwrap_or_default();
-        let reuse = previous
-            .map(|p| &p.effectiveness)
-            .filter(|(_, age)| age.saturating_add(1) < self.allocator.jacobian_every);
-        let hint = reuse.map(|r| &r.0);
+        let start = actuator.last_deflections().unwrap_or_default();
+        let reuse = actuator
+            .last
+            .as_ref()
+            .filter(|(_, _, age)| age.saturating_add(1) < self.allocator.jacobian_every);
+        let hint = reuse.map(|r| &r.1);
         let a = self
             .allocator
             .allocate_at(&self.aero, g, &at.aero, qbar, &rigid, &start, hint)?;
+        let age = reuse.map_or(0, |(_, _, age)| age + 1);
+        actuator.last = Some((a.deflections, a.effectiveness, age));
         Ok(RlvInput {
             moment: *u,
             deflections: a.deflections,
             saturated: a.saturated,
             allocation_error: a.error,
-            effectiveness: (a.effectiveness, reuse.map_or(0, |(_, age)| age + 1)),
         })
     }
 
@@ -664,12 +704,5 @@ impl Plant for RlvPlant {
     ) -> Result<State, DynamicsError> {
         let ev = self.evaluate_at(x, at, input, false)?;
         self.derivative_from(t, x, &at.angles, &ev)
-    }
-
-    fn cascade_part(&self, x: &State) -> (Vec3, Vec3) {
-        (
-            Vec3::new(x[idx::ALPHA], x[idx::BETA], x[idx::MU]),
-            Vec3::new(x[idx::P], x[idx::Q], x[idx::R]),
-        )
     }
 }

@@ -100,7 +100,7 @@ fn non_finite_commands_are_refused_by_the_allocator() {
         0.0,
         &paper_initial_state(),
         &Vec3::new(f64::NAN, 0.0, 0.0),
-        None,
+        &mut Default::default(),
     );
     assert!(e.unwrap_err().to_string().contains("commanded moment"));
 }
@@ -147,7 +147,7 @@ fn surface_mode_applies_the_aerodynamic_moment() {
     let mut x0 = x;
     x0[idx::BETA] = 0.0;
     let u = Vec3::new(1e5, -2e5, 5e4);
-    let input = p.actuate(0.0, &x0, &u, None).unwrap();
+    let input = p.actuate(0.0, &x0, &u, &mut Default::default()).unwrap();
     let ev = p.evaluate(0.0, &x0, &input, false).unwrap();
     // Allocation error is what separates command from application.
     assert!((ev.moment + input.allocation_error - u).norm() < 1e-6 * u.norm());
@@ -241,13 +241,13 @@ fn vehicle_units_are_converted_once_at_load() {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
-    /// What the simulator computes through `Plant::point` (the sample's model terms, the
-    /// allocation, the first RK4 stage) is what the stand-alone calls compute, to the last bit,
-    /// in both actuation modes and with the true-plant perturbations on.
+    /// What the simulator computes through `SharedPoint::point` (the sample's model terms, two
+    /// allocations in a row, the first RK4 stage) is what the stand-alone calls compute, to the
+    /// last bit, in both actuation modes, with the true-plant perturbations on and the control
+    /// effectiveness kept between allocations: the conformance suite of `cascade-sim`.
     #[test]
     fn evaluations_at_a_point_equal_the_stand_alone_calls(x in random_state(),
-        u in prop::array::uniform3(-3e6..3e6f64), d in prop::array::uniform3(-0.3..0.3f64),
-        t in 0.0..40.0f64) {
+        u in prop::array::uniform3(-3e6..3e6f64), t in 0.0..40.0f64) {
         for actuation in [Actuation::Paper, Actuation::Surfaces] {
             let mut p = plant();
             p.actuation = actuation;
@@ -258,17 +258,8 @@ proptest! {
                 inertia_scale: [1.1, 0.9, 1.05],
                 aero_scale: [0.9, 1.1, 0.95, 1.05, 0.9, 1.1],
             });
-            let at = p.point(t, &x).unwrap();
-            prop_assert_eq!(p.sample_at(t, &x, &at).unwrap(), p.sample(t, &x).unwrap());
-            let previous = RlvInput {
-                deflections: Deflections::from_array(d),
-                ..p.actuate(t, &x, &Vec3::from(u), None).unwrap()
-            };
-            let u = Vec3::from(u) * 0.9;
-            let held = p.actuate(t, &x, &u, Some(&previous)).unwrap();
-            prop_assert_eq!(p.actuate_at(t, &x, &at, &u, Some(&previous)).unwrap(), held);
-            prop_assert_eq!(p.derivative_at(t, &x, &at, &held).unwrap(),
-                p.derivative(t, &x, &held).unwrap());
+            let checked = cascade_sim::testing::conformance::plant(&p, &[(t, x, Vec3::from(u))], None);
+            prop_assert_eq!(checked, Ok(()));
         }
     }
 }

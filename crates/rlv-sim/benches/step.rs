@@ -4,9 +4,8 @@
 use std::hint::black_box;
 use std::path::Path;
 
-use cascade_core::Plant;
+use cascade_core::{Plant, SharedPoint};
 use criterion::{criterion_group, criterion_main, Criterion};
-use rlv_sim::engine::NoRecorder;
 use rlv_sim::{run_scenario, Scenario};
 
 fn paper() -> Scenario {
@@ -18,9 +17,15 @@ fn benches(c: &mut Criterion) {
     let s = paper();
     let b = s.build("paper.ron", Path::new(".")).expect("builds");
     let x = b.x0;
+    let mut actuator = rlv_dynamics::RlvActuator::default();
     let input = b
         .plant
-        .actuate(0.0, &x, &cascade_core::Vec3::new(1e5, -2e5, 3e5), None)
+        .actuate(
+            0.0,
+            &x,
+            &cascade_core::Vec3::new(1e5, -2e5, 3e5),
+            &mut actuator,
+        )
         .expect("allocates");
     c.bench_function("plant right-hand side", |bench| {
         bench.iter(|| {
@@ -81,6 +86,8 @@ fn benches(c: &mut Criterion) {
     });
     c.bench_function("allocation at the point", |bench| {
         bench.iter(|| {
+            // Warm-started from the allocation above, as at every sample after the first.
+            let mut memory = actuator;
             black_box(
                 b.plant
                     .actuate_at(
@@ -88,7 +95,7 @@ fn benches(c: &mut Criterion) {
                         black_box(&x),
                         black_box(&at),
                         &cascade_core::Vec3::new(1e5, -2e5, 3e5),
-                        Some(&input),
+                        &mut memory,
                     )
                     .unwrap(),
             )
@@ -105,7 +112,7 @@ fn benches(c: &mut Criterion) {
     });
     {
         use cascade_core::{Controller, Observer};
-        use rlv_sim::engine::Commands;
+        use cascade_sim::Commands;
         let y = b.plant.sample_at(0.1, &x, &at).expect("sample");
         let r = b.commands.reference(0.1);
         let obs0 = b.observer.init(&y);
@@ -137,11 +144,11 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed loop");
     g.sample_size(20);
     g.bench_function("1000 samples (1 s of paper.ron)", |bench| {
-        bench.iter(|| black_box(run_scenario(&short, &bs, &mut NoRecorder).summary.samples))
+        bench.iter(|| black_box(run_scenario(&short, &bs, &mut ()).summary.samples))
     });
     g.sample_size(10);
     g.bench_function("paper.ron, 40 s", |bench| {
-        bench.iter(|| black_box(run_scenario(&s, &b, &mut NoRecorder).summary.samples))
+        bench.iter(|| black_box(run_scenario(&s, &b, &mut ()).summary.samples))
     });
     g.finish();
 }

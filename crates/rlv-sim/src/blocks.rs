@@ -3,7 +3,7 @@
 
 use cascade_core::{
     BlockError, CascadeSample, CommandFilter, ControlOutput, Controller, DisturbanceEstimate,
-    NoObserver, Observer, Reference, Vec3,
+    NoObserver, Observer, OutputAhead, Reference, Vec3,
 };
 use sm_filters::{FirstOrder, IntegralSlidingFilter, IsfState, Levant, LevantState};
 use sm_observers::{Ftsmdo, FtsmdoState, LinearDob, LinearDobState};
@@ -100,7 +100,9 @@ impl CommandFilter for AnyFilter {
             _ => (*v, Vec3::zeros()),
         }
     }
+}
 
+impl OutputAhead for AnyFilter {
     #[inline]
     fn output(&self, s: &AnyFilterState) -> Option<Vec3> {
         match (self, s) {

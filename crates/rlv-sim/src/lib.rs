@@ -4,8 +4,6 @@
 //! (`sm-filters`) and the controllers (`st-control`) into a run described by a scenario file,
 //! measure it at the full sample rate, and write what it produced.
 //!
-//! - [`engine`]: the generic closed loop (fixed-step RK4 plant, sampled blocks with zero-order
-//!   hold, per-step monitor with static dispatch, decimated recorder behind `dyn`).
 //! - [`scenario`]: the RON scenario schema and its checked builder.
 //! - [`blocks`]: enum dispatch over the blocks a scenario can choose.
 //! - [`metrics`]: the summary computed inside the run.
@@ -21,11 +19,10 @@
 pub mod audit;
 pub mod blocks;
 pub mod claims;
-pub mod engine;
 pub mod metrics;
 pub mod output;
 pub mod run;
 pub mod scenario;
 
-pub use run::{run_scenario, RunReport};
+pub use run::{metrics_for, run_scenario, RunReport, ScenarioSimulation};
 pub use scenario::{Built, Scenario, ScenarioError};

@@ -1,10 +1,9 @@
 //! Metrics computed inside the run at the full sample rate (decimated logs alias chattering;
 //! paper notes, item 25).
 
-use rlv_dynamics::{idx, RlvPlant};
+use cascade_sim::{Flow, Probe, ProbeError, Record};
+use rlv_dynamics::{idx, RlvInput, State};
 use serde::{Deserialize, Serialize};
-
-use crate::engine::{Monitor, StepRecord};
 
 /// Tracking quality of one attitude channel.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -177,10 +176,10 @@ impl RlvMetrics {
     }
 }
 
-impl Monitor<RlvPlant> for RlvMetrics {
+impl Probe<State, RlvInput> for RlvMetrics {
     #[inline]
-    fn observe(&mut self, r: &StepRecord<'_, RlvPlant>) {
-        let t = r.k as f64 * self.h;
+    fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
+        let t = r.t;
         let e = r.sample.omega - r.reference.omega_d;
         if self.errors.len() < self.errors.capacity() {
             self.errors.push([e[0], e[1], e[2]]);
@@ -229,6 +228,7 @@ impl Monitor<RlvPlant> for RlvMetrics {
         self.alloc2 += r.input.allocation_error.norm_squared();
         self.prev_u = Some([u[0], u[1], u[2]]);
         self.n += 1;
+        Ok(Flow::Continue)
     }
 }
 

@@ -1,8 +1,8 @@
 //! Running a built scenario.
 
-use rlv_dynamics::RlvPlant;
+use cascade_sim::{Every, Probe, Simulation};
+use rlv_dynamics::{RlvInput, State};
 
-use crate::engine::{ClosedLoop, Recorder};
 use crate::metrics::{RlvMetrics, Summary};
 use crate::scenario::{Built, Scenario};
 
@@ -11,32 +11,50 @@ pub struct RunReport {
     /// The summary computed at the full sample rate.
     pub summary: Summary,
     /// The last plant state.
-    pub final_state: rlv_dynamics::State,
+    pub final_state: State,
 }
 
-/// Runs a built scenario, recording decimated rows into `recorder`.
+/// The simulation of a built scenario, ready to step (borrowing the plant and the blocks).
+pub type ScenarioSimulation<'a> = Simulation<
+    &'a rlv_dynamics::RlvPlant,
+    &'a crate::blocks::AnyObserver,
+    &'a crate::blocks::AnyController,
+    &'a crate::scenario::SineCommands,
+>;
+
+/// The full-rate metrics of a scenario.
+pub fn metrics_for(scenario: &Scenario, built: &Built) -> RlvMetrics {
+    RlvMetrics::new(
+        built.timing.samples(),
+        built.timing.sample_time,
+        scenario.metrics.settle_band_deg.to_radians(),
+        scenario.metrics.estimate_from_s,
+    )
+}
+
+/// Runs a built scenario, showing every `log_every`-th sample to `recorder`.
 pub fn run_scenario(
     scenario: &Scenario,
     built: &Built,
-    recorder: &mut dyn Recorder<RlvPlant>,
+    recorder: &mut impl Probe<State, RlvInput>,
 ) -> RunReport {
-    let timing = built.timing;
-    let mut metrics = RlvMetrics::new(
-        timing.samples(),
-        timing.sample_time,
-        scenario.metrics.settle_band_deg.to_radians(),
-        scenario.metrics.estimate_from_s,
+    let mut probe = (
+        metrics_for(scenario, built),
+        Every::new(built.log_every.into(), recorder),
     );
-    let cl = ClosedLoop {
-        plant: &built.plant,
-        observer: &built.observer,
-        controller: &built.controller,
-        commands: &built.commands,
-        timing,
-    };
-    let outcome = cl.run(built.x0, &mut metrics, recorder);
+    let outcome = Simulation::run(
+        &built.plant,
+        &built.observer,
+        &built.controller,
+        &built.commands,
+        built.timing,
+        built.x0,
+        &mut probe,
+    );
     RunReport {
-        summary: metrics.finish(&scenario.name, outcome.stop.map(|s| s.to_string())),
+        summary: probe
+            .0
+            .finish(&scenario.name, outcome.stop.map(|s| s.to_string())),
         final_state: outcome.final_state,
     }
 }

@@ -19,7 +19,7 @@ use st_control::{
 };
 
 use crate::blocks::{AnyController, AnyFilter, AnyObserver};
-use crate::engine::{Commands, Timing};
+use cascade_sim::{Commands, Timing};
 
 /// A scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -454,6 +454,8 @@ pub struct Built {
     pub commands: SineCommands,
     /// Timing.
     pub timing: Timing,
+    /// Record every n-th sample in the trajectory (1: every sample).
+    pub log_every: u32,
     /// Initial state.
     pub x0: State,
 }
@@ -611,8 +613,8 @@ impl Scenario {
                 sample_time: self.sample_time_s,
                 substeps: self.plant_substeps,
                 duration: self.duration_s,
-                log_every: self.log_every,
             },
+            log_every: self.log_every,
             plant,
         })
     }

@@ -181,13 +181,13 @@ fn bad_scenarios_give_file_line_column_and_field() {
     for (file, text, needle) in cases {
         let p = dir.join(file);
         std::fs::write(&p, text).unwrap();
-        for cmd in ["check", "run"] {
-            let (code, _, stderr) = rlv_sim(&[
-                cmd,
-                p.to_str().unwrap(),
-                "--out",
-                dir.join("o").to_str().unwrap(),
-            ]);
+        let o = dir.join("o");
+        for args in [
+            vec!["check", p.to_str().unwrap()],
+            vec!["run", p.to_str().unwrap(), "--out", o.to_str().unwrap()],
+        ] {
+            let cmd = args[0];
+            let (code, _, stderr) = rlv_sim(&args);
             assert_eq!(code, 2, "{cmd} {file}: {stderr}");
             assert!(
                 stderr.contains(needle) && stderr.contains(file),
@@ -199,9 +199,6 @@ fn bad_scenarios_give_file_line_column_and_field() {
     let (code, _, stderr) = rlv_sim(&["check", "no/such/file.ron"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("no/such/file.ron"), "{stderr}");
-    let (code, _, stderr) = rlv_sim(&["frobnicate"]);
-    assert_eq!(code, 2);
-    assert!(stderr.contains("usage"), "{stderr}");
 }
 
 #[test]
@@ -219,5 +216,30 @@ fn every_shipped_scenario_is_valid() {
     for f in files {
         let (code, stdout, stderr) = rlv_sim(&["check", f.to_str().unwrap()]);
         assert_eq!(code, 0, "{}: {stdout}{stderr}", f.display());
+    }
+}
+
+#[test]
+fn help_and_version_work_and_stray_arguments_are_refused() {
+    for args in [
+        &["--help"][..],
+        &["--version"],
+        &["run", "--help"],
+        &["check", "--help"],
+    ] {
+        let (code, stdout, stderr) = rlv_sim(args);
+        assert_eq!(code, 0, "{args:?}: {stderr}");
+        assert!(stdout.contains("rlv-sim"), "{args:?}: {stdout}");
+    }
+    for args in [
+        &["check", "scenarios/paper.ron", "extra"][..],
+        &["check", "scenarios/paper.ron", "--chek"],
+        &["run", "scenarios/paper.ron"],
+        &["frobnicate"],
+        &[],
+    ] {
+        let (code, stdout, stderr) = rlv_sim(args);
+        assert_eq!(code, 2, "{args:?} is refused: {stdout} {stderr}");
+        assert!(stderr.contains("Usage"), "{args:?}: {stderr}");
     }
 }

@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
+use cascade_sim::Commands;
 use rlv_dynamics::idx;
-use rlv_sim::engine::Commands;
 use rlv_sim::Scenario;
 
 #[test]

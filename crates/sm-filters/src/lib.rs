@@ -41,7 +41,7 @@
 //! ```
 
 use cascade_core::audit::{Audit, Condition, Relation};
-use cascade_core::{sig, CommandFilter, Vec3};
+use cascade_core::{sig, CommandFilter, OutputAhead, Vec3};
 use serde::{Deserialize, Serialize};
 
 /// Why filter parameters are not usable.
@@ -224,7 +224,9 @@ impl CommandFilter for IntegralSlidingFilter {
         st.psi1 = next1;
         (psi1, (next1 - psi1) / h)
     }
+}
 
+impl OutputAhead for IntegralSlidingFilter {
     #[inline]
     fn output(&self, st: &IsfState) -> Option<Vec3> {
         Some(st.psi1)
@@ -364,7 +366,9 @@ impl CommandFilter for Levant {
         }
         (out.z0, (st.z0 - out.z0) / h)
     }
+}
 
+impl OutputAhead for Levant {
     #[inline]
     fn output(&self, st: &LevantState) -> Option<Vec3> {
         Some(st.z0)
@@ -398,7 +402,9 @@ impl CommandFilter for FirstOrder {
         *psi += (v - *psi) * (h / (self.tau + h));
         (out, (*psi - out) / h)
     }
+}
 
+impl OutputAhead for FirstOrder {
     #[inline]
     fn output(&self, psi: &Vec3) -> Option<Vec3> {
         Some(*psi)

@@ -1,6 +1,7 @@
 //! Theorem 3 and the discretization of the filter; the alternative derivative sources.
 
-use cascade_core::{CommandFilter, Vec3};
+use cascade_core::{CommandFilter, OutputAhead, Vec3};
+use cascade_sim::testing::conformance;
 use proptest::prelude::*;
 use sm_filters::propose_stage_gains;
 use sm_filters::{
@@ -182,25 +183,12 @@ fn proposal_shrinks_the_ball_to_the_requested_radius() {
         .is_empty());
 }
 
-/// Runs `filter` on `commands` and checks at every sample that `output` announced exactly the ψ
-/// that `step` then returned (the contract a controller relies on to start the inner loop
-/// before the command is known).
-fn output_announces_step<F: CommandFilter>(filter: &F, commands: &[Vec3]) -> Result<(), String> {
-    let mut st = filter.init(&commands[0]);
-    for (k, v) in commands.iter().enumerate() {
-        let announced = filter.output(&st).ok_or("the filter announces no output")?;
-        let (psi, _) = filter.step(&mut st, v, 1e-3);
-        if announced
-            .iter()
-            .zip(psi.iter())
-            .any(|(a, b)| a.to_bits() != b.to_bits())
-        {
-            return Err(format!(
-                "sample {k}: announced {announced:?}, stepped {psi:?}"
-            ));
-        }
-    }
-    Ok(())
+/// The filter conformance suite of `cascade-sim` at 1 ms, with the output announced: at every
+/// sample `output` announced exactly the ψ that `step` then returned (the contract a controller
+/// relies on to start the inner loop before the command is known), ψ moves by h ψ̇, and runs
+/// repeat to the bit.
+fn output_announces_step<F: OutputAhead>(filter: &F, commands: &[Vec3]) -> Result<(), String> {
+    conformance::filter(filter, commands, 1e-3, true).map_err(|v| v.to_string())
 }
 
 proptest! {

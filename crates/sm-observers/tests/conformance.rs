@@ -1,38 +1,17 @@
 //! One conformance suite, run against every observer implementation: zero estimate at start,
 //! convergence to the true disturbances of a cascade plant, finite outputs, determinism.
 
-mod common;
-
 use cascade_core::Observer;
+use cascade_sim::testing::conformance;
 use sm_observers::{Discretization, Ftsmdo, FtsmdoGains, FtsmdoLoop, LinearDob};
 
-const H: f64 = 1e-3;
-
-/// Each observer, as it is meant to be configured on this plant (‖d_Ω‖ ≤ 0.6, ‖d_w‖ ≤ 2.6),
-/// with the relative RMS error it must reach after 1 s.
-fn conformance<O: Observer>(name: &str, obs: &O, tolerance: f64) {
-    let trace = common::run(obs, 6.0, H);
-    let (_, _, d0_om, _, d0_w) = trace[0];
-    assert_eq!(
-        d0_om.norm() + d0_w.norm(),
-        0.0,
-        "{name}: the first estimate is zero (A(0) = 0)"
-    );
-    assert!(
-        trace
-            .iter()
-            .all(|r| cascade_core::all_finite(&r.2) && cascade_core::all_finite(&r.4)),
-        "{name}: estimates stay finite"
-    );
-    for (rate, label) in [(false, "d_Ω"), (true, "d_w")] {
-        let e = common::relative_rms(&trace, 1.0, rate);
-        assert!(
-            e < tolerance,
-            "{name}: relative RMS error of {label} = {e:.4} ≥ {tolerance}"
-        );
+/// Each observer, as it is meant to be configured on the engine's double integrator
+/// (‖d_Ω‖ ≤ 0.6, ‖d_w‖ ≤ 2.6), with the relative RMS error it must reach after 1 s: the observer
+/// conformance suite of `cascade-sim`.
+fn check<O: Observer>(name: &str, obs: &O, tolerance: f64) {
+    if let Err(v) = conformance::observer(obs, tolerance) {
+        panic!("{name}: {v}");
     }
-    let again = common::run(obs, 6.0, H);
-    assert!(trace == again, "{name}: two runs give the same bits");
 }
 
 fn ftsmdo(alpha: [f64; 2], discretization: Discretization, smoothing: Option<f64>) -> Ftsmdo {
@@ -55,7 +34,7 @@ fn ftsmdo(alpha: [f64; 2], discretization: Discretization, smoothing: Option<f64
 
 #[test]
 fn implicit_ftsmdo_with_gains_meeting_condition_29() {
-    conformance(
+    check(
         "implicit FTSMDO, α = 1.2 d̄",
         &ftsmdo([0.72, 3.1], Discretization::Implicit, None),
         0.01,
@@ -65,7 +44,7 @@ fn implicit_ftsmdo_with_gains_meeting_condition_29() {
 #[test]
 fn explicit_ftsmdo_below_the_disturbance_as_published() {
     // The regime of the paper's rate loop: α below ‖d‖, the power term carries the rest.
-    conformance(
+    check(
         "explicit FTSMDO, α < ‖d‖",
         &ftsmdo([0.05, 0.5], Discretization::Explicit, None),
         0.02,
@@ -74,7 +53,7 @@ fn explicit_ftsmdo_below_the_disturbance_as_published() {
 
 #[test]
 fn explicit_ftsmdo_with_smoothing() {
-    conformance(
+    check(
         "explicit FTSMDO + 20 ms smoothing",
         &ftsmdo([0.72, 3.1], Discretization::Explicit, Some(0.02)),
         0.1,
@@ -83,7 +62,7 @@ fn explicit_ftsmdo_with_smoothing() {
 
 #[test]
 fn linear_observer() {
-    conformance(
+    check(
         "linear DOB, ω₀ = 50 rad/s",
         &LinearDob::new(50.0, 50.0).unwrap(),
         0.05,

@@ -1,11 +1,14 @@
 //! The paper's design on a plant that is not an RLV: a double-integrator cascade
 //! Ω̇ = w + d_Ω, ẇ = u + d_w (G_Ω = I, F_Ω = 0, G_w = 0, F_w = I), with the FTSMDO of
 //! `sm-observers`, the integral sliding-mode filter of `sm-filters` and the cascade
-//! super-twisting controller of this crate, sampled at 1 ms.
+//! super-twisting controller of this crate, sampled at 1 ms on the engine of `cascade-sim`,
+//! stepped one sample at a time (the lock-step API a software-in-the-loop user drives).
 //!
 //! Run: `cargo run -p st-control --example double_integrator`
 
-use cascade_core::{CascadeSample, CascadeTerms, Controller, Mat3, Observer, Reference, Vec3};
+use cascade_core::{Reference, Unshared, Vec3};
+use cascade_sim::testing::{CascadeState, CommandFn, DoubleIntegrator};
+use cascade_sim::{Simulation, Status, Timing};
 use sm_filters::{FilterScheme, IntegralSlidingFilter, StageGains};
 use sm_observers::{Discretization, Ftsmdo, FtsmdoGains, FtsmdoLoop};
 use st_control::{
@@ -13,13 +16,18 @@ use st_control::{
     SurfaceGains,
 };
 
+/// Constant disturbances, so the estimates can be read against them.
+const D_OMEGA: Vec3 = Vec3::new(0.02, -0.01, 0.0);
+const D_W: Vec3 = Vec3::new(0.5, -0.3, 0.2);
+
+fn reference(t: f64) -> Reference {
+    Reference {
+        omega_d: Vec3::new((0.5 * t).sin(), 0.2, -0.1),
+        omega_d_dot: Vec3::new(0.5 * (0.5 * t).cos(), 0.0, 0.0),
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let terms = CascadeTerms {
-        g_omega: Mat3::identity(),
-        f_omega: Vec3::zeros(),
-        g_w: Mat3::zeros(),
-        f_w: Mat3::identity(),
-    };
     let observer = Ftsmdo {
         attitude: FtsmdoLoop::new(
             FtsmdoGains {
@@ -57,50 +65,51 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?,
         filter_start: FilterStart::FirstCommand,
     };
-    let reference = |t: f64| Reference {
-        omega_d: Vec3::new((0.5 * t).sin(), 0.2, -0.1),
-        omega_d_dot: Vec3::new(0.5 * (0.5 * t).cos(), 0.0, 0.0),
+    let plant = Unshared(DoubleIntegrator {
+        disturbance: |_| (D_OMEGA, D_W),
+    });
+    let timing = Timing {
+        sample_time: 1e-3,
+        substeps: 1,
+        duration: 10.0,
     };
-    let (d_omega, d_w) = (Vec3::new(0.02, -0.01, 0.0), Vec3::new(0.5, -0.3, 0.2));
-    let h = 1e-3;
-    let (mut omega, mut w) = (Vec3::new(0.3, -0.2, 0.1), Vec3::zeros());
-    let y0 = CascadeSample {
-        t: 0.0,
-        omega,
-        w,
-        terms,
+    let x0 = CascadeState {
+        omega: Vec3::new(0.3, -0.2, 0.1),
+        w: Vec3::zeros(),
     };
-    let mut obs = observer.init(&y0);
-    let mut ctl = controller.init(
-        &y0,
-        &reference(0.0),
-        &cascade_core::DisturbanceEstimate::ZERO,
+    let mut sim = Simulation::new(
+        plant,
+        observer,
+        controller,
+        CommandFn(reference),
+        timing,
+        x0,
     )?;
-    for k in 0..10_000 {
-        let t = k as f64 * h;
-        let y = CascadeSample { t, omega, w, terms };
-        let d_hat = observer.correct(&mut obs, &y, h);
-        let out = controller.step(&mut ctl, &y, &reference(t), &d_hat, h)?;
-        observer.predict(&mut obs, &y, &out.u, h);
-        if k % 2000 == 0 {
-            let e = omega - reference(t).omega_d;
+    // Lock-step: one sample per call; read the record of the sample just done.
+    while sim.step() == Status::Running {
+        let Some(last) = sim.last() else { continue };
+        if last.k % 2000 == 0 {
+            let e = last.sample.omega - last.reference.omega_d;
+            let d_hat = last.estimate.d_w;
             println!(
-                "t = {t:4.1} s  |E| = {:.2e}  d̂_w = [{:+.3}, {:+.3}, {:+.3}]",
+                "t = {:4.1} s  |E| = {:.2e}  d̂_w = [{:+.3}, {:+.3}, {:+.3}]",
+                last.t,
                 e.norm(),
-                d_hat.d_w[0],
-                d_hat.d_w[1],
-                d_hat.d_w[2]
+                d_hat[0],
+                d_hat[1],
+                d_hat[2]
             );
         }
-        // Euler with ten sub-steps is exact enough for this linear plant and a held input.
-        for _ in 0..10 {
-            omega += (w + d_omega) * (h / 10.0);
-            w += (out.u + d_w) * (h / 10.0);
-        }
+    }
+    if let Some(stop) = sim.stop() {
+        return Err(stop.to_string().into());
     }
     println!(
-        "true d_w = [{:+.3}, {:+.3}, {:+.3}]",
-        d_w[0], d_w[1], d_w[2]
+        "true d_w = [{:+.3}, {:+.3}, {:+.3}]; the run ended at t = {:.1} s",
+        D_W[0],
+        D_W[1],
+        D_W[2],
+        sim.time()
     );
     Ok(())
 }

@@ -2,7 +2,7 @@
 
 use cascade_core::{
     over_norm_pow, unit, BlockError, CascadeSample, CommandFilter, ControlOutput, Controller,
-    DisturbanceEstimate, Power, Reference, Vec3,
+    DisturbanceEstimate, OutputAhead, Power, Reference, Vec3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -254,7 +254,7 @@ struct InnerSurface {
     rho: Vec3,
 }
 
-impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
+impl<F: OutputAhead> Controller for SuperTwistingCascade<F> {
     type State = StState<F::State>;
 
     fn init(
@@ -285,7 +285,7 @@ impl<F: CommandFilter> Controller for SuperTwistingCascade<F> {
         dt: f64,
     ) -> Result<ControlOutput, BlockError> {
         // The filter's output at this sample does not depend on the command it is given now
-        // (`CommandFilter::output`), so the inner surface is computed first and its latency
+        // (`OutputAhead::output`), so the inner surface is computed first and its latency
         // overlaps the outer loop's; the order of the arithmetic, hence every bit, is unchanged.
         let early = self
             .filter

@@ -1,9 +1,8 @@
 //! The controllers on a double-integrator cascade Ω̇ = w + d_Ω, ẇ = u + d_w with the FTSMDO,
 //! the filters of `sm-filters`, and each resolution of the algebraic loop.
 
-use cascade_core::{
-    CascadeSample, CascadeTerms, CommandFilter, Controller, Mat3, Observer, Reference, Vec3,
-};
+use cascade_core::{CascadeSample, Controller, Observer, OutputAhead, Reference, Serial, Vec3};
+use cascade_sim::testing::{conformance, DoubleIntegrator};
 use sm_filters::{FilterScheme, FirstOrder, IntegralSlidingFilter, Levant, StageGains};
 use sm_observers::{Discretization, Ftsmdo, FtsmdoGains, FtsmdoLoop};
 use st_control::{
@@ -11,72 +10,14 @@ use st_control::{
     SuperTwistingCascade, SurfaceDerivative, SurfaceGains,
 };
 
-fn terms() -> CascadeTerms {
-    CascadeTerms {
-        g_omega: Mat3::identity(),
-        f_omega: Vec3::zeros(),
-        g_w: Mat3::zeros(),
-        f_w: Mat3::identity(),
-    }
-}
-
-fn reference(t: f64) -> Reference {
-    let w = 0.5;
-    Reference {
-        omega_d: Vec3::new(0.2 * (w * t).sin(), 0.1, -0.1 * (w * t).cos()),
-        omega_d_dot: Vec3::new(0.2 * w * (w * t).cos(), 0.0, 0.1 * w * (w * t).sin()),
-    }
-}
-
-fn d(t: f64) -> (Vec3, Vec3) {
-    (
-        Vec3::new(0.01, -0.02 * (0.3 * t).sin(), 0.005),
-        Vec3::new(0.5 + 0.2 * (0.5 * t).sin(), -0.3, 0.2),
-    )
-}
-
-/// Runs 8 s at 1 ms; returns the RMS tracking error over the last 3 s.
+/// Runs 8 s at 1 ms on the engine's double integrator; returns the RMS tracking error over the
+/// last 3 s.
 fn run<C: Controller, O: Observer>(ctl: &C, obs: &O) -> f64 {
-    try_run(ctl, obs).unwrap()
+    conformance::controller(ctl, obs, 0.05).unwrap_or_else(|v| panic!("{v}"))
 }
 
-fn try_run<C: Controller, O: Observer>(ctl: &C, obs: &O) -> Result<f64, cascade_core::BlockError> {
-    let h = 1e-3;
-    let (mut omega, mut w) = (Vec3::new(0.3, -0.1, 0.2), Vec3::zeros());
-    let y0 = CascadeSample {
-        t: 0.0,
-        omega,
-        w,
-        terms: terms(),
-    };
-    let mut os = obs.init(&y0);
-    let d0 = obs.correct(&mut os.clone(), &y0, h);
-    let mut cs = ctl.init(&y0, &reference(0.0), &d0).unwrap();
-    let (mut e2, mut n) = (0.0, 0);
-    for k in 0..8000 {
-        let t = k as f64 * h;
-        let y = CascadeSample {
-            t,
-            omega,
-            w,
-            terms: terms(),
-        };
-        let est = obs.correct(&mut os, &y, h);
-        let out = ctl.step(&mut cs, &y, &reference(t), &est, h)?;
-        obs.predict(&mut os, &y, &out.u, h);
-        if t >= 5.0 {
-            e2 += (omega - reference(t).omega_d).norm_squared();
-            n += 1;
-        }
-        // Exact-enough integration between samples (the input is held).
-        for j in 0..10 {
-            let ts = t + j as f64 * h / 10.0;
-            let (d_om, d_w) = d(ts);
-            omega += (w + d_om) * (h / 10.0);
-            w += (out.u + d_w) * (h / 10.0);
-        }
-    }
-    Ok((e2 / n as f64).sqrt())
+fn try_run<C: Controller, O: Observer>(ctl: &C, obs: &O) -> Result<f64, String> {
+    conformance::tracking_rms(ctl, obs).map_err(|s| s.to_string())
 }
 
 fn st_loop(
@@ -88,7 +29,7 @@ fn st_loop(
     StLoop::new("test", surface, reaching, derivative, al).unwrap()
 }
 
-fn proposed<F: CommandFilter>(
+fn proposed<F: OutputAhead>(
     filter: F,
     derivative: SurfaceDerivative,
     al: AlgebraicLoop,
@@ -255,7 +196,7 @@ fn exact_resolution_makes_the_surface_follow_the_reaching_law() {
         t: 0.0,
         omega,
         w,
-        terms: terms(),
+        terms: DoubleIntegrator::terms(),
     };
     let r = Reference {
         omega_d: Vec3::zeros(),
@@ -274,19 +215,6 @@ fn exact_resolution_makes_the_surface_follow_the_reaching_law() {
     );
 }
 
-/// A filter that does not announce its output, so the controller takes the serial path.
-struct Unannounced<F>(F);
-
-impl<F: CommandFilter> CommandFilter for Unannounced<F> {
-    type State = F::State;
-    fn init(&self, psi0: &Vec3) -> F::State {
-        self.0.init(psi0)
-    }
-    fn step(&self, st: &mut F::State, v: &Vec3, dt: f64) -> (Vec3, Vec3) {
-        self.0.step(st, v, dt)
-    }
-}
-
 /// Starting the inner loop before the outer command (from the filter's announced output) is a
 /// reordering only: 8 s of closed loop give the same bits as the serial path, for both
 /// resolutions of the algebraic loop and both surface derivatives.
@@ -296,7 +224,7 @@ fn inner_loop_started_early_gives_the_same_bits() {
         for derivative in [SurfaceDerivative::Corrected, SurfaceDerivative::AsPrinted] {
             let filter = isf(FilterScheme::Implicit);
             let early = try_run(&proposed(filter, derivative, al), &observer());
-            let serial = try_run(&proposed(Unannounced(filter), derivative, al), &observer());
+            let serial = try_run(&proposed(Serial(filter), derivative, al), &observer());
             match (early, serial) {
                 (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "{al:?} {derivative:?}"),
                 (a, b) => assert_eq!(a.is_ok(), b.is_ok(), "{al:?} {derivative:?}: {a:?} {b:?}"),

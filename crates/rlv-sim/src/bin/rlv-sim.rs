@@ -13,54 +13,57 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
-use rlv_dynamics::RlvPlant;
-use rlv_sim::engine::{Recorder, StepRecord};
+use anyhow::{Context, Result};
+use cascade_sim::{Flow, Probe, ProbeError, Record};
+use clap::{Parser, Subcommand};
+use rlv_dynamics::{RlvInput, State};
 use rlv_sim::output::CsvRecorder;
 use rlv_sim::{audit, run_scenario, Scenario};
 
-const USAGE: &str = "usage:\n  rlv-sim run SCENARIO --out DIR\n  rlv-sim check SCENARIO";
+/// Closed-loop reentry attitude simulation of the aeroservoelastic RLV.
+#[derive(Debug, Parser)]
+#[command(name = "rlv-sim", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a scenario: write DIR/trajectory.csv and DIR/summary.json.
+    Run {
+        /// The scenario file (RON).
+        scenario: PathBuf,
+        /// The output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+    /// Validate a scenario and print the gain audit of Theorems 1–4.
+    Check {
+        /// The scenario file (RON).
+        scenario: PathBuf,
+    },
+}
 
 fn main() -> ExitCode {
-    match real_main() {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout (exit 0), usage errors to stderr (exit 2).
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    let result = match &cli.command {
+        Command::Run { scenario, out } => run(scenario, out),
+        Command::Check { scenario } => check(scenario),
+    };
+    match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
         }
-    }
-}
-
-fn real_main() -> Result<ExitCode> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        Some("run") => {
-            let (mut scenario, mut out) = (None, None);
-            let mut it = args[1..].iter();
-            while let Some(a) = it.next() {
-                match a.as_str() {
-                    "--out" => {
-                        out = Some(PathBuf::from(it.next().context("--out needs a directory")?))
-                    }
-                    s if !s.starts_with('-') && scenario.is_none() => {
-                        scenario = Some(PathBuf::from(s))
-                    }
-                    s => bail!("unexpected argument `{s}`\n{USAGE}"),
-                }
-            }
-            let scenario = scenario.context(USAGE)?;
-            let out = out.context("missing --out DIR")?;
-            run(&scenario, &out)
-        }
-        Some("check") => {
-            let path = args.get(1).context(USAGE)?;
-            check(Path::new(path))
-        }
-        Some("-h" | "--help") => {
-            println!("{USAGE}");
-            Ok(ExitCode::SUCCESS)
-        }
-        _ => bail!("{USAGE}"),
     }
 }
 
@@ -87,29 +90,25 @@ fn check(path: &Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Forwards to the CSV recorder and prints progress on a terminal.
-struct WithProgress<'a, R> {
-    inner: R,
+/// Prints the progress of a run on a terminal, at the samples it is shown.
+struct Progress {
     duration: f64,
-    h: f64,
     next_report: f64,
-    show: bool,
-    _plant: std::marker::PhantomData<&'a RlvPlant>,
 }
 
-impl<R: Recorder<RlvPlant>> Recorder<RlvPlant> for WithProgress<'_, R> {
-    fn record(&mut self, r: &StepRecord<'_, RlvPlant>) -> Result<bool, String> {
-        let t = r.k as f64 * self.h;
-        if self.show && t >= self.next_report {
+impl Probe<State, RlvInput> for Progress {
+    fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
+        if r.t >= self.next_report {
             eprint!(
-                "\r  t = {t:6.2} s / {:.2} s ({:3.0} %)",
+                "\r  t = {:6.2} s / {:.2} s ({:3.0} %)",
+                r.t,
                 self.duration,
-                100.0 * t / self.duration
+                100.0 * r.t / self.duration
             );
             let _ = std::io::stderr().flush();
-            self.next_report = t + self.duration / 50.0;
+            self.next_report = r.t + self.duration / 50.0;
         }
-        self.inner.record(r)
+        Ok(Flow::Continue)
     }
 }
 
@@ -119,22 +118,22 @@ fn run(path: &Path, out: &Path) -> Result<ExitCode> {
     let csv_path = out.join("trajectory.csv");
     let file = std::fs::File::create(&csv_path)
         .with_context(|| format!("creating {}", csv_path.display()))?;
-    let mut rec = WithProgress {
-        inner: CsvRecorder::new(&b.plant, b.timing.sample_time, BufWriter::new(file)),
-        duration: s.duration_s,
-        h: b.timing.sample_time,
-        next_report: 0.0,
-        show: std::io::stderr().is_terminal(),
-        _plant: std::marker::PhantomData,
-    };
+    let mut csv = CsvRecorder::new(&b.plant, BufWriter::new(file));
+    let show = std::io::stderr().is_terminal();
     let t0 = Instant::now();
-    let mut report = run_scenario(&s, &b, &mut rec);
-    let wall = t0.elapsed().as_secs_f64();
-    if rec.show {
+    let mut report = if show {
+        let progress = Progress {
+            duration: s.duration_s,
+            next_report: 0.0,
+        };
+        let report = run_scenario(&s, &b, &mut (&mut csv, progress));
         eprintln!();
-    }
-    rec.inner
-        .finish()
+        report
+    } else {
+        run_scenario(&s, &b, &mut csv)
+    };
+    let wall = t0.elapsed().as_secs_f64();
+    csv.finish()
         .with_context(|| format!("writing {}", csv_path.display()))?;
     let rtf = report.summary.simulated_time_s / wall.max(1e-9);
     report.summary.performance.wall_time_s = wall;

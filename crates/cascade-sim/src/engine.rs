@@ -1,0 +1,429 @@
+//! The closed loop as a lock-step simulation: a fixed-step RK4 plant with a sampled observer,
+//! controller and actuation held by zero-order hold.
+
+use cascade_core::integrate::{rk4_step, rk4_step_from};
+use cascade_core::{
+    BlockError, ControlOutput, Controller, DisturbanceEstimate, Observer, Plant, Reference,
+    SharedPoint, Vec3,
+};
+
+use crate::probe::{Flow, Probe, ProbeError, Record};
+
+/// Timing of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Sample period h of the observer, filter, controller and actuation, s.
+    pub sample_time: f64,
+    /// RK4 steps of the plant per sample (0 is taken as 1).
+    pub substeps: u32,
+    /// Duration, s.
+    pub duration: f64,
+}
+
+impl Timing {
+    /// Number of samples in the run: duration / h, rounded.
+    pub fn samples(&self) -> u64 {
+        (self.duration / self.sample_time).round() as u64
+    }
+}
+
+/// The commands Ω_d(t), Ω̇_d(t).
+pub trait Commands {
+    /// The reference at time t, s.
+    fn reference(&self, t: f64) -> Reference;
+}
+
+impl<R: Commands + ?Sized> Commands for &R {
+    #[inline]
+    fn reference(&self, t: f64) -> Reference {
+        (**self).reference(t)
+    }
+}
+
+/// Where in the sample a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Sampling the plant (the state left the model's domain).
+    Sample,
+    /// Computing the control law.
+    Control,
+    /// Actuating the input.
+    Actuation,
+    /// Integrating the plant.
+    Integration,
+    /// Observing the sample (a probe failed, or asked to stop).
+    Recording,
+}
+
+/// Why a run stopped before its end.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StopReason<E: std::error::Error + 'static> {
+    /// The plant could not be evaluated: its error names the quantity (a variable outside its
+    /// domain with the limit, a non-finite value, …).
+    #[error(transparent)]
+    Plant(E),
+    /// The control law could not be evaluated (a singular matrix, a non-finite value).
+    #[error(transparent)]
+    Control(BlockError),
+    /// A probe failed (for instance, writing the log).
+    #[error(transparent)]
+    Probe(ProbeError),
+    /// A probe asked the run to end here.
+    #[error("a probe asked the run to stop")]
+    Requested,
+    /// The run was interrupted (a probe reported an interrupt signal).
+    #[error("interrupted")]
+    Interrupted,
+}
+
+/// A run's early end: when, where and why. Everything observed before it is kept.
+#[derive(Debug, thiserror::Error)]
+#[error("run stopped at t = {t:.4} s (sample {k}, during {stage:?}): {reason}")]
+pub struct Stop<E: std::error::Error + 'static> {
+    /// Time of the sample, s.
+    pub t: f64,
+    /// Its index.
+    pub k: u64,
+    /// Where.
+    pub stage: Stage,
+    /// Why.
+    pub reason: StopReason<E>,
+}
+
+/// Where a simulation is after a call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// More samples remain.
+    Running,
+    /// Every sample of the run's duration is done.
+    Finished,
+    /// The run stopped early; [`Simulation::stop`] says why.
+    Stopped,
+}
+
+/// What a whole run produced.
+#[derive(Debug)]
+pub struct Outcome<S, E: std::error::Error + 'static> {
+    /// Samples completed.
+    pub samples: u64,
+    /// The final plant state (at the end, or at the last sample when the run stopped).
+    pub final_state: S,
+    /// Why the run stopped early, if it did.
+    pub stop: Option<Stop<E>>,
+}
+
+/// The record of a sample of plant `P`.
+pub type Sampled<P> = Record<<P as Plant>::State, <P as Plant>::Input>;
+
+/// A closed-loop simulation, advanced one sample at a time.
+///
+/// At sample k (t_k = k h) a step: evaluates the plant's shared point and its
+/// [`CascadeSample`](cascade_core::CascadeSample); lets the observer correct; runs the
+/// controller (or takes the caller's input); lets the observer predict; actuates the input;
+/// integrates the plant over h with `substeps` RK4 steps, the input held; and shows the
+/// [`Record`] to the probe. The plant may be owned or borrowed (`&P` is a plant too), and so may
+/// the blocks.
+pub struct Simulation<P: SharedPoint, O: Observer, C: Controller, R: Commands> {
+    plant: P,
+    observer: O,
+    controller: C,
+    commands: R,
+    timing: Timing,
+    hs: f64,
+    n: u64,
+    k: u64,
+    x: P::State,
+    obs: O::State,
+    ctl: C::State,
+    actuator: P::Actuator,
+    last: Option<Sampled<P>>,
+    stop: Option<Stop<P::Error>>,
+}
+
+impl<P, O, C, R> Simulation<P, O, C, R>
+where
+    P: SharedPoint,
+    O: Observer,
+    C: Controller,
+    R: Commands,
+{
+    /// A simulation at t = 0 from `x0`, its observer and controller initialized at the first
+    /// sample. Fails (at sample 0) when the plant cannot be sampled at `x0` or the controller
+    /// cannot start there.
+    pub fn new(
+        plant: P,
+        observer: O,
+        controller: C,
+        commands: R,
+        timing: Timing,
+        x0: P::State,
+    ) -> Result<Self, Stop<P::Error>> {
+        let h = timing.sample_time;
+        let at0 = |stage, reason| Stop {
+            t: 0.0,
+            k: 0,
+            stage,
+            reason,
+        };
+        let first = plant
+            .sample(0.0, &x0)
+            .map_err(|e| at0(Stage::Sample, StopReason::Plant(e)))?;
+        let obs = observer.init(&first);
+        let d0 = observer.correct(&mut obs.clone(), &first, h);
+        let ctl = controller
+            .init(&first, &commands.reference(0.0), &d0)
+            .map_err(|e| at0(Stage::Control, StopReason::Control(e)))?;
+        Ok(Self {
+            hs: h / timing.substeps.max(1) as f64,
+            n: timing.samples(),
+            plant,
+            observer,
+            controller,
+            commands,
+            timing,
+            k: 0,
+            x: x0,
+            obs,
+            ctl,
+            actuator: P::Actuator::default(),
+            last: None,
+            stop: None,
+        })
+    }
+
+    /// Runs a whole simulation from `x0`, showing every sample to `probe`.
+    pub fn run(
+        plant: P,
+        observer: O,
+        controller: C,
+        commands: R,
+        timing: Timing,
+        x0: P::State,
+        probe: &mut impl Probe<P::State, P::Input>,
+    ) -> Outcome<P::State, P::Error> {
+        match Self::new(plant, observer, controller, commands, timing, x0) {
+            Ok(mut sim) => {
+                sim.run_to_end(probe);
+                sim.into_outcome()
+            }
+            Err(stop) => Outcome {
+                samples: 0,
+                final_state: x0,
+                stop: Some(stop),
+            },
+        }
+    }
+
+    /// Steps until the run's end or an early stop.
+    pub fn run_to_end(&mut self, probe: &mut impl Probe<P::State, P::Input>) -> Status {
+        self.run_to_sample(self.n, probe)
+    }
+
+    /// Steps until the time reaches `t` (the first sample k with k h ≥ t, within half a
+    /// sample), the run's end, or an early stop.
+    pub fn run_until(&mut self, t: f64, probe: &mut impl Probe<P::State, P::Input>) -> Status {
+        let k = (t / self.timing.sample_time).round();
+        let k = if k.is_nan() || k < 0.0 { 0 } else { k as u64 };
+        self.run_to_sample(k.min(self.n), probe)
+    }
+
+    fn run_to_sample(&mut self, k: u64, probe: &mut impl Probe<P::State, P::Input>) -> Status {
+        let mut status = self.status();
+        while self.k < k && status == Status::Running {
+            status = self.step_observed(probe);
+        }
+        status
+    }
+
+    /// One sample with the built-in controller and no probe.
+    pub fn step(&mut self) -> Status {
+        self.step_observed(&mut ())
+    }
+
+    /// One sample with the built-in controller, shown to `probe`.
+    #[inline]
+    pub fn step_observed(&mut self, probe: &mut impl Probe<P::State, P::Input>) -> Status {
+        self.advance(probe, None)
+    }
+
+    /// One sample with the input `u` supplied by the caller instead of the controller (for
+    /// software in the loop, or a controller of one's own). The observer still corrects and
+    /// predicts with `u`; the controller's state does not advance.
+    pub fn step_with_input(
+        &mut self,
+        u: &Vec3,
+        probe: &mut impl Probe<P::State, P::Input>,
+    ) -> Status {
+        self.advance(probe, Some(u))
+    }
+
+    #[inline]
+    fn advance(
+        &mut self,
+        probe: &mut impl Probe<P::State, P::Input>,
+        external: Option<&Vec3>,
+    ) -> Status {
+        let status = self.status();
+        if status != Status::Running {
+            return status;
+        }
+        match self.sample_once(probe, external) {
+            Ok(()) => self.status(),
+            Err(stop) => {
+                self.stop = Some(stop);
+                Status::Stopped
+            }
+        }
+    }
+
+    /// Where the simulation is: running, finished, or stopped early.
+    pub fn status(&self) -> Status {
+        if self.stop.is_some() {
+            Status::Stopped
+        } else if self.k >= self.n {
+            Status::Finished
+        } else {
+            Status::Running
+        }
+    }
+
+    /// The sample that the next step computes (the number of samples done).
+    pub fn sample_index(&self) -> u64 {
+        self.k
+    }
+
+    /// The time of the current state, s: k h.
+    pub fn time(&self) -> f64 {
+        self.k as f64 * self.timing.sample_time
+    }
+
+    /// The plant state at [`Simulation::time`] (after a stop: at the sample where it stopped).
+    pub fn state(&self) -> &P::State {
+        &self.x
+    }
+
+    /// The last completed sample, if any.
+    pub fn last(&self) -> Option<&Sampled<P>> {
+        self.last.as_ref()
+    }
+
+    /// Why the run stopped early, if it did.
+    pub fn stop(&self) -> Option<&Stop<P::Error>> {
+        self.stop.as_ref()
+    }
+
+    /// The timing.
+    pub fn timing(&self) -> &Timing {
+        &self.timing
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &P {
+        &self.plant
+    }
+
+    /// The samples done, the state and the stop, consuming the simulation.
+    pub fn into_outcome(self) -> Outcome<P::State, P::Error> {
+        Outcome {
+            samples: self.k,
+            final_state: self.x,
+            stop: self.stop,
+        }
+    }
+
+    /// One sample from (t_k, x_k) to x_{k+1}; on success k advances.
+    #[inline]
+    fn sample_once(
+        &mut self,
+        probe: &mut impl Probe<P::State, P::Input>,
+        external: Option<&Vec3>,
+    ) -> Result<(), Stop<P::Error>> {
+        let (k, h, hs) = (self.k, self.timing.sample_time, self.hs);
+        let t = k as f64 * h;
+        let stop = |stage, reason| Stop {
+            t,
+            k,
+            stage,
+            reason,
+        };
+        let (plant, x) = (&self.plant, &self.x);
+        // The state-only quantities shared by the sample, the actuation and the first stage,
+        // and the sample itself, borrowed in place rather than moved out of their `Result`s.
+        let at = plant.point(t, x);
+        let at = match at {
+            Ok(ref p) => p,
+            Err(e) => return Err(stop(Stage::Sample, StopReason::Plant(e))),
+        };
+        let y = plant.sample_at(t, x, at);
+        let y = match y {
+            Ok(ref y) => y,
+            Err(e) => return Err(stop(Stage::Sample, StopReason::Plant(e))),
+        };
+        let reference = self.commands.reference(t);
+        let estimate = self.observer.correct(&mut self.obs, y, h);
+        let control = match external {
+            None => self
+                .controller
+                .step(&mut self.ctl, y, &reference, &estimate, h),
+            Some(u) => Ok(ControlOutput {
+                u: *u,
+                rate_command: Vec3::zeros(),
+                rate_reference: Vec3::zeros(),
+                rate_reference_dot: Vec3::zeros(),
+            }),
+        };
+        let control = match control {
+            Ok(ref c) => c,
+            Err(e) => return Err(stop(Stage::Control, StopReason::Control(e))),
+        };
+        self.observer.predict(&mut self.obs, y, &control.u, h);
+        let held = plant.actuate_at(t, x, at, &control.u, &mut self.actuator);
+        let held = match held {
+            Ok(ref i) => i,
+            Err(e) => return Err(stop(Stage::Actuation, StopReason::Plant(e))),
+        };
+        let mut f = |tt: f64, xx: &P::State| plant.derivative(tt, xx, held);
+        let first_stage = plant.derivative_at(t, x, at, held);
+        let first_stage = match first_stage {
+            Ok(ref k1) => k1,
+            Err(e) => return Err(stop(Stage::Integration, StopReason::Plant(e))),
+        };
+        let mut next = match rk4_step_from(&mut f, t, x, *first_stage, hs) {
+            Ok((xn, _)) => xn,
+            Err(e) => return Err(stop(Stage::Integration, StopReason::Plant(e))),
+        };
+        for j in 1..self.timing.substeps.max(1) {
+            match rk4_step(&mut f, t + j as f64 * hs, &next, hs) {
+                Ok((xn, _)) => next = xn,
+                Err(e) => return Err(stop(Stage::Integration, StopReason::Plant(e))),
+            }
+        }
+        let (omega_dot, w_dot) = plant.cascade_part(first_stage);
+        let rec = self.last.insert(Record {
+            k,
+            t,
+            x: *x,
+            sample: *y,
+            reference,
+            estimate,
+            control: *control,
+            input: *held,
+            true_disturbance: DisturbanceEstimate {
+                d_omega: omega_dot - y.terms.attitude_drift(&y.w),
+                d_w: w_dot - y.terms.rate_drift(&y.w, &control.u),
+            },
+        });
+        let flow = probe
+            .observe(rec)
+            .map_err(|e| stop(Stage::Recording, StopReason::Probe(e)))?;
+        // The sample is complete: the state moves on even when a probe ends the run here.
+        self.x = next;
+        self.k = k + 1;
+        match flow {
+            Flow::Continue => Ok(()),
+            Flow::Stop => Err(stop(Stage::Recording, StopReason::Requested)),
+            Flow::Interrupt => Err(stop(Stage::Recording, StopReason::Interrupted)),
+        }
+    }
+}

@@ -1,0 +1,149 @@
+//! Observing a run: one [`Probe`] trait, called at every sample, decimated with [`Every`].
+
+use cascade_core::{CascadeSample, ControlOutput, DisturbanceEstimate, Reference};
+
+/// Everything known at one sample, after the control and actuation have been computed, for a
+/// plant with state `S` and held input `I`.
+///
+/// Probes receive it at every sample; [`Simulation::last`](crate::Simulation::last) keeps the
+/// latest one.
+pub struct Record<S, I> {
+    /// Sample index k.
+    pub k: u64,
+    /// Sample time t_k = k h, s.
+    pub t: f64,
+    /// Plant state at the sample.
+    pub x: S,
+    /// What the blocks saw.
+    pub sample: CascadeSample,
+    /// The reference.
+    pub reference: Reference,
+    /// The estimates the controller used.
+    pub estimate: DisturbanceEstimate,
+    /// The controller's output (with an external input: that input, and the rate command and
+    /// reference left at zero).
+    pub control: ControlOutput,
+    /// What the plant holds over the sample.
+    pub input: I,
+    /// The lumped disturbances the plant actually experienced at the sample:
+    /// Ω̇ − (G_Ω w + F_Ω) and ẇ − (G_w w + F_w u) (paper notes, item 7).
+    pub true_disturbance: DisturbanceEstimate,
+}
+
+impl<S: Copy, I: Copy> Clone for Record<S, I> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: Copy, I: Copy> Copy for Record<S, I> {}
+
+/// What a probe asks of the run after a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on.
+    Continue,
+    /// End the run here, as planned (for instance, a condition a caller was waiting for).
+    Stop,
+    /// End the run here because the user asked (an interrupt signal).
+    Interrupt,
+}
+
+/// Why a probe failed: the run stops at that sample, keeping everything observed before it.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ProbeError {
+    /// Writing `what` failed.
+    #[error("writing {what} failed")]
+    Io {
+        /// What was being written (e.g. "the trajectory").
+        what: &'static str,
+        /// The IO error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Any other failure of the probe.
+    #[error("{what} failed")]
+    Other {
+        /// What failed.
+        what: &'static str,
+        /// Why.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+}
+
+/// Observes a run at every sample, with static dispatch (the engine is generic over it).
+///
+/// `observe` returns [`Flow::Continue`] to go on, [`Flow::Stop`] or [`Flow::Interrupt`] to end
+/// the run after this sample, and `Err` when the probe itself failed (the run stops and reports
+/// it). Metrics at the full rate are a probe; a decimated file writer is [`Every`] over one.
+pub trait Probe<S, I> {
+    /// Observes one sample.
+    fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError>;
+}
+
+/// The probe that observes nothing.
+impl<S, I> Probe<S, I> for () {
+    #[inline]
+    fn observe(&mut self, _rec: &Record<S, I>) -> Result<Flow, ProbeError> {
+        Ok(Flow::Continue)
+    }
+}
+
+impl<S, I, T: Probe<S, I> + ?Sized> Probe<S, I> for &mut T {
+    #[inline]
+    fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError> {
+        (**self).observe(rec)
+    }
+}
+
+/// Two probes, both called at every sample (the first first); the run goes on only if both
+/// say so.
+impl<S, I, A: Probe<S, I>, B: Probe<S, I>> Probe<S, I> for (A, B) {
+    #[inline]
+    fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError> {
+        let a = self.0.observe(rec)?;
+        let b = self.1.observe(rec)?;
+        Ok(match (a, b) {
+            (Flow::Interrupt, _) | (_, Flow::Interrupt) => Flow::Interrupt,
+            (Flow::Stop, _) | (_, Flow::Stop) => Flow::Stop,
+            _ => Flow::Continue,
+        })
+    }
+}
+
+/// A probe called at every n-th sample only (k = 0, n, 2n, …): a decimated log.
+#[derive(Debug, Clone)]
+pub struct Every<T> {
+    n: u64,
+    inner: T,
+}
+
+impl<T> Every<T> {
+    /// `inner` at every `n`-th sample; `n = 0` is taken as 1.
+    pub fn new(n: u64, inner: T) -> Self {
+        Self { n: n.max(1), inner }
+    }
+
+    /// The probe inside.
+    pub fn inner(&self) -> &T {
+        &self.inner
+    }
+
+    /// The probe inside, to finish it.
+    pub fn into_inner(self) -> T {
+        self.inner
+    }
+}
+
+impl<S, I, T: Probe<S, I>> Probe<S, I> for Every<T> {
+    #[inline]
+    fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError> {
+        if rec.k % self.n == 0 {
+            self.inner.observe(rec)
+        } else {
+            Ok(Flow::Continue)
+        }
+    }
+}
