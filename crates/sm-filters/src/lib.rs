@@ -12,6 +12,10 @@
 //!
 //! What it does not do: it does not know what the command means; it filters any 3-vector.
 //!
+//! Cargo feature `serde` (default): `Serialize` and `Deserialize` for the parameter and scheme
+//! types ([`StageGains`], [`FilterScheme`]), so that configuration files can hold them. Without it
+//! (`default-features = false`) the crate does not depend on serde.
+//!
 //! Key design decision: the filter's output derivative ψ̇_k is the rate over the coming
 //! sample, ψ_{k+1} = ψ_k + h ψ̇_k. For the explicit scheme that is exactly the right-hand side
 //! of Eq. (51) at the sample. Near e = 0 the term κe/(‖e‖^{1/2} + σ) has gain κ/σ (10⁴ s⁻¹ with
@@ -42,7 +46,6 @@
 
 use cascade_core::audit::{Audit, Condition, Relation};
 use cascade_core::{sig, CommandFilter, Vec3};
-use serde::{Deserialize, Serialize};
 
 /// Why filter parameters are not usable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -73,8 +76,12 @@ fn positive(name: &'static str, value: f64) -> Result<(), FilterError> {
 }
 
 /// Parameters of one stage of Eq. (51): κ, σ, μ_f.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct StageGains {
     /// κ_w, gain of the finite-time term.
     pub kappa: f64,
@@ -137,7 +144,8 @@ impl StageGains {
 }
 
 /// How Eq. (51) is advanced over one sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FilterScheme {
     /// One forward-Euler step per sample (the paper's): bounded chattering near e = 0.
     Explicit,

@@ -2,13 +2,16 @@
 
 use cascade_core::audit::{Audit, Condition, Proposal, Relation};
 use cascade_core::{unit, CascadeSample, DisturbanceEstimate, Observer, Power, Vec3};
-use serde::{Deserialize, Serialize};
 
 use crate::ObserverError;
 
 /// Gains of one loop of the observer: α, k₁, k₂ and the exponent pair p > q > 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct FtsmdoGains {
     /// Switching gain α (units of the disturbance), condition (29): α ≥ d̄.
     pub alpha: f64,
@@ -67,7 +70,8 @@ impl FtsmdoGains {
 }
 
 /// How the switching term −α A/‖A‖ is sampled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Discretization {
     /// Forward Euler of (30)–(31), the paper's: the injection uses A at the start of the step.
     Explicit,

@@ -13,6 +13,10 @@
 //! What it does not do: it knows nothing about vehicles; give it any plant whose sample
 //! carries G_Ω, F_Ω, G_w, F_w.
 //!
+//! Cargo feature `serde` (default): `Serialize` and `Deserialize` for the gain and option types
+//! ([`FtsmdoGains`], [`Discretization`]), so that configuration files can hold them. Without it
+//! (`default-features = false`) the crate does not depend on serde.
+//!
 //! Key design decision: the paper defines the estimate as the injection term itself
 //! (d̂ = −α A/‖A‖ − k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A)), which contains the discontinuous unit
 //! vector. Sampled explicitly, that term can alternate between ±α every sample whenever α is

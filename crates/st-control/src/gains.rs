@@ -3,14 +3,17 @@
 
 use cascade_core::audit::{Audit, Condition, Proposal, Relation};
 use cascade_core::Mat3;
-use serde::{Deserialize, Serialize};
 
 use crate::ControlError;
 
 /// Gains of a fast sliding surface, Eqs. (37) and (60):
 /// S = l₀ E + l₁ sig^{(m+n)/n}(E) + l₂ sig^{(n+m)/m}(E), with l₀, l₁, l₂ > 0 and m > n > 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 #[allow(missing_docs)]
 pub struct SurfaceGains {
     pub l0: f64,
@@ -22,8 +25,12 @@ pub struct SurfaceGains {
 
 /// Gains of a multivariable super-twisting reaching law, Eqs. (38) and (61):
 /// Ṡ = −λ₁S − λ₂S/‖S‖^{1/2} + z, ż = −λ₃S − λ₄S/‖S‖.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 #[allow(missing_docs)]
 pub struct ReachingGains {
     pub lambda1: f64,

@@ -17,6 +17,11 @@
 //! What it does not do: it knows no vehicle, and it does not estimate disturbances (pass the
 //! estimates of any [`cascade_core::Observer`]).
 //!
+//! Cargo feature `serde` (default): `Serialize` and `Deserialize` for the gain and option types
+//! ([`SurfaceGains`], [`ReachingGains`], [`SmcLoopGains`], [`SurfaceDerivative`],
+//! [`AlgebraicLoop`], [`FilterStart`]), so that configuration files can hold them. Without it
+//! (`default-features = false`) the crate does not depend on serde.
+//!
 //! Key design decisions (paper notes, items 11–13):
 //! - The derivative of the surface uses d/dE sig^{(m+n)/n}(E) = ((m+n)/n)|E|^{m/n}; the paper
 //!   prints the coefficient as m/n (and n/m). [`SurfaceDerivative::AsPrinted`] keeps the printed

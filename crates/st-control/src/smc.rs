@@ -10,13 +10,16 @@ use cascade_core::{
     BlockError, CascadeSample, CommandFilter, ControlOutput, Controller, DisturbanceEstimate,
     Reference, Vec3,
 };
-use serde::{Deserialize, Serialize};
 
 use crate::{invert, ControlError};
 
 /// Gains of one SMC loop.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct SmcLoopGains {
     /// Linear gain K (1/s), the loop's bandwidth.
     pub k: f64,

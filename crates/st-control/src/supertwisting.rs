@@ -4,12 +4,12 @@ use cascade_core::{
     over_norm_pow, unit, BlockError, CascadeSample, CommandFilter, ControlOutput, Controller,
     DisturbanceEstimate, Power, Reference, Vec3,
 };
-use serde::{Deserialize, Serialize};
 
 use crate::{invert, same_bits, ControlError, KeptInverse, ReachingGains, SurfaceGains};
 
 /// Which derivative of the fast surface the law uses (paper notes, item 11).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum SurfaceDerivative {
     /// ((m+n)/n) l₁|E|^{m/n} + ((n+m)/m) l₂|E|^{n/m}: the derivative of (37)/(60).
     Corrected,
@@ -18,7 +18,8 @@ pub enum SurfaceDerivative {
 }
 
 /// How the Ė inside laws (39) and (62) is obtained (paper notes, item 12).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum AlgebraicLoop {
     /// Solve (l₀I + D)Ė = reaching law exactly for the command.
     Exact,
@@ -27,7 +28,8 @@ pub enum AlgebraicLoop {
 }
 
 /// Where the command filter starts (paper notes, item 26).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FilterStart {
     /// At the first virtual command w̄_d(0): no step into the inner loop at t = 0.
     FirstCommand,
