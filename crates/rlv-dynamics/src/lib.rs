@@ -12,7 +12,9 @@
 //! - Latitude is used consistently (the paper swaps θ and φ between text and Eqs. (4), (7);
 //!   paper notes, item 1). Earth-rotation terms are kept and default to zero.
 //! - The rotational dynamics are written I ẇ = u − w × I w with the full inertia matrix of
-//!   Eq. (24); `tests/reference.rs` checks this equals the paper's scalar Eqs. (15)–(17).
+//!   Eq. (24); `matrix_rotational_dynamics_equal_eqs_15_to_17` in `tests/model.rs` checks
+//!   that this form, with the default vehicle's inertia, equals the paper's scalar
+//!   Eqs. (15)–(17).
 //! - The *true* plant may differ from the *model* the controller knows
 //!   ([`model::Perturbations`]): d_Ω as a fraction of F_Ω, the paper's d_w, inertia and
 //!   aerodynamic scale errors. [`cascade_core::Plant::sample`] always gives the nominal terms.

@@ -5,8 +5,9 @@ use faer::Mat;
 
 use crate::{DynamicsError, RlvInput, RlvPlant, State};
 
-/// The numerical Jacobian A = ∂f/∂x at (t, x, input), by central differences with a step
-/// scaled to each component (√ε·max(|x_i|, 1) · 10).
+/// The numerical Jacobian A = ∂f/∂x at (t, x, input), by central differences: column j is
+/// (f(x + h_j e_j) − f(x − h_j e_j)) / (2 h_j) with the step h_j = 10⁻⁷ · max(|x_j|, 10⁻²)
+/// scaled to the component, in its unit (see [`State`]).
 pub fn jacobian(
     plant: &RlvPlant,
     t: f64,

@@ -123,7 +123,9 @@ impl StageGains {
         if r0 == 0.0 {
             return *e;
         }
-        // φ(s) = s²(1 + h/μ) + hκ s²/(s + σ) − r0 is increasing in s = √r; bisect then Newton.
+        // φ(s) = s²(1 + h/μ) + hκ s²/(s + σ) − r0 is increasing in s = √r, with φ(0) = −r0 < 0
+        // and φ(√r0) > 0. Bisection on [0, √r0], stopped once the bracket is narrower than
+        // 10⁻¹⁵ of its upper end (at most 60 halvings); the last midpoint is the root.
         let phi =
             |s: f64| s * s * (1.0 + h / self.mu) + h * self.kappa * s * s / (s + self.sigma) - r0;
         let (mut lo, mut hi) = (0.0, r0.sqrt());
