@@ -43,11 +43,44 @@ pub struct ModeInfo {
     pub damping: f64,
 }
 
+/// Why the modes of a matrix could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModesError {
+    /// The matrix is not square.
+    #[error("the matrix is {rows}×{cols}; modes need a square matrix (a Jacobian from `jacobian` or a square `block` of it)")]
+    NotSquare {
+        /// Number of rows.
+        rows: usize,
+        /// Number of columns.
+        cols: usize,
+    },
+    /// An entry is NaN or infinite.
+    #[error("entry ({row}, {col}) = {value} is not finite; linearize at a state where the plant's derivative is finite")]
+    NonFinite {
+        /// Row of the first such entry.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The eigenvalue iteration reached its iteration limit.
+    #[error("the eigenvalue iteration did not converge on the {dimension}×{dimension} matrix; check that its entries are of reasonable scale")]
+    NoConvergence {
+        /// Size of the matrix.
+        dimension: usize,
+    },
+}
+
 /// Eigenvalues of a square matrix with `faer`, sorted by frequency then imaginary part.
-pub fn modes(a: &Mat<f64>) -> Result<Vec<ModeInfo>, String> {
-    let ev = a
-        .eigenvalues()
-        .map_err(|e| format!("eigen-decomposition failed: {e:?}"))?;
+///
+/// The matrix must be square with finite entries ([`ModesError`] otherwise).
+pub fn modes(a: &Mat<f64>) -> Result<Vec<ModeInfo>, ModesError> {
+    check_square_finite(a)?;
+    let ev = a.eigenvalues().map_err(|_| ModesError::NoConvergence {
+        dimension: a.nrows(),
+    })?;
     let mut out: Vec<ModeInfo> = ev
         .iter()
         .map(|l| {
@@ -68,7 +101,115 @@ pub fn modes(a: &Mat<f64>) -> Result<Vec<ModeInfo>, String> {
     Ok(out)
 }
 
+/// The preconditions of [`modes`]: a square matrix (faer panics otherwise) with finite entries
+/// (column-major search, so the first bad entry of the first bad column is named).
+fn check_square_finite(a: &Mat<f64>) -> Result<(), ModesError> {
+    let (rows, cols) = (a.nrows(), a.ncols());
+    if rows != cols {
+        return Err(ModesError::NotSquare { rows, cols });
+    }
+    for col in 0..cols {
+        for row in 0..rows {
+            let value = a[(row, col)];
+            if !value.is_finite() {
+                return Err(ModesError::NonFinite { row, col, value });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The sub-matrix of rows and columns `ix` (e.g. the elastic block).
+///
+/// # Panics
+///
+/// If an index in `ix` is not a row and column of `a` (as slice indexing does).
 pub fn block(a: &Mat<f64>, ix: &[usize]) -> Mat<f64> {
     Mat::from_fn(ix.len(), ix.len(), |i, j| a[(ix[i], ix[j])])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Equality of errors with NaN values compared by their bits.
+    fn same(a: &ModesError, b: &ModesError) -> bool {
+        match (a, b) {
+            (
+                ModesError::NonFinite { row, col, value },
+                ModesError::NonFinite {
+                    row: r,
+                    col: c,
+                    value: v,
+                },
+            ) => (row, col) == (r, c) && value.to_bits() == v.to_bits(),
+            _ => a == b,
+        }
+    }
+
+    /// A 3×3 matrix of ones with one entry replaced.
+    fn ones_with(at: (usize, usize), value: f64) -> Mat<f64> {
+        Mat::from_fn(3, 3, |i, j| if (i, j) == at { value } else { 1.0 })
+    }
+
+    #[test]
+    fn invalid_matrices_are_typed_errors() {
+        let cases: [(Mat<f64>, ModesError, &str); 4] = [
+            (
+                Mat::zeros(2, 3),
+                ModesError::NotSquare { rows: 2, cols: 3 },
+                "2×3",
+            ),
+            (
+                ones_with((2, 1), f64::INFINITY),
+                ModesError::NonFinite {
+                    row: 2,
+                    col: 1,
+                    value: f64::INFINITY,
+                },
+                "entry (2, 1) = inf",
+            ),
+            (
+                ones_with((0, 2), f64::NAN),
+                ModesError::NonFinite {
+                    row: 0,
+                    col: 2,
+                    value: f64::NAN,
+                },
+                "entry (0, 2) = NaN",
+            ),
+            (
+                Mat::zeros(0, 1),
+                ModesError::NotSquare { rows: 0, cols: 1 },
+                "0×1",
+            ),
+        ];
+        for (a, expected, needle) in cases {
+            let got = modes(&a).unwrap_err();
+            assert!(same(&got, &expected), "{got:?} instead of {expected:?}");
+            assert!(got.to_string().contains(needle), "`{needle}` not in: {got}");
+        }
+    }
+
+    #[test]
+    fn a_damped_oscillator_has_its_frequency_and_damping() {
+        // ẍ + 2ζω ẋ + ω² x = 0 with ω = 3 rad/s, ζ = 0.1.
+        let (w, z) = (3.0, 0.1);
+        let a = Mat::from_fn(2, 2, |i, j| match (i, j) {
+            (0, 1) => 1.0,
+            (1, 0) => -w * w,
+            (1, 1) => -2.0 * z * w,
+            _ => 0.0,
+        });
+        let m = modes(&a).unwrap();
+        assert_eq!(m.len(), 2);
+        for mode in &m {
+            assert!((mode.frequency - w).abs() < 1e-12, "{mode:?}");
+            assert!((mode.damping - z).abs() < 1e-12, "{mode:?}");
+        }
+        assert!(
+            m[0].im < 0.0 && m[1].im > 0.0,
+            "sorted by imaginary part: {m:?}"
+        );
+    }
 }
