@@ -19,11 +19,13 @@
 //! - Every invalid state or vehicle is an error ([`DynamicsError`]) that names the quantity,
 //!   never a NaN carried forward.
 
+pub mod authority;
 pub mod linearize;
 pub mod model;
 pub mod state;
 pub mod vehicle;
 
+pub use authority::RollAuthority;
 pub use model::{Actuation, Earth, Perturbations, RlvInput, RlvPlant, RlvPoint, SpeedOfSound};
 pub use state::{idx, State};
 pub use vehicle::Vehicle;
@@ -61,6 +63,16 @@ pub enum DynamicsError {
         value: f64,
         /// What the limit is.
         hint: &'static str,
+    },
+    /// An argument of a model query is out of its range.
+    #[error("{name} = {value} is not valid: it must be {requirement}")]
+    Argument {
+        /// Which argument.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        requirement: &'static str,
     },
     /// The atmosphere model cannot be evaluated at this altitude.
     #[error(transparent)]
