@@ -74,11 +74,15 @@ pub struct AeroDatabaseFile {
 }
 
 /// Why a database could not be loaded. Every variant names the file.
+///
+/// A variant with a cause does not repeat it in its message: the cause is its
+/// [`source`](std::error::Error::source), for the caller to print after it (as `anyhow`'s
+/// `{:#}` does).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum DatabaseError {
     /// The file could not be read.
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read the aerodynamic database")]
     Io {
         /// File name.
         file: String,
@@ -98,7 +102,7 @@ pub enum DatabaseError {
         message: String,
     },
     /// A table is malformed.
-    #[error("{file}: {source}")]
+    #[error("{file}: malformed table")]
     Table {
         /// File name.
         file: String,

@@ -134,9 +134,20 @@ fn invalid_flight_conditions_are_errors_not_nan() {
     assert!(e.unwrap_err().to_string().contains("mach"));
 }
 
+/// An error and its causes, as a reporter prints them (`anyhow`'s `{:#}`).
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut out = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        out += &format!(": {c}");
+        cause = c.source();
+    }
+    out
+}
+
 fn load_err(text: &str) -> String {
     match TableSet::from_ron("bad.ron", text) {
-        Err(e) => e.to_string(),
+        Err(e) => chain(&e),
         Ok(_) => panic!("a malformed database loaded"),
     }
 }
@@ -176,6 +187,11 @@ fn missing_file_is_an_io_error_naming_it() {
     let e = TableSet::load(std::path::Path::new("no/such/aero.ron")).unwrap_err();
     assert!(matches!(e, DatabaseError::Io { .. }));
     assert!(e.to_string().contains("no/such/aero.ron"));
+    // The OS's words appear once: the message does not repeat the cause it returns as source.
+    let full = chain(&e);
+    let os_text = std::error::Error::source(&e).unwrap().to_string();
+    assert_eq!(full.matches(&os_text).count(), 1, "{full}");
+    assert!(!e.to_string().contains(&os_text), "{e}");
 }
 
 #[test]
