@@ -10,7 +10,7 @@ use workspace_tests::{run, scenario};
 #[test]
 fn two_runs_of_a_scenario_are_bit_identical() {
     let mut s = scenario("paper");
-    s.duration_s = 5.0;
+    s.duration_s = rlv_sim::scenario::Seconds::new(5.0).unwrap();
     let (a, b) = (run(&s), run(&s));
     assert!(a.summary == b.summary);
     let bits = |t: &workspace_tests::Traced| {
@@ -26,7 +26,7 @@ fn two_runs_of_a_scenario_are_bit_identical() {
 fn rk4_is_fourth_order_on_the_open_loop_plant() {
     // Open loop with a held, non-zero input: a smooth right-hand side over 0.5 s. The error is
     // measured against a run at a step 8x finer.
-    let p = RlvPlant::new(Vehicle::winged_cone().unwrap(), AeroData::Polynomials);
+    let p = RlvPlant::new(Vehicle::winged_cone().unwrap(), AeroData::Polynomials).unwrap();
     let mut x0 = paper_initial_state();
     x0[idx::BETA] = 0.05;
     x0[idx::P] = 0.02;
@@ -59,7 +59,7 @@ fn rk4_is_fourth_order_on_the_open_loop_plant() {
 #[test]
 fn a_diverging_run_stops_with_when_where_and_why_and_keeps_its_log() {
     let mut s = scenario("gain-study/theorem-gains-explicit");
-    s.log_every = 1;
+    s.log_every = rlv_sim::scenario::Count::ONE;
     let t = run(&s);
     let stop = t.summary.stop.clone().expect("this run diverges");
     for needle in ["t = ", "sample", "during"] {

@@ -253,7 +253,7 @@ fn ablation(root: &Path) -> Result<Ablation> {
             for start in [MEASURED, FIRST] {
                 for attitude in [EXPLICIT, IMPLICIT] {
                     let mut s = base.clone();
-                    s.duration_s = 5.0;
+                    s.duration_s = rlv_sim::scenario::Seconds::new(5.0)?;
                     s.name = format!("ablation {derivative}/{algebraic}/{start}/{attitude}");
                     set_controller(&mut s, derivative, algebraic, start);
                     if let ObserverSpec::Ftsmdo { attitude: a, .. } = &mut s.observer {
@@ -513,7 +513,6 @@ fn loss_of_control(run: &Run) -> String {
 }
 
 fn roll_authority(paper: &Run) -> (f64, f64) {
-    use rlv_sim::scenario::ActuationSpec;
     let built = match paper.scenario.build("paper", Path::new(".")) {
         Ok(b) => b,
         Err(_) => return (f64::NAN, f64::NAN),
@@ -521,14 +520,7 @@ fn roll_authority(paper: &Run) -> (f64, f64) {
     let p = &built.plant;
     let mut x = built.x0;
     x[rlv_dynamics::idx::BETA] = 0.0;
-    let limit = match paper.scenario.actuation {
-        ActuationSpec::Paper {
-            surface_limit_deg, ..
-        }
-        | ActuationSpec::Surfaces {
-            surface_limit_deg, ..
-        } => surface_limit_deg.to_radians(),
-    };
+    let limit = p.allocator().limits[0];
     let air = match p.air_data(x[rlv_dynamics::idx::H], x[rlv_dynamics::idx::V]) {
         Ok(a) => a,
         Err(_) => return (f64::NAN, f64::NAN),
@@ -540,10 +532,10 @@ fn roll_authority(paper: &Run) -> (f64, f64) {
         beta: 0.0,
         rates: [0.0; 3],
     };
-    let g = &p.vehicle.geometry;
+    let g = &p.vehicle().geometry;
     let m = |da: f64| {
         rlv_aero::allocation::moments(
-            &p.aero,
+            p.aero(),
             g,
             &fc,
             &rlv_aero::Deflections {
@@ -555,9 +547,9 @@ fn roll_authority(paper: &Run) -> (f64, f64) {
         .map(|v| v[0])
         .unwrap_or(f64::NAN)
     };
-    let n = (paper.scenario.duration_s / 0.01) as usize;
+    let n = (paper.scenario.duration_s.get() / 0.01) as usize;
     let dw_roll = (0..=n)
-        .map(|k| p.paper_d_w(k as f64 * 0.01)[0] * p.vehicle.inertia[(0, 0)])
+        .map(|k| p.paper_d_w(k as f64 * 0.01)[0] * p.vehicle().inertia[(0, 0)])
         .fold(0.0, f64::max);
     ((m(limit) - m(-limit)).abs() / 2.0, dw_roll)
 }
@@ -821,8 +813,8 @@ fn gain_study_figure(root: &Path, dir: &Path) -> Result<()> {
     for (file, label, color) in variants {
         let path = root.join(file);
         let mut s = Scenario::load(&path)?;
-        s.duration_s = 1.0;
-        s.log_every = 1;
+        s.duration_s = rlv_sim::scenario::Seconds::new(1.0)?;
+        s.log_every = rlv_sim::scenario::Count::ONE;
         let b = s.build(file, path.parent().unwrap_or(root))?;
         let mut rec = MemoryRecorder::new(&b.plant, b.timing.sample_time);
         let _ = run_scenario(&s, &b, &mut rec);

@@ -9,8 +9,9 @@ use rlv_dynamics::state::paper_initial_state;
 use rlv_dynamics::{idx, Actuation, RlvInput, RlvPlant, Vehicle};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut plant = RlvPlant::new(Vehicle::winged_cone()?, AeroData::winged_cone()?);
-    plant.actuation = Actuation::Surfaces;
+    let plant = RlvPlant::builder(Vehicle::winged_cone()?, AeroData::winged_cone()?)
+        .actuation(Actuation::Surfaces)
+        .build()?;
     let x = paper_initial_state();
     let ev = plant.evaluate(0.0, &x, &RlvInput::ZERO, true)?;
     println!("reference condition: h = 30 km, v = 2400 m/s, alpha = 5.62 deg, beta = 28.65 deg");
@@ -41,8 +42,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         beta: x[idx::BETA],
         rates: [0.0; 3],
     };
-    let g = &plant.vehicle.geometry;
-    let b = effectiveness(&plant.aero, g, &fc, &Deflections::default(), ev.air.qbar)?;
+    let g = &plant.vehicle().geometry;
+    let b = effectiveness(plant.aero(), g, &fc, &Deflections::default(), ev.air.qbar)?;
     println!("control effectiveness d[L,M,N]/d[da,df,dt], N*m/rad:");
     for r in 0..3 {
         println!(
@@ -52,9 +53,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             b[(r, 2)]
         );
     }
-    let lim = plant.vehicle.surface_limit;
+    let lim = plant.vehicle().surface_limit;
     let full = moments(
-        &plant.aero,
+        plant.aero(),
         g,
         &fc,
         &Deflections {

@@ -24,7 +24,9 @@ pub mod model;
 pub mod state;
 pub mod vehicle;
 
-pub use model::{Actuation, Earth, Perturbations, RlvInput, RlvPlant, RlvPoint, SpeedOfSound};
+pub use model::{
+    Actuation, Earth, Perturbations, RlvInput, RlvPlant, RlvPlantBuilder, RlvPoint, SpeedOfSound,
+};
 pub use state::{idx, State};
 pub use vehicle::Vehicle;
 
@@ -80,6 +82,12 @@ pub enum DynamicsError {
         /// Parser message.
         message: String,
     },
+    /// An inertia matrix of the plant cannot be inverted.
+    #[error("the {matrix} inertia matrix cannot be inverted: {}", .matrix.fix())]
+    SingularInertia {
+        /// Which matrix.
+        matrix: InertiaMatrix,
+    },
     /// A vehicle file has a physically invalid value.
     #[error("{file}: field `{field}`: {problem}")]
     Vehicle {
@@ -90,4 +98,37 @@ pub enum DynamicsError {
         /// What is wrong.
         problem: String,
     },
+}
+
+/// Which inertia matrix of the plant (see [`DynamicsError::SingularInertia`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum InertiaMatrix {
+    /// The nominal inertia I of Eq. (24), from the vehicle.
+    Nominal,
+    /// The true plant's inertia: the nominal one with `Perturbations::inertia_scale` applied.
+    True,
+}
+
+impl InertiaMatrix {
+    /// What makes the matrix invertible again.
+    pub fn fix(self) -> &'static str {
+        match self {
+            InertiaMatrix::Nominal => {
+                "the vehicle's moments of inertia must be finite, positive and dominate the products (a vehicle file is checked for this)"
+            }
+            InertiaMatrix::True => {
+                "every entry of the perturbations' inertia_scale must be finite and > 0"
+            }
+        }
+    }
+}
+
+impl core::fmt::Display for InertiaMatrix {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            InertiaMatrix::Nominal => "nominal",
+            InertiaMatrix::True => "true",
+        })
+    }
 }

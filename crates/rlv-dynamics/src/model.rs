@@ -10,6 +10,10 @@ use rlv_aero::{AeroData, AeroPoint, Coefficients, Deflections, FlightCondition, 
 use crate::state::{self, idx, State};
 use crate::{DynamicsError, Vehicle};
 
+mod builder;
+use builder::perturbed_inertia;
+pub use builder::RlvPlantBuilder;
+
 /// Earth model. Defaults: WGS-84 radius and μ, no rotation (the paper's Ω_e = 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Earth {
@@ -173,67 +177,98 @@ pub struct RlvPoint {
 }
 
 /// The aeroservoelastic RLV as a [`Plant`].
-
+///
+/// Built by [`RlvPlant::builder`] (or [`RlvPlant::new`] for the paper's defaults) and read
+/// through getters: the fields are private so that the inverses kept with the inertia can never
+/// disagree with the vehicle and the perturbations they come from.
 #[derive(Debug, Clone)]
 pub struct RlvPlant {
     /// The nominal vehicle (what the model terms use).
-    pub vehicle: Vehicle,
+    vehicle: Vehicle,
     /// Aerodynamic data.
-    pub aero: AeroData,
+    aero: AeroData,
     /// Atmosphere.
-    pub atmosphere: Atmosphere,
+    atmosphere: Atmosphere,
     /// Speed of sound for the Mach number.
-    pub speed_of_sound: SpeedOfSound,
+    speed_of_sound: SpeedOfSound,
     /// Earth.
-    pub earth: Earth,
+    earth: Earth,
     /// Actuation mode.
-    pub actuation: Actuation,
+    actuation: Actuation,
     /// Allocator from moments to deflections.
-    pub allocator: Allocator,
+    allocator: Allocator,
     /// True-plant perturbations.
-    pub perturbations: Perturbations,
+    perturbations: Perturbations,
+    /// The true inertia (nominal with `perturbations.inertia_scale` applied) and its inverse.
     inertia_true: Mat3,
     inertia_true_inv: Mat3,
+    /// The inverse of the nominal inertia, F_w of Eq. (25).
     inertia_inv: Mat3,
 }
 
 impl RlvPlant {
-    /// A plant with the paper's defaults: US 1976 atmosphere with local speed of sound,
-    /// non-rotating Earth, paper actuation, ±(vehicle limit) allocation, no perturbations.
-    pub fn new(vehicle: Vehicle, aero: AeroData) -> Self {
-        let l = vehicle.surface_limit;
-        let inertia_inv = vehicle.inertia.try_inverse().unwrap_or_else(Mat3::zeros);
-        let mut p = Self {
-            inertia_true: vehicle.inertia,
-            inertia_true_inv: inertia_inv,
-            inertia_inv,
-            vehicle,
-            aero,
-            atmosphere: Atmosphere::Us1976,
-            speed_of_sound: SpeedOfSound::Local,
-            earth: Earth::default(),
-            actuation: Actuation::Paper,
-            allocator: Allocator {
-                limits: [l; 3],
-                iterations: 1,
-                exact_achieved: true,
-                jacobian_every: 1,
-            },
-            perturbations: Perturbations::NONE,
-        };
-        p.set_perturbations(Perturbations::NONE);
-        p
+    /// A builder with the paper's defaults (see [`RlvPlantBuilder`]).
+    pub fn builder(vehicle: Vehicle, aero: AeroData) -> RlvPlantBuilder {
+        RlvPlantBuilder::new(vehicle, aero)
     }
 
-    /// Sets the perturbations and updates the true inertia.
-    pub fn set_perturbations(&mut self, p: Perturbations) {
+    /// A plant with the paper's defaults: US 1976 atmosphere with local speed of sound,
+    /// non-rotating Earth, paper actuation, ±(vehicle limit) allocation, no perturbations.
+    ///
+    /// Fails with [`DynamicsError::SingularInertia`] if the vehicle's inertia cannot be
+    /// inverted (a [`Vehicle`] read from a file never has one).
+    pub fn new(vehicle: Vehicle, aero: AeroData) -> Result<Self, DynamicsError> {
+        Self::builder(vehicle, aero).build()
+    }
+
+    /// Sets the perturbations and recomputes the true inertia from them. On error the plant is
+    /// left unchanged.
+    pub fn set_perturbations(&mut self, p: Perturbations) -> Result<(), DynamicsError> {
+        let (inertia_true, inertia_true_inv) = perturbed_inertia(&self.vehicle.inertia, &p)?;
         self.perturbations = p;
-        let s = Vec3::from(p.inertia_scale);
-        let sqrt = s.map(f64::sqrt);
-        // Scale rows and columns by √s so diagonal entries scale by s and symmetry is kept.
-        let d = Mat3::from_diagonal(&sqrt);
-        self.inertia_true = d * self.vehicle.inertia * d;
-        self.inertia_true_inv = self.inertia_true.try_inverse().unwrap_or_else(Mat3::zeros);
+        self.inertia_true = inertia_true;
+        self.inertia_true_inv = inertia_true_inv;
+        Ok(())
+    }
+
+    /// The nominal vehicle (what the model terms use).
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The aerodynamic data.
+    pub fn aero(&self) -> &AeroData {
+        &self.aero
+    }
+
+    /// The atmosphere.
+    pub fn atmosphere(&self) -> &Atmosphere {
+        &self.atmosphere
+    }
+
+    /// How the Mach number is formed.
+    pub fn speed_of_sound(&self) -> SpeedOfSound {
+        self.speed_of_sound
+    }
+
+    /// The Earth model.
+    pub fn earth(&self) -> &Earth {
+        &self.earth
+    }
+
+    /// How the commanded moment reaches the vehicle.
+    pub fn actuation(&self) -> Actuation {
+        self.actuation
+    }
+
+    /// The allocator from moments to deflections.
+    pub fn allocator(&self) -> &Allocator {
+        &self.allocator
+    }
+
+    /// The true-plant perturbations.
+    pub fn perturbations(&self) -> &Perturbations {
+        &self.perturbations
     }
 
     /// The true inertia (nominal with the perturbation applied), kg·m².

@@ -4,13 +4,19 @@ use cascade_core::{Plant, Vec3};
 use proptest::prelude::*;
 use rlv_aero::{AeroData, Deflections};
 use rlv_dynamics::state::paper_initial_state;
-use rlv_dynamics::{idx, Actuation, DynamicsError, RlvInput, RlvPlant, State, Vehicle};
+use rlv_dynamics::{
+    idx, Actuation, DynamicsError, RlvInput, RlvPlant, RlvPlantBuilder, State, Vehicle,
+};
 
-fn plant() -> RlvPlant {
-    RlvPlant::new(
+fn builder() -> RlvPlantBuilder {
+    RlvPlant::builder(
         Vehicle::winged_cone().unwrap(),
         AeroData::winged_cone().unwrap(),
     )
+}
+
+fn plant() -> RlvPlant {
+    builder().build().unwrap()
 }
 
 prop_compose! {
@@ -141,8 +147,7 @@ fn invalid_vehicles_are_named_errors() {
 
 #[test]
 fn surface_mode_applies_the_aerodynamic_moment() {
-    let mut p = plant();
-    p.actuation = Actuation::Surfaces;
+    let p = builder().actuation(Actuation::Surfaces).build().unwrap();
     let x = paper_initial_state();
     let mut x0 = x;
     x0[idx::BETA] = 0.0;
@@ -163,12 +168,12 @@ fn elastic_sizing_matches_the_documented_argument() {
     x[idx::ALPHA] = 5f64.to_radians();
     let ev = p.evaluate(0.0, &x, &RlvInput::ZERO, true).unwrap();
     let eta: [f64; 3] =
-        std::array::from_fn(|k| ev.generalized_forces[k] / p.vehicle.modes[k].frequency.powi(2));
-    let inc = p.vehicle.elastic.increments(&eta);
+        std::array::from_fn(|k| ev.generalized_forces[k] / p.vehicle().modes[k].frequency.powi(2));
+    let inc = p.vehicle().elastic.increments(&eta);
     let c = p
-        .aero
+        .aero()
         .coefficients(
-            &p.vehicle.geometry,
+            &p.vehicle().geometry,
             &rlv_aero::FlightCondition {
                 mach: ev.air.mach,
                 speed: 2400.0,
@@ -190,15 +195,15 @@ fn elastic_sizing_matches_the_documented_argument() {
         flap: 1f64.to_radians(),
         ..Deflections::default()
     };
-    let n_step = p.vehicle.elastic.generalized_forces(
-        &p.vehicle.geometry,
+    let n_step = p.vehicle().elastic.generalized_forces(
+        &p.vehicle().geometry,
         ev.air.qbar,
         x[idx::ALPHA],
         &step,
         &[0.0; 3],
     );
     for k in 0..3 {
-        let moved = (n_step[k] - ev.generalized_forces[k]) / p.vehicle.modes[k].frequency.powi(2);
+        let moved = (n_step[k] - ev.generalized_forces[k]) / p.vehicle().modes[k].frequency.powi(2);
         assert!(
             moved.abs() > 0.1 * eta[k].abs(),
             "mode {k}: flap step moves η by {moved:e} vs {:e}",
@@ -249,15 +254,22 @@ proptest! {
         u in prop::array::uniform3(-3e6..3e6f64), d in prop::array::uniform3(-0.3..0.3f64),
         t in 0.0..40.0f64) {
         for actuation in [Actuation::Paper, Actuation::Surfaces] {
-            let mut p = plant();
-            p.actuation = actuation;
-            p.allocator.jacobian_every = 3;
-            p.set_perturbations(rlv_dynamics::Perturbations {
-                f_omega_fraction: 0.1,
-                d_w_amplitude: rlv_dynamics::Perturbations::PAPER_D_W_AMPLITUDE,
-                inertia_scale: [1.1, 0.9, 1.05],
-                aero_scale: [0.9, 1.1, 0.95, 1.05, 0.9, 1.1],
-            });
+            let b = builder();
+            let allocator = rlv_aero::allocation::Allocator {
+                jacobian_every: 3,
+                ..*b.clone().build().unwrap().allocator()
+            };
+            let p = b
+                .actuation(actuation)
+                .allocator(allocator)
+                .perturbations(rlv_dynamics::Perturbations {
+                    f_omega_fraction: 0.1,
+                    d_w_amplitude: rlv_dynamics::Perturbations::PAPER_D_W_AMPLITUDE,
+                    inertia_scale: [1.1, 0.9, 1.05],
+                    aero_scale: [0.9, 1.1, 0.95, 1.05, 0.9, 1.1],
+                })
+                .build()
+                .unwrap();
             let at = p.point(t, &x).unwrap();
             prop_assert_eq!(p.sample_at(t, &x, &at).unwrap(), p.sample(t, &x).unwrap());
             let previous = RlvInput {
@@ -282,8 +294,9 @@ fn paper_d_w_matches_its_formula() {
     p.set_perturbations(rlv_dynamics::Perturbations {
         d_w_amplitude: a,
         ..rlv_dynamics::Perturbations::NONE
-    });
-    let i = p.vehicle.inertia;
+    })
+    .unwrap();
+    let i = p.vehicle().inertia;
     let pi = core::f64::consts::PI;
     for k in 0..=4000 {
         let t = k as f64 * 0.05;
@@ -300,4 +313,69 @@ fn paper_d_w_matches_its_formula() {
             "t = {t}: {d} vs {direct}"
         );
     }
+}
+
+/// A singular inertia is an error naming the matrix and the fix, from the builder and from
+/// `set_perturbations` (which then leaves the plant as it was), never a zero inverse.
+#[test]
+fn singular_inertia_is_an_error_naming_the_matrix() {
+    let mut flat = Vehicle::winged_cone().unwrap();
+    flat.inertia = cascade_core::Mat3::zeros();
+    let e = RlvPlant::new(flat, AeroData::Polynomials).unwrap_err();
+    assert_eq!(
+        e,
+        DynamicsError::SingularInertia {
+            matrix: rlv_dynamics::InertiaMatrix::Nominal
+        }
+    );
+    assert!(e.to_string().contains("nominal inertia"), "{e}");
+    for scale in [
+        [0.0, 1.0, 1.0],
+        [1.0, f64::NAN, 1.0],
+        [1.0, 1.0, f64::INFINITY],
+    ] {
+        let bad = rlv_dynamics::Perturbations {
+            inertia_scale: scale,
+            ..rlv_dynamics::Perturbations::NONE
+        };
+        let e = builder().perturbations(bad).build().unwrap_err();
+        assert_eq!(
+            e,
+            DynamicsError::SingularInertia {
+                matrix: rlv_dynamics::InertiaMatrix::True
+            },
+            "{scale:?}"
+        );
+        assert!(e.to_string().contains("inertia_scale"), "{e}");
+        let mut p = plant();
+        let before = *p.true_inertia();
+        assert!(p.set_perturbations(bad).is_err(), "{scale:?}");
+        assert_eq!(*p.true_inertia(), before);
+        assert_eq!(*p.perturbations(), rlv_dynamics::Perturbations::NONE);
+    }
+}
+
+/// The true inertia follows the perturbations however they are set: diagonal entries scale by
+/// `inertia_scale`, products by the square roots of the two scales they join.
+#[test]
+fn true_inertia_follows_the_perturbations() {
+    let scaled = rlv_dynamics::Perturbations {
+        inertia_scale: [1.21, 0.81, 1.0],
+        ..rlv_dynamics::Perturbations::NONE
+    };
+    let mut set = plant();
+    set.set_perturbations(scaled).unwrap();
+    let built = builder().perturbations(scaled).build().unwrap();
+    let i = set.vehicle().inertia;
+    for p in [&set, &built] {
+        let t = p.true_inertia();
+        assert!((t[(0, 0)] - 1.21 * i[(0, 0)]).abs() <= 1e-9 * i[(0, 0)]);
+        assert!((t[(1, 1)] - 0.81 * i[(1, 1)]).abs() <= 1e-9 * i[(1, 1)]);
+        assert!((t[(0, 2)] - 1.1 * i[(0, 2)]).abs() <= 1e-9 * i[(0, 2)].abs());
+        assert_eq!(*p.perturbations(), scaled);
+    }
+    assert_eq!(set.true_inertia(), built.true_inertia());
+    set.set_perturbations(rlv_dynamics::Perturbations::NONE)
+        .unwrap();
+    assert_eq!(*set.true_inertia(), i);
 }

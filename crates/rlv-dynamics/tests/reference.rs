@@ -10,15 +10,16 @@ use rlv_dynamics::{idx, RlvInput, RlvPlant, State, Vehicle};
 
 /// The default vehicle in vacuum (ρ = 0): no aerodynamic force, moment or generalized force.
 fn vacuum_plant() -> RlvPlant {
-    let mut p = RlvPlant::new(
+    RlvPlant::builder(
         Vehicle::winged_cone().unwrap(),
         AeroData::winged_cone().unwrap(),
-    );
-    p.atmosphere = Atmosphere::Exponential {
+    )
+    .atmosphere(Atmosphere::Exponential {
         rho0: 0.0,
         scale_height: 7000.0,
-    };
-    p
+    })
+    .build()
+    .unwrap()
 }
 
 fn integrate(p: &RlvPlant, x0: State, h: f64, steps: usize) -> State {
@@ -38,7 +39,7 @@ fn torque_free_rates_conserve_energy_and_angular_momentum() {
     x0[idx::P] = 0.05;
     x0[idx::Q] = -0.03;
     x0[idx::R] = 0.02;
-    let i = p.vehicle.inertia;
+    let i = p.vehicle().inertia;
     let w = |x: &State| Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
     let energy = |x: &State| 0.5 * w(x).dot(&(i * w(x)));
     let momentum = |x: &State| (i * w(x)).norm();
@@ -57,8 +58,8 @@ fn ballistic_point_mass_conserves_energy_and_angular_momentum() {
     x0[idx::CHI] = 0.4;
     x0[idx::LAT] = 0.3;
     x0[idx::GAMMA] = 0.05;
-    let mu = p.earth.mu;
-    let r = |x: &State| p.earth.radius + x[idx::H];
+    let mu = p.earth().mu;
+    let r = |x: &State| p.earth().radius + x[idx::H];
     let energy = |x: &State| 0.5 * x[idx::V].powi(2) - mu / r(x);
     let momentum = |x: &State| r(x) * x[idx::V] * x[idx::GAMMA].cos();
     let x1 = integrate(&p, x0, 5e-3, 10_000);
@@ -78,7 +79,7 @@ fn unforced_elastic_modes_decay_as_damped_oscillators() {
     let t = 1.5;
     let x1 = integrate(&p, x0, 1e-4, 15_000);
     for k in 0..3 {
-        let (w, z) = (p.vehicle.modes[k].frequency, p.vehicle.modes[k].damping);
+        let (w, z) = (p.vehicle().modes[k].frequency, p.vehicle().modes[k].damping);
         let wd = w * (1.0 - z * z).sqrt();
         let exact = 0.01 * (-z * w * t).exp() * ((wd * t).cos() + z * w / wd * (wd * t).sin());
         assert!(
@@ -94,12 +95,13 @@ fn elastic_block_eigenvalues_are_those_of_the_damped_oscillators() {
     let p = RlvPlant::new(
         Vehicle::winged_cone().unwrap(),
         AeroData::winged_cone().unwrap(),
-    );
+    )
+    .unwrap();
     let x = paper_initial_state();
     let a = jacobian(&p, 0.0, &x, &RlvInput::ZERO).unwrap();
     let ix: Vec<usize> = (idx::ETA..idx::ETA + 6).collect();
     let found = modes(&block(&a, &ix)).unwrap();
-    for (k, m) in p.vehicle.modes.iter().enumerate() {
+    for (k, m) in p.vehicle().modes.iter().enumerate() {
         let (re, im) = (
             -m.damping * m.frequency,
             m.frequency * (1.0 - m.damping.powi(2)).sqrt(),

@@ -44,9 +44,9 @@ fn benches(c: &mut Criterion) {
             bench.iter(|| {
                 black_box(
                     b.plant
-                        .aero
+                        .aero()
                         .evaluate(
-                            &b.plant.vehicle.geometry,
+                            &b.plant.vehicle().geometry,
                             black_box(&fc),
                             black_box(&d),
                             rlv_aero::Want::Forces,
@@ -132,7 +132,7 @@ fn benches(c: &mut Criterion) {
         });
     }
     let mut short = s.clone();
-    short.duration_s = 1.0;
+    short.duration_s = rlv_sim::scenario::Seconds::new(1.0).unwrap();
     let bs = short.build("paper.ron", Path::new(".")).expect("builds");
     let mut g = c.benchmark_group("closed loop");
     g.sample_size(20);

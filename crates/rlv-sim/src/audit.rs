@@ -1,8 +1,8 @@
 //! Every gain condition of Theorems 1–4 for a scenario, with the scenario's bounds.
 
 use cascade_core::audit::Audit;
-use sm_filters::{audit_theorem3, StageGains};
-use sm_observers::{audit_theorem1, FtsmdoGains};
+use sm_filters::audit_theorem3;
+use sm_observers::audit_theorem1;
 use st_control::audit_theorem2;
 
 use crate::scenario::{ControllerSpec, FilterSpec, ObserverSpec, Scenario};
@@ -12,15 +12,12 @@ pub fn audit(s: &Scenario) -> Vec<Audit> {
     let b = &s.bounds;
     let mut out = Vec::new();
     if let ObserverSpec::Ftsmdo { attitude, rate } = &s.observer {
-        let g = |l: &crate::scenario::FtsmdoLoopSpec| FtsmdoGains {
-            alpha: l.alpha,
-            k1: l.k1,
-            k2: l.k2,
-            p: l.p,
-            q: l.q,
-        };
-        out.push(audit_theorem1("Ω", &g(attitude), b.d_omega_radps));
-        out.push(audit_theorem1("w", &g(rate), b.d_w_radps2));
+        out.push(audit_theorem1(
+            "Ω",
+            &attitude.gains(),
+            b.d_omega_radps.get(),
+        ));
+        out.push(audit_theorem1("w", &rate.gains(), b.d_w_radps2.get()));
     }
     if let ControllerSpec::SuperTwisting {
         outer_reaching,
@@ -28,27 +25,26 @@ pub fn audit(s: &Scenario) -> Vec<Audit> {
         ..
     } = &s.controller
     {
-        out.push(audit_theorem2("Ω", outer_reaching, b.b_omega));
+        out.push(audit_theorem2(
+            "Ω",
+            &outer_reaching.gains(),
+            b.b_omega.get(),
+        ));
         if let FilterSpec::IntegralSliding { stage1, stage2, .. } = &s.filter {
-            let g = |st: &crate::scenario::StageSpec| StageGains {
-                kappa: st.kappa,
-                sigma: st.sigma,
-                mu: st.mu_s,
-            };
             out.push(audit_theorem3(
                 "1",
-                &g(stage1),
-                b.rate_command_rate_radps2,
-                b.filter_error_radps,
+                &stage1.gains(),
+                b.rate_command_rate_radps2.get(),
+                b.filter_error_radps.get(),
             ));
             out.push(audit_theorem3(
                 "2",
-                &g(stage2),
-                b.psi_rate_radps2,
-                b.filter_error_radps,
+                &stage2.gains(),
+                b.psi_rate_radps2.get(),
+                b.filter_error_radps.get(),
             ));
         }
-        out.push(audit_theorem2("w", inner_reaching, b.b_w));
+        out.push(audit_theorem2("w", &inner_reaching.gains(), b.b_w.get()));
     }
     out
 }

@@ -24,8 +24,8 @@ pub fn run_scenario(
     let mut metrics = RlvMetrics::new(
         timing.samples(),
         timing.sample_time,
-        scenario.metrics.settle_band_deg.to_radians(),
-        scenario.metrics.estimate_from_s,
+        scenario.metrics.settle_band_deg.get().to_radians(),
+        scenario.metrics.estimate_from_s.get(),
     );
     let cl = ClosedLoop {
         plant: &built.plant,

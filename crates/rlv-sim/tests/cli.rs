@@ -155,7 +155,7 @@ fn bad_scenarios_give_file_line_column_and_field() {
         (
             "negative-time.ron",
             good.replacen("sample_time_s: 0.001", "sample_time_s: -0.001", 1),
-            "sample_time_s",
+            "field `sample_time_s`: -0.001 must be a finite time > 0 s",
         ),
         (
             "singular-beta.ron",
@@ -165,12 +165,12 @@ fn bad_scenarios_give_file_line_column_and_field() {
         (
             "bad-gain.ron",
             good.replacen("p: 3.0, q: 2.0", "p: 1.0, q: 2.0", 1),
-            "observer",
+            "in the attitude observer",
         ),
         (
             "nan.ron",
             good.replacen("altitude_m: 30000.0", "altitude_m: NaN", 1),
-            "altitude",
+            "field `initial.altitude_m`: NaN must be in [0, 120000] m",
         ),
         (
             "truncated.ron",
@@ -193,15 +193,35 @@ fn bad_scenarios_give_file_line_column_and_field() {
                 stderr.contains(needle) && stderr.contains(file),
                 "{cmd} {file}: expected `{needle}` in {stderr}"
             );
+            assert!(
+                has_line_column(&stderr, file),
+                "{cmd} {file}: no {file}:LINE:COLUMN in {stderr}"
+            );
             assert!(!stderr.contains("panicked"), "{stderr}");
         }
     }
     let (code, _, stderr) = rlv_sim(&["check", "no/such/file.ron"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("no/such/file.ron"), "{stderr}");
+    // The OS's words once: the scenario's error does not repeat the cause it carries.
+    let os = std::io::Error::from_raw_os_error(2).to_string();
+    assert_eq!(stderr.matches(&os).count(), 1, "{stderr}");
     let (code, _, stderr) = rlv_sim(&["frobnicate"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("usage"), "{stderr}");
+}
+
+/// Whether `stderr` contains `FILE:LINE:COLUMN: `.
+fn has_line_column(stderr: &str, file: &str) -> bool {
+    stderr.match_indices(&format!("{file}:")).any(|(i, m)| {
+        let mut parts = stderr[i + m.len()..].splitn(3, ':');
+        let mut number = || {
+            parts
+                .next()
+                .is_some_and(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()))
+        };
+        number() && number()
+    })
 }
 
 #[test]

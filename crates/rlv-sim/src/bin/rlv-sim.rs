@@ -74,7 +74,7 @@ fn check(path: &Path) -> Result<ExitCode> {
         "{}: valid ({} s at {} ms, {} samples)",
         path.display(),
         s.duration_s,
-        s.sample_time_s * 1e3,
+        s.sample_time_s.get() * 1e3,
         b.timing.samples()
     );
     let audits = audit::audit(&s);
@@ -121,7 +121,7 @@ fn run(path: &Path, out: &Path) -> Result<ExitCode> {
         .with_context(|| format!("creating {}", csv_path.display()))?;
     let mut rec = WithProgress {
         inner: CsvRecorder::new(&b.plant, b.timing.sample_time, BufWriter::new(file)),
-        duration: s.duration_s,
+        duration: s.duration_s.get(),
         h: b.timing.sample_time,
         next_report: 0.0,
         show: std::io::stderr().is_terminal(),

@@ -1,0 +1,548 @@
+//! The scenario file's schema: what a RON scenario may say, with every number typed by what it
+//! is ([`super::values`]), so that a value out of range is refused where it is written.
+//!
+//! Every field that has a unit carries it in its name (`*_deg`, `*_m`, `*_s`, `*_mps`, …);
+//! unknown fields are errors. Nothing here is converted: degrees stay degrees until
+//! [`Scenario::build`](super::Scenario::build).
+
+use serde::{Deserialize, Serialize};
+use sm_observers::Discretization;
+use st_control::{AlgebraicLoop, FilterStart, SurfaceDerivative};
+
+use super::values::{
+    loops, AltitudeM, AttackDeg, Count, Finite, LoopCheck, NonNegative, NonSingularDeg, Positive,
+    Seconds, SpeedMps, SurfaceLimitDeg,
+};
+
+/// A scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    /// Each documented change from the paper, with its reason.
+    #[serde(default)]
+    pub deviations: Vec<String>,
+    pub duration_s: Seconds,
+    /// The sample time of the observer, filter, controller and allocation; at most
+    /// `duration_s` (checked when built).
+    pub sample_time_s: Seconds,
+    #[serde(default = "one")]
+    pub plant_substeps: Count,
+    #[serde(default = "ten")]
+    pub log_every: Count,
+    #[serde(default)]
+    pub vehicle: VehicleSource,
+    #[serde(default)]
+    pub aero: AeroSource,
+    #[serde(default)]
+    pub atmosphere: AtmosphereSpec,
+    #[serde(default)]
+    pub speed_of_sound: SoundSpec,
+    #[serde(default)]
+    pub earth_rotation_radps: Finite,
+    pub initial: Initial,
+    pub commands: CommandSpec,
+    pub actuation: ActuationSpec,
+    pub disturbances: DisturbanceSpec,
+    pub observer: ObserverSpec,
+    pub filter: FilterSpec,
+    pub controller: ControllerSpec,
+    pub bounds: BoundsSpec,
+    #[serde(default)]
+    pub metrics: MetricsSpec,
+}
+
+fn one() -> Count {
+    Count::ONE
+}
+fn ten() -> Count {
+    Count::known(10)
+}
+
+/// Which vehicle file.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub enum VehicleSource {
+    /// The default Winged-Cone vehicle.
+    #[default]
+    WingedCone,
+    /// A vehicle file, relative to the scenario file.
+    File(String),
+}
+
+/// Which aerodynamic data.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub enum AeroSource {
+    /// The default Winged-Cone tables.
+    #[default]
+    WingedConeTables,
+    /// The Winged-Cone polynomials, evaluated directly.
+    WingedConePolynomials,
+    /// A database file, relative to the scenario file.
+    File(String),
+}
+
+/// Which atmosphere.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum AtmosphereSpec {
+    /// US Standard Atmosphere 1976 (to 120 km).
+    #[default]
+    Us1976,
+    /// ρ = ρ₀ exp(−h/H).
+    Exponential {
+        /// ρ₀, kg/m³.
+        rho0_kgpm3: NonNegative,
+        /// H, m.
+        scale_height_m: Positive,
+    },
+}
+
+/// How the Mach number is formed.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum SoundSpec {
+    /// The atmosphere's local speed of sound.
+    #[default]
+    Local,
+    /// A constant v_c, m/s (the paper's Ma = v/v_c).
+    ConstantMps(Positive),
+}
+
+/// The initial state. The angles that the equations divide the cosine of (β, γ, latitude) stay
+/// inside ±89°, α inside ±90°.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Initial {
+    pub altitude_m: AltitudeM,
+    pub velocity_mps: SpeedMps,
+    pub flight_path_deg: NonSingularDeg,
+    pub heading_deg: Finite,
+    pub latitude_deg: NonSingularDeg,
+    pub longitude_deg: Finite,
+    pub alpha_deg: AttackDeg,
+    pub beta_deg: NonSingularDeg,
+    pub bank_deg: Finite,
+    pub rates_degps: [Finite; 3],
+    #[serde(default)]
+    pub eta: [Finite; 3],
+    #[serde(default)]
+    pub eta_dot_per_s: [Finite; 3],
+}
+
+/// The attitude commands.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum CommandSpec {
+    /// Ω_d,i(t) = mean_i + amplitude_i · sin(2π t / period).
+    Sine {
+        /// Means [α, β, μ], deg.
+        mean_deg: [Finite; 3],
+        /// Amplitudes [α, β, μ], deg.
+        amplitude_deg: [Finite; 3],
+        /// Period, s.
+        period_s: Seconds,
+    },
+}
+
+/// The deflection limit the allocation uses.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum SurfaceLimit {
+    /// The vehicle file's `surface_limit_deg`.
+    Vehicle,
+    /// This limit instead of the vehicle's, deg.
+    Override(SurfaceLimitDeg),
+}
+
+/// How moments reach the vehicle (paper notes, item 4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ActuationSpec {
+    /// Commanded moments applied; deflections only drive elastic modes and force increments.
+    Paper {
+        /// Deflection limit used by the allocation.
+        surface_limit_deg: SurfaceLimit,
+        /// Refresh the allocation's control effectiveness every n-th sample (default 1).
+        #[serde(default = "one")]
+        jacobian_every: Count,
+    },
+    /// Deflections limited; the applied moment is the aero model's.
+    Surfaces {
+        /// Deflection limit.
+        surface_limit_deg: SurfaceLimit,
+        /// Refresh the allocation's control effectiveness every n-th sample (default 1).
+        #[serde(default = "one")]
+        jacobian_every: Count,
+    },
+}
+
+impl ActuationSpec {
+    /// The deflection limit and the refresh interval, whichever the mode.
+    pub fn allocation(&self) -> (SurfaceLimit, Count) {
+        match *self {
+            ActuationSpec::Paper {
+                surface_limit_deg,
+                jacobian_every,
+            }
+            | ActuationSpec::Surfaces {
+                surface_limit_deg,
+                jacobian_every,
+            } => (surface_limit_deg, jacobian_every),
+        }
+    }
+}
+
+/// True-plant disturbances and uncertainties.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct DisturbanceSpec {
+    /// d_Ω = fraction · F_Ω (the paper's ±10 %: 0.1 or −0.1).
+    pub f_omega_fraction: Finite,
+    /// Amplitude of the paper's d_w, ft·lbf (the paper's 10⁶).
+    pub d_w_amplitude_ftlbf: Finite,
+    #[serde(default = "unit3")]
+    pub inertia_scale: [Positive; 3],
+    /// Scales of the true [C_L, C_D, C_Y, C_l, C_m, C_n].
+    #[serde(default = "unit6")]
+    pub aero_scale: [Positive; 6],
+}
+
+fn unit3() -> [Positive; 3] {
+    [Positive::ONE; 3]
+}
+fn unit6() -> [Positive; 6] {
+    [Positive::ONE; 6]
+}
+
+/// One loop of the FTSMDO, Eqs. (27)–(31): α ≥ 0, k₁, k₂ > 0 and p > q > 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct FtsmdoLoopSpec {
+    pub alpha: NonNegative,
+    pub k1: Positive,
+    pub k2: Positive,
+    pub p: Positive,
+    pub q: Positive,
+    pub discretization: Discretization,
+    #[serde(default)]
+    pub smoothing_tau_s: Option<Seconds>,
+}
+
+impl FtsmdoLoopSpec {
+    /// The loop's gains for `sm-observers`.
+    pub fn gains(&self) -> sm_observers::FtsmdoGains {
+        sm_observers::FtsmdoGains {
+            alpha: self.alpha.get(),
+            k1: self.k1.get(),
+            k2: self.k2.get(),
+            p: self.p.get(),
+            q: self.q.get(),
+        }
+    }
+}
+
+impl LoopCheck for FtsmdoLoopSpec {
+    /// The structural part of condition (29), as `sm-observers` states it.
+    fn check(&self) -> Result<(), String> {
+        self.gains().validate().map_err(|e| e.to_string())
+    }
+}
+
+/// Which observer.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ObserverSpec {
+    /// None: d̂ = 0.
+    None,
+    /// The FTSMDO of Theorem 1.
+    Ftsmdo {
+        /// Attitude loop, Eq. (30).
+        #[serde(deserialize_with = "loops::attitude_observer")]
+        attitude: FtsmdoLoopSpec,
+        /// Rate loop, Eq. (31).
+        #[serde(deserialize_with = "loops::rate_observer")]
+        rate: FtsmdoLoopSpec,
+    },
+    /// The linear baseline.
+    Linear {
+        /// Attitude-loop bandwidth, rad/s.
+        #[serde(deserialize_with = "loops::attitude_observer")]
+        attitude_bandwidth_radps: Positive,
+        /// Rate-loop bandwidth, rad/s.
+        #[serde(deserialize_with = "loops::rate_observer")]
+        rate_bandwidth_radps: Positive,
+    },
+}
+
+/// One stage of the integral sliding-mode filter, Eq. (51): κ, σ > 0 and μ_f > 0 s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct StageSpec {
+    pub kappa: Positive,
+    pub sigma: Positive,
+    pub mu_s: Seconds,
+}
+
+impl StageSpec {
+    /// The stage's gains for `sm-filters`.
+    pub fn gains(&self) -> sm_filters::StageGains {
+        sm_filters::StageGains {
+            kappa: self.kappa.get(),
+            sigma: self.sigma.get(),
+            mu: self.mu_s.get(),
+        }
+    }
+}
+
+impl LoopCheck for StageSpec {
+    fn check(&self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// How the integral sliding-mode filter is discretized (see [`sm_filters::FilterScheme`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FilterSchemeSpec {
+    /// One forward-Euler step per sample (the paper's).
+    Explicit,
+    /// `n` forward-Euler sub-steps per sample with the command held.
+    Substeps(Count),
+    /// One backward-Euler step per sample.
+    Implicit,
+}
+
+impl FilterSchemeSpec {
+    /// The scheme for `sm-filters`.
+    pub fn scheme(self) -> sm_filters::FilterScheme {
+        match self {
+            FilterSchemeSpec::Explicit => sm_filters::FilterScheme::Explicit,
+            FilterSchemeSpec::Substeps(n) => sm_filters::FilterScheme::Substeps(n.get()),
+            FilterSchemeSpec::Implicit => sm_filters::FilterScheme::Implicit,
+        }
+    }
+}
+
+/// Which command filter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum FilterSpec {
+    /// Theorem 3, Eq. (51).
+    IntegralSliding {
+        /// Stage 1.
+        #[serde(deserialize_with = "loops::filter_stage1")]
+        stage1: StageSpec,
+        /// Stage 2.
+        #[serde(deserialize_with = "loops::filter_stage2")]
+        stage2: StageSpec,
+        /// Discretization.
+        scheme: FilterSchemeSpec,
+    },
+    /// Levant's differentiator.
+    Levant {
+        /// Bound on the command's second derivative, rad/s³.
+        lipschitz: Positive,
+        /// Sub-steps per sample.
+        substeps: Count,
+    },
+    /// First-order low-pass.
+    FirstOrder {
+        /// Time constant, s.
+        tau_s: Seconds,
+    },
+}
+
+/// Gains of a fast sliding surface, Eqs. (37) and (60): l₀, l₁, l₂ > 0 and m > n > 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct SurfaceSpec {
+    pub l0: Positive,
+    pub l1: Positive,
+    pub l2: Positive,
+    pub m: Positive,
+    pub n: Positive,
+}
+
+impl SurfaceSpec {
+    /// The surface's gains for `st-control`.
+    pub fn gains(&self) -> st_control::SurfaceGains {
+        st_control::SurfaceGains {
+            l0: self.l0.get(),
+            l1: self.l1.get(),
+            l2: self.l2.get(),
+            m: self.m.get(),
+            n: self.n.get(),
+        }
+    }
+}
+
+impl LoopCheck for SurfaceSpec {
+    fn check(&self) -> Result<(), String> {
+        if self.m > self.n {
+            Ok(())
+        } else {
+            Err(format!(
+                "surface exponent m = {} must exceed n = {} (the fast surface needs m > n > 0)",
+                self.m, self.n
+            ))
+        }
+    }
+}
+
+/// Gains of a super-twisting reaching law, Eqs. (38) and (61): λ₁…λ₄ > 0 (conditions (40) and
+/// (63) are for the gain audit).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct ReachingSpec {
+    pub lambda1: Positive,
+    pub lambda2: Positive,
+    pub lambda3: Positive,
+    pub lambda4: Positive,
+}
+
+impl ReachingSpec {
+    /// The reaching law's gains for `st-control`.
+    pub fn gains(&self) -> st_control::ReachingGains {
+        st_control::ReachingGains {
+            lambda1: self.lambda1.get(),
+            lambda2: self.lambda2.get(),
+            lambda3: self.lambda3.get(),
+            lambda4: self.lambda4.get(),
+        }
+    }
+}
+
+impl LoopCheck for ReachingSpec {
+    fn check(&self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// One loop of the conventional SMC: K (1/s), ρ and φ, all > 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct SmcLoopSpec {
+    pub k: Positive,
+    pub rho: Positive,
+    pub phi: Positive,
+}
+
+impl SmcLoopSpec {
+    /// The loop's gains for `st-control`.
+    pub fn gains(&self) -> st_control::SmcLoopGains {
+        st_control::SmcLoopGains {
+            k: self.k.get(),
+            rho: self.rho.get(),
+            phi: self.phi.get(),
+        }
+    }
+}
+
+impl LoopCheck for SmcLoopSpec {
+    fn check(&self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Which controller.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ControllerSpec {
+    /// The paper's design, Theorems 2 and 4.
+    SuperTwisting {
+        /// Surface (37).
+        #[serde(deserialize_with = "loops::outer_controller")]
+        outer_surface: SurfaceSpec,
+        /// Reaching law (38).
+        #[serde(deserialize_with = "loops::outer_controller")]
+        outer_reaching: ReachingSpec,
+        /// Surface (60).
+        #[serde(deserialize_with = "loops::inner_controller")]
+        inner_surface: SurfaceSpec,
+        /// Reaching law (61).
+        #[serde(deserialize_with = "loops::inner_controller")]
+        inner_reaching: ReachingSpec,
+        /// Surface derivative (paper notes, item 11).
+        derivative: SurfaceDerivative,
+        /// Algebraic loop (item 12).
+        algebraic_loop: AlgebraicLoop,
+        /// Filter start (item 26).
+        filter_start: FilterStart,
+    },
+    /// The conventional cascade SMC.
+    ConventionalSmc {
+        /// Outer loop: K (1/s), ρ (rad/s), φ (rad).
+        #[serde(deserialize_with = "loops::outer_controller")]
+        outer: SmcLoopSpec,
+        /// Inner loop: K (1/s), ρ (rad/s²), φ (rad/s).
+        #[serde(deserialize_with = "loops::inner_controller")]
+        inner: SmcLoopSpec,
+    },
+}
+
+/// Bounds used by the gain audit (Theorems 1–4); they do not affect the run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct BoundsSpec {
+    /// d̄_Ω ≥ ‖d_Ω‖, rad/s.
+    pub d_omega_radps: NonNegative,
+    /// d̄_w ≥ ‖d_w‖, rad/s².
+    pub d_w_radps2: NonNegative,
+    /// B_Ω ≥ ‖d/dt d̃_Ω‖, rad/s².
+    pub b_omega: NonNegative,
+    /// B_w ≥ ‖d/dt d̃_w‖, rad/s³.
+    pub b_w: NonNegative,
+    /// ω̄_d^U ≥ ‖ẇ_d‖, rad/s².
+    pub rate_command_rate_radps2: NonNegative,
+    /// ψ_d^U ≥ ‖ψ̇_w1‖, rad/s².
+    pub psi_rate_radps2: NonNegative,
+    /// The filter error at which (52) is evaluated, rad/s.
+    pub filter_error_radps: NonNegative,
+}
+
+/// Metric settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct MetricsSpec {
+    /// Tracking band for the settling time, deg.
+    pub settle_band_deg: Positive,
+    /// Estimation errors are averaged from this time on, s.
+    pub estimate_from_s: NonNegative,
+}
+
+impl Default for MetricsSpec {
+    fn default() -> Self {
+        Self {
+            settle_band_deg: Positive::known(0.1),
+            estimate_from_s: NonNegative::known(1.0),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The defaults written with `known` are values their types accept.
+    #[test]
+    fn defaults_are_in_range() {
+        let m = MetricsSpec::default();
+        assert_eq!(
+            Positive::new(m.settle_band_deg.get()),
+            Ok(m.settle_band_deg)
+        );
+        assert_eq!(
+            NonNegative::new(m.estimate_from_s.get()),
+            Ok(m.estimate_from_s)
+        );
+        assert_eq!(Count::new(ten().get()), Ok(ten()));
+    }
+}
