@@ -3,7 +3,7 @@
 use cascade_core::audit::Audit;
 use sm_filters::audit_theorem3;
 use sm_observers::audit_theorem1;
-use st_control::audit_theorem2;
+use st_control::{audit_theorem2, LoopKind};
 
 use crate::scenario::{ControllerSpec, FilterSpec, ObserverSpec, Scenario};
 
@@ -26,7 +26,7 @@ pub fn audit(s: &Scenario) -> Vec<Audit> {
     } = &s.controller
     {
         out.push(audit_theorem2(
-            "Ω",
+            LoopKind::Outer,
             &outer_reaching.gains(),
             b.b_omega.get(),
         ));
@@ -44,7 +44,11 @@ pub fn audit(s: &Scenario) -> Vec<Audit> {
                 b.filter_error_radps.get(),
             ));
         }
-        out.push(audit_theorem2("w", &inner_reaching.gains(), b.b_w.get()));
+        out.push(audit_theorem2(
+            LoopKind::Inner,
+            &inner_reaching.gains(),
+            b.b_w.get(),
+        ));
     }
     out
 }

@@ -138,20 +138,43 @@ fn check_all(which: &str, checks: &[(&str, f64, bool, &'static str)]) -> Result<
     Ok(())
 }
 
+/// Which loop of the cascade a reaching law closes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LoopKind {
+    /// The outer (attitude, Ω) loop: Theorem 2, condition (40).
+    Outer,
+    /// The inner (rate, w) loop: Theorem 4, condition (63).
+    Inner,
+}
+
+impl LoopKind {
+    /// The loop's subscript in the paper's symbols: Ω or w.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            LoopKind::Outer => "Ω",
+            LoopKind::Inner => "w",
+        }
+    }
+
+    /// The theorem and condition that state the loop's gain requirement.
+    fn condition(self) -> &'static str {
+        match self {
+            LoopKind::Outer => "Theorem 2, condition (40)",
+            LoopKind::Inner => "Theorem 4, condition (63)",
+        }
+    }
+}
+
 /// Condition (40) (outer loop, Theorem 2) or (63) (inner loop, Theorem 4) with the bound
 /// B ≥ ‖d/dt d̃‖ on the derivative of the estimation error.
 ///
 /// λ₃'s threshold is +∞ when λ₂²λ₄ − 3Bλ₂² − 2B² ≤ 0 (then no λ₃ satisfies the condition).
-pub fn audit_theorem2(loop_name: &str, g: &ReachingGains, b: f64) -> Audit {
+pub fn audit_theorem2(which: LoopKind, g: &ReachingGains, b: f64) -> Audit {
     let (l2min, l3min, l4min) = g.thresholds(b);
-    let n = |s: &str| format!("{s}_{loop_name}");
-    let eq = if loop_name == "w" {
-        "Theorem 4, condition (63)"
-    } else {
-        "Theorem 2, condition (40)"
-    };
+    let symbol = which.symbol();
+    let n = |s: &str| format!("{s}_{symbol}");
     Audit {
-        theorem: format!("{eq}, {loop_name} loop"),
+        theorem: format!("{}, {symbol} loop", which.condition()),
         bounds: vec![(n("B"), b)],
         conditions: vec![
             Condition::new(&n("λ1"), g.lambda1, Relation::Greater, "0", 0.0),

@@ -32,7 +32,9 @@ mod gains;
 mod smc;
 mod supertwisting;
 
-pub use gains::{audit_theorem2, propose_reaching_gains, xi_matrices, ReachingGains, SurfaceGains};
+pub use gains::{
+    audit_theorem2, propose_reaching_gains, xi_matrices, LoopKind, ReachingGains, SurfaceGains,
+};
 pub use smc::{ConventionalSmc, SmcLoopGains, SmcState};
 pub use supertwisting::{
     AlgebraicLoop, FilterStart, StLoop, StState, SuperTwistingCascade, SurfaceDerivative,

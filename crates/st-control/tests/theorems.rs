@@ -3,19 +3,19 @@
 
 use cascade_core::{over_norm_pow, unit, Vec3};
 use proptest::prelude::*;
-use st_control::{audit_theorem2, propose_reaching_gains, xi_matrices, ReachingGains};
+use st_control::{audit_theorem2, propose_reaching_gains, xi_matrices, LoopKind, ReachingGains};
 
 #[test]
 fn paper_outer_gains_violate_condition_40_at_every_bound() {
     // λ_Ω3 = 0.4 but (40) needs λ_Ω3 > 648 even at B = 0 (paper notes, item 14).
-    let a = audit_theorem2("Ω", &ReachingGains::PAPER_OUTER, 0.0);
+    let a = audit_theorem2(LoopKind::Outer, &ReachingGains::PAPER_OUTER, 0.0);
     let failed: Vec<_> = a.failures().collect();
     assert_eq!(failed.len(), 1, "{a}");
     assert_eq!(failed[0].lhs_name, "λ3_Ω");
     assert!((failed[0].rhs - 648.0).abs() < 1e-9, "{}", failed[0].rhs);
     for b in [0.01, 0.1, 0.5, 1.0, 10.0] {
         assert!(
-            !audit_theorem2("Ω", &ReachingGains::PAPER_OUTER, b).holds(),
+            !audit_theorem2(LoopKind::Outer, &ReachingGains::PAPER_OUTER, b).holds(),
             "B = {b}"
         );
     }
@@ -23,14 +23,14 @@ fn paper_outer_gains_violate_condition_40_at_every_bound() {
 
 #[test]
 fn paper_inner_gains_violate_condition_63_at_every_bound() {
-    let a = audit_theorem2("w", &ReachingGains::PAPER_INNER, 0.0);
+    let a = audit_theorem2(LoopKind::Inner, &ReachingGains::PAPER_INNER, 0.0);
     let l3 = a.conditions.iter().find(|c| c.lhs_name == "λ3_w").unwrap();
     assert!(!l3.holds());
     assert!((l3.rhs - 10_975.5).abs() < 1e-6, "{}", l3.rhs);
     assert!(a.theorem.contains("(63)"));
     for b in [0.01, 1.0, 100.0] {
         assert!(
-            !audit_theorem2("w", &ReachingGains::PAPER_INNER, b).holds(),
+            !audit_theorem2(LoopKind::Inner, &ReachingGains::PAPER_INNER, b).holds(),
             "B = {b}"
         );
     }
@@ -39,7 +39,7 @@ fn paper_inner_gains_violate_condition_63_at_every_bound() {
 #[test]
 fn proposal_meets_the_condition_and_says_what_changed() {
     let p = propose_reaching_gains(&ReachingGains::PAPER_OUTER, 0.5, 0.1);
-    assert!(audit_theorem2("Ω", &p.gains, 0.5).holds());
+    assert!(audit_theorem2(LoopKind::Outer, &p.gains, 0.5).holds());
     let names: Vec<_> = p.changed.iter().map(|c| c.0.as_str()).collect();
     assert!(names.contains(&"λ3") && names.contains(&"λ4"), "{names:?}");
     assert_eq!(p.gains.lambda1, 3.6, "λ1 is kept");
@@ -83,7 +83,7 @@ proptest! {
         freq in 0.2..3.0f64,
     ) {
         let g = propose_reaching_gains(&ReachingGains { lambda1: l[0], lambda2: l[1], lambda3: 1.0, lambda4: l[2] }, b, 0.1).gains;
-        prop_assert!(audit_theorem2("Ω", &g, b).holds());
+        prop_assert!(audit_theorem2(LoopKind::Outer, &g, b).holds());
         let v = |t: f64| unit(&Vec3::new((freq * t).sin(), (1.3 * freq * t).cos(), 0.5)) * b;
         let (mut s, mut w) = (Vec3::from(s0), Vec3::from(w0));
         let h = 1e-5;
