@@ -51,13 +51,13 @@ impl RlvPlant {
             beta: 0.0,
             rates: [0.0; 3],
         };
-        let limit = self.allocator.limits[0];
+        let limit = self.allocator().limits[0];
         let roll = |aileron: f64| -> Result<f64, DynamicsError> {
             let d = Deflections {
                 aileron,
                 ..Deflections::default()
             };
-            let m = allocation::moments(&self.aero, &self.vehicle.geometry, &fc, &d, air.qbar)?;
+            let m = allocation::moments(self.aero(), &self.vehicle().geometry, &fc, &d, air.qbar)?;
             Ok(m[0])
         };
         let authority = (roll(limit)? - roll(-limit)?).abs() / 2.0;
@@ -83,7 +83,7 @@ impl RlvPlant {
                 requirement: "finite, s",
             });
         }
-        let moment = self.paper_d_w(t)[0] * self.vehicle.inertia[(0, 0)];
+        let moment = self.paper_d_w(t)[0] * self.vehicle().inertia[(0, 0)];
         finite("I_xx d_w,1", moment)
     }
 

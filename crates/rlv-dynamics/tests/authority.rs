@@ -5,11 +5,15 @@ use rlv_aero::AeroData;
 use rlv_dynamics::state::paper_initial_state;
 use rlv_dynamics::{idx, DynamicsError, Perturbations, RlvPlant, SpeedOfSound, State, Vehicle};
 
-fn plant() -> RlvPlant {
-    RlvPlant::new(
+fn builder() -> rlv_dynamics::RlvPlantBuilder {
+    RlvPlant::builder(
         Vehicle::winged_cone().unwrap(),
         AeroData::winged_cone().unwrap(),
     )
+}
+
+fn plant() -> RlvPlant {
+    builder().build().unwrap()
 }
 
 fn with_paper_d_w() -> RlvPlant {
@@ -17,7 +21,8 @@ fn with_paper_d_w() -> RlvPlant {
     p.set_perturbations(Perturbations {
         d_w_amplitude: Perturbations::PAPER_D_W_AMPLITUDE,
         ..Perturbations::NONE
-    });
+    })
+    .unwrap();
     p
 }
 
@@ -76,8 +81,10 @@ fn only_altitude_speed_and_alpha_matter() {
 /// sound), the authority is proportional to the density, so to q̄.
 #[test]
 fn authority_is_proportional_to_dynamic_pressure() {
-    let mut p = plant();
-    p.speed_of_sound = SpeedOfSound::Constant(300.0);
+    let p = builder()
+        .speed_of_sound(SpeedOfSound::Constant(300.0))
+        .build()
+        .unwrap();
     let (low, high) = (state(25_000.0, 2400.0, 5.0), state(35_000.0, 2400.0, 5.0));
     let ratio =
         p.roll_authority(&low).unwrap().authority / p.roll_authority(&high).unwrap().authority;
@@ -89,11 +96,14 @@ fn authority_is_proportional_to_dynamic_pressure() {
 /// A wider aileron limit gives more authority.
 #[test]
 fn authority_grows_with_the_limit() {
-    let mut p = plant();
     let x = paper_initial_state();
     let mut last = 0.0;
     for limit_deg in [5.0_f64, 10.0, 20.0] {
-        p.allocator.limits = [limit_deg.to_radians(); 3];
+        let allocator = rlv_aero::allocation::Allocator {
+            limits: [limit_deg.to_radians(); 3],
+            ..*plant().allocator()
+        };
+        let p = builder().allocator(allocator).build().unwrap();
         let a = p.roll_authority(&x).unwrap();
         assert!(a.authority > last, "{limit_deg}°: {a:?} after {last}");
         last = a.authority;

@@ -27,8 +27,8 @@ pub fn metrics_for(scenario: &Scenario, built: &Built) -> RlvMetrics {
     RlvMetrics::new(
         built.timing.samples(),
         built.timing.sample_time,
-        scenario.metrics.settle_band_deg.to_radians(),
-        scenario.metrics.estimate_from_s,
+        scenario.metrics.settle_band_deg.get().to_radians(),
+        scenario.metrics.estimate_from_s.get(),
     )
 }
 

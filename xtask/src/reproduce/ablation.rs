@@ -160,7 +160,7 @@ pub fn run(runs: &Runs) -> Result<Ablation> {
     let mut rows = Vec::new();
     for variant in Variant::all() {
         let mut s = literal.scenario.clone();
-        s.duration_s = DURATION_S;
+        s.duration_s = rlv_sim::scenario::Seconds::new(DURATION_S)?;
         s.name = format!("ablation {variant:?}");
         variant.apply(&mut s)?;
         let built = s.build(&literal.file, base)?;

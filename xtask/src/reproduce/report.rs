@@ -14,7 +14,9 @@ use rlv_sim::metrics::Summary;
 use rlv_sim::scenario::{ControllerSpec, ObserverSpec};
 use serde::Serialize;
 use sm_observers::Discretization;
-use st_control::{audit_theorem2, AlgebraicLoop, FilterStart, ReachingGains, SurfaceDerivative};
+use st_control::{
+    audit_theorem2, AlgebraicLoop, FilterStart, LoopKind, ReachingGains, SurfaceDerivative,
+};
 
 use super::ablation::{self, Ablation, Variant};
 use super::comparison::CHECK_RTOL;
@@ -198,7 +200,7 @@ fn header(runs: &Runs) -> Result<Header> {
         log_intervals: by_value(runs.0.values(), |r| {
             format!("every {} ms", ms(r.log_interval()))
         }),
-        vehicle_name: paper.built.plant.vehicle.name.clone(),
+        vehicle_name: paper.built.plant.vehicle().name.clone(),
         h0_km: plain(x0[idx::H] / 1e3, 3),
         v0_mps: plain(x0[idx::V], 1),
         commands: commands.join(", "),
@@ -430,7 +432,7 @@ fn metrics(runs: &Runs) -> Result<Metrics> {
     Ok(Metrics {
         settle_band_deg: format!("{}", paper.summary.settle_band_deg),
         estimate_from: by_value(runs.0.values(), |r| {
-            secs(r.scenario.metrics.estimate_from_s)
+            secs(r.scenario.metrics.estimate_from_s.get())
         }),
         metrics_rows: runs
             .0
@@ -627,7 +629,7 @@ fn step_rms(c: &Columns) -> Result<f64> {
 
 fn attitude_alpha(r: &Run) -> Result<f64> {
     match &r.scenario.observer {
-        ObserverSpec::Ftsmdo { attitude, .. } => Ok(attitude.alpha),
+        ObserverSpec::Ftsmdo { attitude, .. } => Ok(attitude.alpha.get()),
         _ => bail!("`{}` has no FTSMDO", r.file),
     }
 }
@@ -686,7 +688,7 @@ fn reaching(r: &Run) -> Result<(ReachingGains, ReachingGains)> {
             outer_reaching,
             inner_reaching,
             ..
-        } => Ok((*outer_reaching, *inner_reaching)),
+        } => Ok((outer_reaching.gains(), inner_reaching.gains())),
         _ => bail!("`{}` has no super-twisting controller", r.file),
     }
 }
@@ -696,8 +698,8 @@ fn meets_theorems_2_and_4(r: &Run) -> Result<bool> {
     let (outer, inner) = reaching(r)?;
     let b = &r.scenario.bounds;
     Ok(
-        audit_theorem2("Ω", &outer, b.b_omega).holds()
-            && audit_theorem2("w", &inner, b.b_w).holds(),
+        audit_theorem2(LoopKind::Outer, &outer, b.b_omega.get()).holds()
+            && audit_theorem2(LoopKind::Inner, &inner, b.b_w.get()).holds(),
     )
 }
 

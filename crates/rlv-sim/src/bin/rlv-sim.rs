@@ -76,8 +76,8 @@ fn check(path: &Path) -> Result<ExitCode> {
     println!(
         "{}: valid ({} s at {} ms, {} samples)",
         path.display(),
-        s.duration_s,
-        s.sample_time_s * 1e3,
+        s.duration_s.get(),
+        s.sample_time_s.get() * 1e3,
         b.timing.samples()
     );
     let audits = audit::audit(&s);
@@ -123,7 +123,7 @@ fn run(path: &Path, out: &Path) -> Result<ExitCode> {
     let t0 = Instant::now();
     let mut report = if show {
         let progress = Progress {
-            duration: s.duration_s,
+            duration: s.duration_s.get(),
             next_report: 0.0,
         };
         let report = run_scenario(&s, &b, &mut (&mut csv, progress));
