@@ -4,6 +4,9 @@
 //!   published polynomials (or check that the committed file is current).
 //! - `cargo xtask reproduce [--check]`: run the reproduction scenarios, write the figures and the
 //!   report under `docs/` (or compare a fresh run with what is committed).
+//! - `cargo xtask ci`: every check the project keeps, in one command (what CI runs): formatting,
+//!   clippy with warnings denied, the documentation with warnings denied, the block crates
+//!   without their default features, the test suite, and both generators in `--check` mode.
 //!
 //! Arguments are parsed by `clap`: `--help` and `--version` work for every task, and an
 //! unknown flag or an extra argument is an error (a mistyped `--check` must not regenerate).
@@ -37,6 +40,9 @@ enum Task {
     /// Run the reproduction scenarios and write docs/reproduction.md, docs/data/ and
     /// docs/figures/ (and out/reproduction/).
     Reproduce(Mode),
+    /// Run every check: fmt, clippy, doc, the block crates without serde, the tests, and
+    /// `gen-aero --check` and `reproduce --check`.
+    Ci,
 }
 
 /// Write, or check.
@@ -51,7 +57,58 @@ fn main() -> Result<()> {
     match Cli::parse().task {
         Task::GenAero(m) => gen_aero(m.check),
         Task::Reproduce(m) => reproduce::run(&root(), m.check),
+        Task::Ci => ci(),
     }
+}
+
+/// The crates that build without their default features (`serde` off).
+const MINIMAL: [&str; 3] = ["sm-observers", "sm-filters", "st-control"];
+
+/// Runs every check in order, stopping at the first that fails.
+fn ci() -> Result<()> {
+    let mut minimal = vec!["check", "--locked", "--no-default-features"];
+    for c in MINIMAL {
+        minimal.extend(["-p", c]);
+    }
+    let steps: [(&str, Vec<&str>, &[(&str, &str)]); 5] = [
+        ("formatting", vec!["fmt", "--all", "--", "--check"], &[]),
+        (
+            "clippy",
+            vec![
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--locked",
+                "--",
+                "-D",
+                "warnings",
+            ],
+            &[],
+        ),
+        (
+            "documentation",
+            vec!["doc", "--workspace", "--no-deps", "--locked"],
+            &[("RUSTDOCFLAGS", "-D warnings")],
+        ),
+        ("block crates without default features", minimal, &[]),
+        ("tests", vec!["test", "--workspace", "--locked"], &[]),
+    ];
+    for (what, args, env) in steps {
+        println!("== {what}: cargo {}", args.join(" "));
+        let status = std::process::Command::new(env!("CARGO"))
+            .args(&args)
+            .envs(env.iter().copied())
+            .current_dir(root())
+            .status()
+            .with_context(|| format!("starting cargo for {what}"))?;
+        if !status.success() {
+            bail!("{what} failed: cargo {}", args.join(" "));
+        }
+    }
+    println!("== generated aerodynamic database");
+    gen_aero(true)?;
+    println!("== reproduction");
+    reproduce::run(&root(), true)
 }
 
 /// The workspace root.

@@ -159,7 +159,7 @@ impl Vehicle {
                 return Err(bad(field, format!("{v} must be finite and positive")));
             }
         }
-        let inertia = inertia_matrix(&f.inertia).map_err(|p| bad("inertia", p))?;
+        let inertia = inertia_matrix(&f.inertia).map_err(|e| bad("inertia", e.to_string()))?;
         if !(f.surface_limit_deg > 0.0 && f.surface_limit_deg <= 90.0) {
             return Err(bad(
                 "surface_limit_deg",
@@ -195,9 +195,34 @@ impl Vehicle {
     }
 }
 
+/// Why an inertia block is not the inertia of a physical body.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum InertiaError {
+    /// An entry is NaN or infinite.
+    #[error("entries must be finite")]
+    NonFinite,
+    /// The matrix is not positive definite.
+    #[error("the matrix [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]] with Ixx = {ixx}, Iyy = {iyy}, Izz = {izz} is not positive definite; moments of inertia must be positive and dominate the products")]
+    NotPositiveDefinite {
+        /// I_xx as given, in the file's unit.
+        ixx: f64,
+        /// I_yy as given.
+        iyy: f64,
+        /// I_zz as given.
+        izz: f64,
+    },
+    /// The principal moments violate a triangle inequality.
+    #[error("principal moments {principal:?} kg·m² violate the triangle inequality (no physical body has them)")]
+    Triangle {
+        /// The principal moments, kg·m².
+        principal: [f64; 3],
+    },
+}
+
 /// The inertia matrix of Eq. (24) in kg·m², checked symmetric positive definite and
 /// satisfying the triangle inequalities of a physical body.
-pub fn inertia_matrix(i: &InertiaFile) -> Result<Mat3, String> {
+pub fn inertia_matrix(i: &InertiaFile) -> Result<Mat3, InertiaError> {
     let s = match i.unit {
         InertiaUnit::KgM2 => 1.0,
         InertiaUnit::SlugFt2 => SLUG_FT2,
@@ -208,20 +233,21 @@ pub fn inertia_matrix(i: &InertiaFile) -> Result<Mat3, String> {
         -i.ixz, -i.iyz, i.izz,
     ) * s;
     if m.iter().any(|v| !v.is_finite()) {
-        return Err("entries must be finite".into());
+        return Err(InertiaError::NonFinite);
     }
     if m.cholesky().is_none() {
-        return Err(format!(
-            "the matrix [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]] with Ixx = {}, Iyy = {}, Izz = {} is not positive definite; moments of inertia must be positive and dominate the products",
-            i.ixx, i.iyy, i.izz
-        ));
+        return Err(InertiaError::NotPositiveDefinite {
+            ixx: i.ixx,
+            iyy: i.iyy,
+            izz: i.izz,
+        });
     }
     let eig = m.symmetric_eigenvalues();
     let (a, b, c) = (eig[0], eig[1], eig[2]);
     if a + b < c || a + c < b || b + c < a {
-        return Err(
-            "principal moments violate the triangle inequality (no physical body has them)".into(),
-        );
+        return Err(InertiaError::Triangle {
+            principal: [a, b, c],
+        });
     }
     Ok(m)
 }
