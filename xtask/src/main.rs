@@ -61,6 +61,13 @@ fn main() -> Result<()> {
     }
 }
 
+/// One step of `ci`: what it checks, the cargo arguments, and extra environment variables.
+type CiStep = (
+    &'static str,
+    Vec<&'static str>,
+    &'static [(&'static str, &'static str)],
+);
+
 /// The crates that build without their default features (`serde` off).
 const MINIMAL: [&str; 3] = ["sm-observers", "sm-filters", "st-control"];
 
@@ -70,7 +77,7 @@ fn ci() -> Result<()> {
     for c in MINIMAL {
         minimal.extend(["-p", c]);
     }
-    let steps: [(&str, Vec<&str>, &[(&str, &str)]); 5] = [
+    let steps: [CiStep; 5] = [
         ("formatting", vec!["fmt", "--all", "--", "--check"], &[]),
         (
             "clippy",

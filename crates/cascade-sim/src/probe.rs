@@ -140,7 +140,7 @@ impl<T> Every<T> {
 impl<S, I, T: Probe<S, I>> Probe<S, I> for Every<T> {
     #[inline]
     fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError> {
-        if rec.k % self.n == 0 {
+        if rec.k.is_multiple_of(self.n) {
             self.inner.observe(rec)
         } else {
             Ok(Flow::Continue)

@@ -14,12 +14,13 @@ pub struct RunReport {
     pub final_state: State,
 }
 
-/// The simulation of a built scenario, ready to step (borrowing the plant and the blocks).
+/// The simulation of a built scenario, ready to step (borrowing the plant; the blocks are
+/// small values and copied in).
 pub type ScenarioSimulation<'a> = Simulation<
     &'a rlv_dynamics::RlvPlant,
-    &'a crate::blocks::AnyObserver,
-    &'a crate::blocks::AnyController,
-    &'a crate::scenario::SineCommands,
+    crate::blocks::AnyObserver,
+    crate::blocks::AnyController,
+    crate::scenario::SineCommands,
 >;
 
 /// The full-rate metrics of a scenario.
@@ -44,9 +45,9 @@ pub fn run_scenario(
     );
     let outcome = Simulation::run(
         &built.plant,
-        &built.observer,
-        &built.controller,
-        &built.commands,
+        built.observer,
+        built.controller,
+        built.commands,
         built.timing,
         built.x0,
         &mut probe,

@@ -36,7 +36,7 @@ fn ensure(ok: bool, check: &'static str, detail: impl FnOnce() -> String) -> Res
     }
 }
 
-/// The [`Plant`] and [`SharedPoint`] contracts at each (t, x, u) of `points`:
+/// The [`Plant`](cascade_core::Plant) and [`SharedPoint`] contracts at each (t, x, u) of `points`:
 ///
 /// - the sample and the derivative are deterministic, and the sample's (Ω, w) are the state's
 ///   cascade part;
