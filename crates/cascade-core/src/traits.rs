@@ -116,7 +116,7 @@ pub trait SharedPoint: Plant {
 
 /// The bridge from a plain [`Plant`] to [`SharedPoint`]: shares nothing (`Point = ()`).
 ///
-/// `Simulation::new(Unshared(my_plant), …)` runs any plant on the engine of `cascade-sim`.
+/// A `ClosedLoop { plant: Unshared(my_plant), … }` runs any plant on the engine of `cascade-sim`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Unshared<P>(pub P);
 

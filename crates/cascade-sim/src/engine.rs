@@ -116,6 +116,20 @@ pub struct Outcome<S, E: std::error::Error + 'static> {
 /// The record of a sample of plant `P`.
 pub type Sampled<P> = Record<<P as Plant>::State, <P as Plant>::Input>;
 
+/// The four parts of a closed loop: the plant, the observer, the controller and the commands.
+/// Each may be owned or borrowed (`&P` is a plant, `&O` an observer, …).
+#[derive(Debug, Clone, Copy)]
+pub struct ClosedLoop<P, O, C, R> {
+    /// The plant.
+    pub plant: P,
+    /// The disturbance observer.
+    pub observer: O,
+    /// The controller.
+    pub controller: C,
+    /// The commands Ω_d(t).
+    pub commands: R,
+}
+
 /// A closed-loop simulation, advanced one sample at a time.
 ///
 /// At sample k (t_k = k h) a step: evaluates the plant's shared point and its
@@ -152,13 +166,16 @@ where
     /// sample. Fails (at sample 0) when the plant cannot be sampled at `x0` or the controller
     /// cannot start there.
     pub fn new(
-        plant: P,
-        observer: O,
-        controller: C,
-        commands: R,
+        parts: ClosedLoop<P, O, C, R>,
         timing: Timing,
         x0: P::State,
     ) -> Result<Self, Stop<P::Error>> {
+        let ClosedLoop {
+            plant,
+            observer,
+            controller,
+            commands,
+        } = parts;
         let h = timing.sample_time;
         let at0 = |stage, reason| Stop {
             t: 0.0,
@@ -194,15 +211,12 @@ where
 
     /// Runs a whole simulation from `x0`, showing every sample to `probe`.
     pub fn run(
-        plant: P,
-        observer: O,
-        controller: C,
-        commands: R,
+        parts: ClosedLoop<P, O, C, R>,
         timing: Timing,
         x0: P::State,
         probe: &mut impl Probe<P::State, P::Input>,
     ) -> Outcome<P::State, P::Error> {
-        match Self::new(plant, observer, controller, commands, timing, x0) {
+        match Self::new(parts, timing, x0) {
             Ok(mut sim) => {
                 sim.run_to_end(probe);
                 sim.into_outcome()

@@ -27,5 +27,7 @@ mod engine;
 mod probe;
 pub mod testing;
 
-pub use engine::{Commands, Outcome, Sampled, Simulation, Stage, Status, Stop, StopReason, Timing};
+pub use engine::{
+    ClosedLoop, Commands, Outcome, Sampled, Simulation, Stage, Status, Stop, StopReason, Timing,
+};
 pub use probe::{Every, Flow, Probe, ProbeError, Record};

@@ -7,10 +7,12 @@ use cascade_core::{
     Reference, Unshared, Vec3,
 };
 use cascade_sim::testing::{
-    conformance, CascadeState, DoubleIntegrator, DoubleIntegratorError, Trace, ZERO_COMMAND,
+    conformance, CascadeState, CommandFn, DoubleIntegrator, DoubleIntegratorError, Trace,
+    ZERO_COMMAND,
 };
 use cascade_sim::{
-    Every, Flow, Probe, ProbeError, Record, Simulation, Stage, Status, StopReason, Timing,
+    ClosedLoop, Every, Flow, Probe, ProbeError, Record, Simulation, Stage, Status, StopReason,
+    Timing,
 };
 
 /// A PD law on the double integrator (no filter, no observer needed).
@@ -45,7 +47,7 @@ impl Controller for Pd {
     }
 }
 
-type Sim = Simulation<Unshared<DoubleIntegrator>, NoObserver, Pd, cascade_sim::testing::CommandFn>;
+type Sim = Simulation<Unshared<DoubleIntegrator>, NoObserver, Pd, CommandFn>;
 
 fn timing(duration: f64) -> Timing {
     Timing {
@@ -62,16 +64,21 @@ fn x0() -> CascadeState {
     }
 }
 
+/// The double integrator under `controller`, without observer, holding Ω_d = 0.
+fn parts<C: Controller>(
+    plant: DoubleIntegrator,
+    controller: C,
+) -> ClosedLoop<Unshared<DoubleIntegrator>, NoObserver, C, CommandFn> {
+    ClosedLoop {
+        plant: Unshared(plant),
+        observer: NoObserver,
+        controller,
+        commands: ZERO_COMMAND,
+    }
+}
+
 fn sim(duration: f64) -> Sim {
-    Simulation::new(
-        Unshared(DoubleIntegrator::SMOOTH),
-        NoObserver,
-        Pd,
-        ZERO_COMMAND,
-        timing(duration),
-        x0(),
-    )
-    .expect("starts")
+    Simulation::new(parts(DoubleIntegrator::SMOOTH, Pd), timing(duration), x0()).expect("starts")
 }
 
 fn bits(x: &CascadeState) -> Vec<u64> {
@@ -86,10 +93,7 @@ fn bits(x: &CascadeState) -> Vec<u64> {
 fn run_is_a_loop_over_step() {
     let mut trace = Trace::default();
     let outcome = Simulation::run(
-        Unshared(DoubleIntegrator::SMOOTH),
-        NoObserver,
-        Pd,
-        ZERO_COMMAND,
+        parts(DoubleIntegrator::SMOOTH, Pd),
         timing(2.0),
         x0(),
         &mut trace,
@@ -214,17 +218,10 @@ fn blows_up(t: f64) -> (Vec3, Vec3) {
 #[test]
 fn a_plant_error_stops_the_run_where_it_happened_and_keeps_the_log() {
     let mut trace = Trace::default();
-    let outcome = Simulation::run(
-        Unshared(DoubleIntegrator {
-            disturbance: blows_up,
-        }),
-        NoObserver,
-        Pd,
-        ZERO_COMMAND,
-        timing(1.0),
-        x0(),
-        &mut trace,
-    );
+    let plant = DoubleIntegrator {
+        disturbance: blows_up,
+    };
+    let outcome = Simulation::run(parts(plant, Pd), timing(1.0), x0(), &mut trace);
     let stop = outcome.stop.expect("stops");
     assert_eq!(stop.stage, Stage::Sample);
     assert!(matches!(
@@ -266,16 +263,9 @@ fn a_controller_that_cannot_start_fails_at_sample_zero() {
             unreachable!("never started")
         }
     }
-    let stop = Simulation::new(
-        Unshared(DoubleIntegrator::SMOOTH),
-        NoObserver,
-        Refuses,
-        ZERO_COMMAND,
-        timing(1.0),
-        x0(),
-    )
-    .err()
-    .expect("refused");
+    let stop = Simulation::new(parts(DoubleIntegrator::SMOOTH, Refuses), timing(1.0), x0())
+        .err()
+        .expect("refused");
     assert_eq!((stop.k, stop.stage), (0, Stage::Control));
     assert!(matches!(
         stop.reason,

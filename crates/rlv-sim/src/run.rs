@@ -1,6 +1,6 @@
 //! Running a built scenario.
 
-use cascade_sim::{Every, Probe, Simulation};
+use cascade_sim::{ClosedLoop, Every, Probe, Simulation};
 use rlv_dynamics::{RlvInput, State};
 
 use crate::metrics::{RlvMetrics, Summary};
@@ -44,10 +44,12 @@ pub fn run_scenario(
         Every::new(built.log_every.into(), recorder),
     );
     let outcome = Simulation::run(
-        &built.plant,
-        built.observer,
-        built.controller,
-        built.commands,
+        ClosedLoop {
+            plant: &built.plant,
+            observer: built.observer,
+            controller: built.controller,
+            commands: built.commands,
+        },
         built.timing,
         built.x0,
         &mut probe,

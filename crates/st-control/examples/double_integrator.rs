@@ -8,7 +8,7 @@
 
 use cascade_core::{Reference, Unshared, Vec3};
 use cascade_sim::testing::{CascadeState, CommandFn, DoubleIntegrator};
-use cascade_sim::{Simulation, Status, Timing};
+use cascade_sim::{ClosedLoop, Simulation, Status, Timing};
 use sm_filters::{FilterScheme, IntegralSlidingFilter, StageGains};
 use sm_observers::{Discretization, Ftsmdo, FtsmdoGains, FtsmdoLoop};
 use st_control::{
@@ -77,14 +77,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         omega: Vec3::new(0.3, -0.2, 0.1),
         w: Vec3::zeros(),
     };
-    let mut sim = Simulation::new(
+    let parts = ClosedLoop {
         plant,
         observer,
         controller,
-        CommandFn(reference),
-        timing,
-        x0,
-    )?;
+        commands: CommandFn(reference),
+    };
+    let mut sim = Simulation::new(parts, timing, x0)?;
     // Lock-step: one sample per call; read the record of the sample just done.
     while sim.step() == Status::Running {
         let Some(last) = sim.last() else { continue };

@@ -12,7 +12,7 @@ use cascade_core::{
 };
 
 use super::{CascadeState, CommandFn, DoubleIntegrator, OpenLoop, Trace};
-use crate::engine::{Simulation, Timing};
+use crate::engine::{ClosedLoop, Simulation, Timing};
 
 /// A contract that an implementation broke.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -120,13 +120,16 @@ pub fn observer_trace<O: Observer>(
     h: f64,
 ) -> Result<Trace<CascadeState, Vec3>, Violation> {
     let mut trace = Trace::default();
-    let outcome = Simulation::run(
-        cascade_core::Unshared(DoubleIntegrator::SMOOTH),
-        obs,
-        OpenLoop {
+    let parts = ClosedLoop {
+        plant: cascade_core::Unshared(DoubleIntegrator::SMOOTH),
+        observer: obs,
+        controller: OpenLoop {
             input: observer_test_input,
         },
-        super::ZERO_COMMAND,
+        commands: super::ZERO_COMMAND,
+    };
+    let outcome = Simulation::run(
+        parts,
         Timing {
             sample_time: h,
             substeps: 20,
@@ -229,11 +232,14 @@ pub fn tracking_rms<C: Controller, O: Observer>(
     let plant = cascade_core::Unshared(DoubleIntegrator {
         disturbance: controller_test_disturbance,
     });
-    let outcome = Simulation::run(
+    let parts = ClosedLoop {
         plant,
-        obs,
-        ctl,
-        CommandFn(controller_test_reference),
+        observer: obs,
+        controller: ctl,
+        commands: CommandFn(controller_test_reference),
+    };
+    let outcome = Simulation::run(
+        parts,
         Timing {
             sample_time: 1e-3,
             substeps: 1,
