@@ -25,6 +25,41 @@ impl Timing {
     pub fn samples(&self) -> u64 {
         (self.duration / self.sample_time).round() as u64
     }
+
+    /// Checks that the timing describes a run: h finite and > 0, the duration finite and ≥ 0,
+    /// and the sample count representable.
+    pub fn check(&self) -> Result<(), TimingError> {
+        let (h, d) = (self.sample_time, self.duration);
+        if !(h.is_finite() && h > 0.0) {
+            return Err(TimingError::SampleTime(h));
+        }
+        if !(d.is_finite() && d >= 0.0) {
+            return Err(TimingError::Duration(d));
+        }
+        let n = (d / h).round();
+        if !(n < u64::MAX as f64) {
+            return Err(TimingError::TooManySamples { samples: n });
+        }
+        Ok(())
+    }
+}
+
+/// Why a [`Timing`] describes no run.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TimingError {
+    /// The sample time is not finite and positive.
+    #[error("sample time h = {0} s must be finite and > 0")]
+    SampleTime(f64),
+    /// The duration is not finite and non-negative.
+    #[error("duration = {0} s must be finite and ≥ 0")]
+    Duration(f64),
+    /// duration / h does not fit a sample counter.
+    #[error("duration / h = {samples:e} samples is more than a run can count; lengthen h or shorten the run")]
+    TooManySamples {
+        /// duration / h.
+        samples: f64,
+    },
 }
 
 /// The commands Ω_d(t), Ω̇_d(t).
@@ -69,6 +104,9 @@ pub enum StopReason<E: std::error::Error + 'static> {
     /// A probe failed (for instance, writing the log).
     #[error(transparent)]
     Probe(ProbeError),
+    /// The timing describes no run (the simulation could not start).
+    #[error(transparent)]
+    Timing(TimingError),
     /// A probe asked the run to end here.
     #[error("a probe asked the run to stop")]
     Requested,
@@ -183,6 +221,9 @@ where
             stage,
             reason,
         };
+        timing
+            .check()
+            .map_err(|e| at0(Stage::Sample, StopReason::Timing(e)))?;
         let first = plant
             .sample(0.0, &x0)
             .map_err(|e| at0(Stage::Sample, StopReason::Plant(e)))?;
@@ -312,12 +353,15 @@ where
         self.k as f64 * self.timing.sample_time
     }
 
-    /// The plant state at [`Simulation::time`] (after a stop: at the sample where it stopped).
+    /// The plant state at [`Simulation::time`]. After a stop in the plant, the controller or a
+    /// failing probe, the state of the sample where it stopped; after a probe ended the run
+    /// ([`StopReason::Requested`], [`StopReason::Interrupted`]), the state after that sample.
     pub fn state(&self) -> &P::State {
         &self.x
     }
 
-    /// The last completed sample, if any.
+    /// The record of the last sample computed, if any (when a probe failed on a sample, that
+    /// sample's record: everything but its integration was computed).
     pub fn last(&self) -> Option<&Sampled<P>> {
         self.last.as_ref()
     }

@@ -29,5 +29,6 @@ pub mod testing;
 
 pub use engine::{
     ClosedLoop, Commands, Outcome, Sampled, Simulation, Stage, Status, Stop, StopReason, Timing,
+    TimingError,
 };
 pub use probe::{Every, Flow, Probe, ProbeError, Record};

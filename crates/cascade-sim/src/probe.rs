@@ -50,26 +50,27 @@ pub enum Flow {
 }
 
 /// Why a probe failed: the run stops at that sample, keeping everything observed before it.
+///
+/// The message includes the cause (a stop is reported as one line), so the cause is not also
+/// returned by `source()`: it is printed once.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ProbeError {
     /// Writing `what` failed.
-    #[error("writing {what} failed")]
+    #[error("writing {what} failed: {error}")]
     Io {
         /// What was being written (e.g. "the trajectory").
         what: &'static str,
         /// The IO error.
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// Any other failure of the probe.
-    #[error("{what} failed")]
+    #[error("{what} failed: {error}")]
     Other {
         /// What failed.
         what: &'static str,
         /// Why.
-        #[source]
-        source: Box<dyn std::error::Error + Send + Sync>,
+        error: Box<dyn std::error::Error + Send + Sync>,
     },
 }
 

@@ -173,7 +173,7 @@ impl<S, I> Probe<S, I> for EndAt7 {
             (7, Some(flow)) => Ok(flow),
             (7, None) => Err(ProbeError::Io {
                 what: "the log",
-                source: std::io::Error::other("disk full"),
+                error: std::io::Error::other("disk full"),
             }),
             _ => Ok(Flow::Continue),
         }
@@ -192,6 +192,13 @@ fn probes_end_runs_with_a_typed_reason() {
         assert_eq!(s.run_to_end(&mut probe), Status::Stopped);
         let stop = s.stop().expect("stopped");
         assert_eq!(stop.stage, Stage::Recording);
+        if stage == "Probe" {
+            let text = stop.to_string();
+            assert!(
+                text.ends_with("writing the log failed: disk full"),
+                "{text}"
+            );
+        }
         assert_eq!((stop.k, stop.t), (7, 7e-3));
         let kind = match &stop.reason {
             StopReason::Probe(ProbeError::Io { what, .. }) => {
@@ -293,4 +300,27 @@ fn the_double_integrator_meets_the_plant_contract() {
     // The bound is checked: the disturbance is larger than 0.1 somewhere.
     let tight = conformance::plant(&plant, &points, Some((0.1, 0.1)));
     assert_eq!(tight.map_err(|v| v.check), Err("model terms"));
+}
+
+#[test]
+fn a_timing_that_describes_no_run_is_refused_before_it_starts() {
+    for (h, duration, needle) in [
+        (0.0, 1.0, "sample time"),
+        (f64::NAN, 1.0, "sample time"),
+        (-1e-3, 1.0, "sample time"),
+        (1e-3, f64::INFINITY, "duration"),
+        (1e-3, -1.0, "duration"),
+        (5e-324, 1e300, "more than a run can count"),
+    ] {
+        let timing = Timing {
+            sample_time: h,
+            substeps: 1,
+            duration,
+        };
+        let stop = Simulation::new(parts(DoubleIntegrator::SMOOTH, Pd), timing, x0())
+            .err()
+            .expect("refused");
+        assert!(matches!(stop.reason, StopReason::Timing(_)), "{stop}");
+        assert!(stop.to_string().contains(needle), "{h}, {duration}: {stop}");
+    }
 }

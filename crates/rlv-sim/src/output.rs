@@ -204,14 +204,14 @@ impl TrajectoryRow {
 
 fn csv_error(e: csv::Error) -> ProbeError {
     match e.into_kind() {
-        csv::ErrorKind::Io(source) => ProbeError::Io {
+        csv::ErrorKind::Io(error) => ProbeError::Io {
             what: "the trajectory",
-            source,
+            error,
         },
         // Rows are flat structs of numbers: only a writer's IO can fail; anything else is named.
         kind => ProbeError::Other {
             what: "writing the trajectory",
-            source: format!("{kind:?}").into(),
+            error: format!("{kind:?}").into(),
         },
     }
 }
@@ -240,13 +240,13 @@ impl<'a, W: Write> CsvRecorder<'a, W> {
         if self.rows == 0 {
             self.out.write_record(COLUMNS).map_err(csv_error)?;
         }
-        self.out.flush().map_err(|source| ProbeError::Io {
+        self.out.flush().map_err(|error| ProbeError::Io {
             what: "the trajectory",
-            source,
+            error,
         })?;
         self.out.into_inner().map_err(|e| ProbeError::Io {
             what: "the trajectory",
-            source: std::io::Error::new(e.error().kind(), e.error().to_string()),
+            error: std::io::Error::new(e.error().kind(), e.error().to_string()),
         })
     }
 }

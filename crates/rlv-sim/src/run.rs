@@ -1,17 +1,20 @@
 //! Running a built scenario.
 
-use cascade_sim::{ClosedLoop, Every, Probe, Simulation};
-use rlv_dynamics::{RlvInput, State};
+use cascade_sim::{ClosedLoop, Every, Probe, Simulation, Stop};
+use rlv_dynamics::{DynamicsError, RlvInput, State};
 
 use crate::metrics::{RlvMetrics, Summary};
 use crate::scenario::{Built, Scenario};
 
-/// What a run produced: the summary (complete or up to the stop) and the final state.
+/// What a run produced: the summary (complete or up to the stop), the final state, and why the
+/// run stopped early, typed (the summary keeps its message).
 pub struct RunReport {
     /// The summary computed at the full sample rate.
     pub summary: Summary,
     /// The last plant state.
     pub final_state: State,
+    /// Why the run stopped early, if it did: the sample, the stage and the reason.
+    pub stop: Option<Stop<DynamicsError>>,
 }
 
 /// The simulation of a built scenario, ready to step (borrowing the plant; the blocks are
@@ -22,6 +25,20 @@ pub type ScenarioSimulation<'a> = Simulation<
     crate::blocks::AnyController,
     crate::scenario::SineCommands,
 >;
+
+impl Built {
+    /// The simulation of this scenario at t = 0, ready to step (`step`, `run_until`,
+    /// `step_with_input`); fails where the run would stop at its first sample.
+    pub fn simulation(&self) -> Result<ScenarioSimulation<'_>, Stop<DynamicsError>> {
+        let parts = ClosedLoop {
+            plant: &self.plant,
+            observer: self.observer,
+            controller: self.controller,
+            commands: self.commands,
+        };
+        Simulation::new(parts, self.timing, self.x0)
+    }
+}
 
 /// The full-rate metrics of a scenario.
 pub fn metrics_for(scenario: &Scenario, built: &Built) -> RlvMetrics {
@@ -57,7 +74,8 @@ pub fn run_scenario(
     RunReport {
         summary: probe
             .0
-            .finish(&scenario.name, outcome.stop.map(|s| s.to_string())),
+            .finish(&scenario.name, outcome.stop.as_ref().map(|s| s.to_string())),
         final_state: outcome.final_state,
+        stop: outcome.stop,
     }
 }

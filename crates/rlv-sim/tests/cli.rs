@@ -246,6 +246,8 @@ fn help_and_version_work_and_stray_arguments_are_refused() {
         &["--version"],
         &["run", "--help"],
         &["check", "--help"],
+        &["run", "--version"],
+        &["check", "--version"],
     ] {
         let (code, stdout, stderr) = rlv_sim(args);
         assert_eq!(code, 0, "{args:?}: {stderr}");

@@ -506,3 +506,21 @@ fn causes_are_not_repeated() {
     assert_eq!(full.matches("gone.vehicle.ron").count(), 1, "{full}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A built scenario steps one sample at a time on the engine, and stepping gives the same bits
+/// as the whole run.
+#[test]
+fn a_built_scenario_steps_like_it_runs() {
+    let path = scenarios().join("paper.ron");
+    let mut s = Scenario::load(&path).unwrap();
+    s.duration_s = rlv_sim::scenario::Seconds::new(0.2).unwrap();
+    let b = s.build("paper.ron", &scenarios()).unwrap();
+    let whole = rlv_sim::run_scenario(&s, &b, &mut ());
+    assert!(whole.stop.is_none());
+    let mut sim = b.simulation().unwrap();
+    assert_eq!(sim.run_until(0.1, &mut ()), cascade_sim::Status::Running);
+    while sim.step() == cascade_sim::Status::Running {}
+    assert_eq!(sim.sample_index(), 200);
+    let bits = |x: &rlv_dynamics::State| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(sim.state()), bits(&whole.final_state));
+}

@@ -22,7 +22,7 @@ use rlv_sim::{audit, run_scenario, Scenario};
 
 /// Closed-loop reentry attitude simulation of the aeroservoelastic RLV.
 #[derive(Debug, Parser)]
-#[command(name = "rlv-sim", version, about)]
+#[command(name = "rlv-sim", version, about, propagate_version = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
