@@ -24,8 +24,76 @@
 //! constant (zero-order hold) while the plant is integrated with a fixed step, and never
 //! reads or writes their internals. Everything is fixed-size (`nalgebra` 3-vectors), so a
 //! sample allocates nothing.
+//!
+//! # Example: a plant of one's own
+//!
+//! A damped rotor Ω̇ = w, J ẇ = −c w + u, so G_Ω = I, F_Ω = 0, G_w = −(c/J) I, F_w = I/J,
+//! stepped with [`integrate::rk4_step`] under a law written with [`sig`]. With `cascade-sim`
+//! the same plant runs under any [`Observer`] and [`Controller`] (wrap it in [`Unshared`]).
+//!
+//! ```rust
+//! use cascade_core::integrate::rk4_step;
+//! use cascade_core::{sig, CascadeSample, CascadeTerms, Mat3, Plant, Vec3};
+//! use nalgebra::Vector6;
+//!
+//! struct Rotor { inertia: f64, damping: f64 }
+//!
+//! #[derive(Debug, thiserror::Error)]
+//! #[error("the rotor's state is not finite")]
+//! struct Diverged;
+//!
+//! impl Plant for Rotor {
+//!     type State = Vector6<f64>; // (Ω, w)
+//!     type Input = Vec3;
+//!     type Actuator = ();
+//!     type Error = Diverged;
+//!
+//!     fn derivative(&self, t: f64, x: &Self::State, u: &Vec3) -> Result<Self::State, Diverged> {
+//!         let y = self.sample(t, x)?;
+//!         let (omega_dot, w_dot) = (y.terms.attitude_drift(&y.w), y.terms.rate_drift(&y.w, u));
+//!         Ok(Vector6::new(omega_dot[0], omega_dot[1], omega_dot[2], w_dot[0], w_dot[1], w_dot[2]))
+//!     }
+//!     fn sample(&self, t: f64, x: &Self::State) -> Result<CascadeSample, Diverged> {
+//!         if !x.iter().all(|v| v.is_finite()) {
+//!             return Err(Diverged);
+//!         }
+//!         let terms = CascadeTerms {
+//!             g_omega: Mat3::identity(),
+//!             f_omega: Vec3::zeros(),
+//!             g_w: Mat3::identity() * (-self.damping / self.inertia),
+//!             f_w: Mat3::identity() / self.inertia,
+//!         };
+//!         let (omega, w) = self.cascade_part(x);
+//!         Ok(CascadeSample { t, omega, w, terms })
+//!     }
+//!     fn actuate(&self, _t: f64, _x: &Self::State, u: &Vec3, _: &mut ()) -> Result<Vec3, Diverged> {
+//!         Ok(*u)
+//!     }
+//!     fn cascade_part(&self, x: &Self::State) -> (Vec3, Vec3) {
+//!         (x.fixed_rows::<3>(0).into(), x.fixed_rows::<3>(3).into())
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Diverged> {
+//!     let rotor = Rotor { inertia: 2.0, damping: 0.5 };
+//!     let (h, mut x) = (1e-3, Vector6::new(0.3, -0.2, 0.1, 0.0, 0.0, 0.0));
+//!     for k in 0..5000 {
+//!         // A finite-time-flavoured law: u = −J (sig^{1/2}(Ω) + 2 w), held over the sample.
+//!         let (omega, w) = rotor.cascade_part(&x);
+//!         let u = -(omega.map(|e| sig(e, 0.5)) + w * 2.0) * rotor.inertia;
+//!         x = rk4_step(&mut |t, x| rotor.derivative(t, x, &u), k as f64 * h, &x, h)?.0;
+//!     }
+//!     assert!(rotor.cascade_part(&x).0.norm() < 1e-3);
+//!     Ok(())
+//! }
+//! ```
 
 use nalgebra::{Matrix3, Vector3};
+
+// The README's examples run as doctests too (without being part of the rendered docs).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 pub mod audit;
 mod fractional;
