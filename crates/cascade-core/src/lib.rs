@@ -36,7 +36,10 @@
 //! use cascade_core::{sig, CascadeSample, CascadeTerms, Mat3, Plant, Vec3};
 //! use nalgebra::Vector6;
 //!
-//! struct Rotor { inertia: f64, damping: f64 }
+//! struct Rotor {
+//!     inertia: f64,
+//!     damping: f64,
+//! }
 //!
 //! #[derive(Debug, thiserror::Error)]
 //! #[error("the rotor's state is not finite")]
@@ -66,7 +69,7 @@
 //!         let (omega, w) = self.cascade_part(x);
 //!         Ok(CascadeSample { t, omega, w, terms })
 //!     }
-//!     fn actuate(&self, _t: f64, _x: &Self::State, u: &Vec3, _: &mut ()) -> Result<Vec3, Diverged> {
+//!     fn actuate(&self, _: f64, _: &Self::State, u: &Vec3, _: &mut ()) -> Result<Vec3, Diverged> {
 //!         Ok(*u)
 //!     }
 //!     fn cascade_part(&self, x: &Self::State) -> (Vec3, Vec3) {

@@ -22,10 +22,81 @@
 //! engine is generic over the plant, the blocks, the commands and the probe, so the step
 //! inlines and allocates nothing; only what a caller chooses to put behind a probe (a file
 //! writer) does work off the numerical path.
+//!
+//! # Example: a controller of one's own on the double integrator
+//!
+//! A proportional-derivative law on [`testing::DoubleIntegrator`], without an observer,
+//! run to half its duration with [`Simulation::run_until`] and then one sample at a time.
+//!
+//! ```rust
+//! use cascade_core::{
+//!     BlockError, CascadeSample, ControlOutput, Controller, DisturbanceEstimate, NoObserver,
+//!     Reference, Unshared, Vec3,
+//! };
+//! use cascade_sim::testing::{CascadeState, DoubleIntegrator, ZERO_COMMAND};
+//! use cascade_sim::{ClosedLoop, Simulation, Status, Timing};
+//!
+//! /// u = −k_p (Ω − Ω_d) − k_d w − d̂_w.
+//! struct Pd {
+//!     kp: f64,
+//!     kd: f64,
+//! }
+//!
+//! impl Controller for Pd {
+//!     type State = ();
+//!     fn init(
+//!         &self,
+//!         _: &CascadeSample,
+//!         _: &Reference,
+//!         _: &DisturbanceEstimate,
+//!     ) -> Result<(), BlockError> {
+//!         Ok(())
+//!     }
+//!     fn step(
+//!         &self,
+//!         _: &mut (),
+//!         y: &CascadeSample,
+//!         r: &Reference,
+//!         d_hat: &DisturbanceEstimate,
+//!         _dt: f64,
+//!     ) -> Result<ControlOutput, BlockError> {
+//!         let u = -(y.omega - r.omega_d) * self.kp - y.w * self.kd - d_hat.d_w;
+//!         Ok(ControlOutput {
+//!             u,
+//!             rate_command: Vec3::zeros(),
+//!             rate_reference: Vec3::zeros(),
+//!             rate_reference_dot: Vec3::zeros(),
+//!         })
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let parts = ClosedLoop {
+//!         plant: Unshared(DoubleIntegrator { disturbance: |_| (Vec3::zeros(), Vec3::zeros()) }),
+//!         observer: NoObserver,
+//!         controller: Pd { kp: 4.0, kd: 4.0 },
+//!         commands: ZERO_COMMAND,
+//!     };
+//!     let timing = Timing { sample_time: 1e-3, substeps: 1, duration: 10.0 };
+//!     let x0 = CascadeState { omega: Vec3::new(0.3, -0.2, 0.1), w: Vec3::zeros() };
+//!     let mut sim = Simulation::new(parts, timing, x0)?;
+//!     assert_eq!(sim.run_until(5.0, &mut ()), Status::Running); // lock-step: stop half-way
+//!     let halfway = sim.state().omega.norm();
+//!     while sim.step() == Status::Running {}
+//!     assert!(sim.stop().is_none());
+//!     assert!(sim.state().omega.norm() < halfway && halfway < 0.01);
+//!     Ok(())
+//! }
+//! ```
 
 mod engine;
 mod probe;
 pub mod testing;
+
+// The README's examples run as doctests too (without being part of the rendered docs).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 pub use engine::{
     ClosedLoop, Commands, Outcome, Sampled, Simulation, Stage, Status, Stop, StopReason, Timing,
