@@ -56,13 +56,13 @@ impl FtsmdoGains {
         Ok(())
     }
 
-    /// The injection of Eqs. (27)–(28) without its switching part: −k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A).
-    /// The exponents p/q and q/p of the continuous injection.
+    /// The exponents p/q and q/p of the continuous injection, classified once.
     fn powers(&self) -> [Power; 2] {
         [Power::new(self.p / self.q), Power::new(self.q / self.p)]
     }
 
-    /// −k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A) with the exponents classified once.
+    /// The injection of Eqs. (27)–(28) without its switching part,
+    /// −k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A), with the exponents classified once.
     #[inline]
     fn continuous_injection_with(&self, a: &Vec3, [pq, qp]: &[Power; 2]) -> Vec3 {
         -self.k1 * pq.sig_vec(a) - self.k2 * qp.sig_vec(a)

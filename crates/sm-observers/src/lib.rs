@@ -30,23 +30,27 @@
 //!
 //! A rate loop ẋ = u + d with an unknown constant d, sampled at 1 ms; the observer knows u.
 //!
-//! ```
+//! ```rust
 //! use cascade_core::Vec3;
-//! use sm_observers::{Discretization, FtsmdoGains, FtsmdoLoop};
+//! use sm_observers::{audit_theorem1, Discretization, FtsmdoGains, FtsmdoLoop, ObserverError};
 //!
-//! let obs = FtsmdoLoop::new(FtsmdoGains { alpha: 1.0, ..FtsmdoGains::PAPER }, Discretization::Implicit, None)?;
-//! let d = Vec3::new(0.4, -0.2, 0.1);
-//! let (h, mut x) = (1e-3, Vec3::zeros());
-//! let mut st = obs.init(&x);
-//! let mut estimate = Vec3::zeros();
-//! for k in 0..2000 {
-//!     let u = Vec3::new((k as f64 * h).sin(), 0.0, 0.5);
-//!     estimate = obs.correct(&mut st, &x, h);
-//!     obs.predict(&mut st, &u, h);
-//!     x += (u + d) * h; // the true plant over one sample
+//! fn main() -> Result<(), ObserverError> {
+//!     let gains = FtsmdoGains { alpha: 1.0, ..FtsmdoGains::PAPER };
+//!     let d = Vec3::new(0.4, -0.2, 0.1);
+//!     assert!(audit_theorem1("w", &gains, d.norm()).holds()); // condition (29): α ≥ ‖d‖
+//!     let obs = FtsmdoLoop::new(gains, Discretization::Implicit, None)?;
+//!     let (h, mut x) = (1e-3, Vec3::zeros());
+//!     let mut st = obs.init(&x);
+//!     let mut estimate = Vec3::zeros();
+//!     for k in 0..2000 {
+//!         let u = Vec3::new((k as f64 * h).sin(), 0.0, 0.5);
+//!         estimate = obs.correct(&mut st, &x, h);
+//!         obs.predict(&mut st, &u, h);
+//!         x += (u + d) * h; // the true plant over one sample
+//!     }
+//!     assert!((estimate - d).norm() < 1e-9);
+//!     Ok(())
 //! }
-//! assert!((estimate - d).norm() < 1e-9);
-//! # Ok::<(), sm_observers::ObserverError>(())
 //! ```
 
 mod ftsmdo;
@@ -57,6 +61,11 @@ pub use ftsmdo::{
     FtsmdoLoop, FtsmdoState, LoopState,
 };
 pub use linear::{LinearDob, LinearDobState};
+
+// The README's examples run as doctests too (without being part of the rendered docs).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 /// Why observer parameters are not usable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
