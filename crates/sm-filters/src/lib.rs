@@ -26,26 +26,38 @@
 //!
 //! # Example: a command and its derivative, without differentiating the command
 //!
-//! ```
-//! use cascade_core::{CommandFilter, Vec3};
-//! use sm_filters::{FilterScheme, IntegralSlidingFilter, StageGains};
+//! The error stays in the ball of Theorem 3 ([`ball_radius`]), and the derivative is the
+//! filter's own.
 //!
-//! let f = IntegralSlidingFilter::new(StageGains::PAPER, StageGains::PAPER, FilterScheme::Implicit)?;
-//! let h = 1e-3;
-//! let command = |t: f64| Vec3::new(0.1 * t, (2.0 * t).sin(), -0.3);
-//! let mut st = f.init(&command(0.0));
-//! let (mut psi, mut psi_dot) = (Vec3::zeros(), Vec3::zeros());
-//! for k in 0..3000 {
-//!     (psi, psi_dot) = f.step(&mut st, &command(k as f64 * h), h);
+//! ```rust
+//! use cascade_core::{CommandFilter, Vec3};
+//! use sm_filters::{ball_radius, FilterError, FilterScheme, IntegralSlidingFilter, StageGains};
+//!
+//! fn main() -> Result<(), FilterError> {
+//!     let g = StageGains::PAPER;
+//!     let f = IntegralSlidingFilter::new(g, g, FilterScheme::Implicit)?;
+//!     let h = 1e-3;
+//!     let command = |t: f64| Vec3::new(0.1 * t, (2.0 * t).sin(), -0.3);
+//!     let mut st = f.init(&command(0.0));
+//!     let (mut psi, mut psi_dot) = (Vec3::zeros(), Vec3::zeros());
+//!     for k in 0..3000 {
+//!         (psi, psi_dot) = f.step(&mut st, &command(k as f64 * h), h);
+//!     }
+//!     let t = 2.999;
+//!     // Theorem 3: the error enters the ball of radius (σ + bound/κ)², ‖v̇‖ ≤ 2.01 here.
+//!     assert!((psi - command(t)).norm() < ball_radius(&g, 2.01));
+//!     assert!((psi_dot - Vec3::new(0.1, 2.0 * (2.0 * t).cos(), 0.0)).norm() < 0.2);
+//!     Ok(())
 //! }
-//! let t = 2.999;
-//! assert!((psi - command(t)).norm() < 0.05);
-//! assert!((psi_dot - Vec3::new(0.1, 2.0 * (2.0 * t).cos(), 0.0)).norm() < 0.2);
-//! # Ok::<(), sm_filters::FilterError>(())
 //! ```
 
 use cascade_core::audit::{Audit, Condition, Relation};
 use cascade_core::{sig, CommandFilter, OutputAhead, Vec3};
+
+// The README's examples run as doctests too (without being part of the rendered docs).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 /// Why filter parameters are not usable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
