@@ -32,6 +32,60 @@
 //!   [`AlgebraicLoop::MeasuredRate`] instead evaluates Ė with the measured rate, as a literal
 //!   reading of the printed laws.
 //! - S/‖S‖^{1/2} and S/‖S‖ are zero at S = 0.
+//!
+//! # Example: the whole design on a double integrator
+//!
+//! Ω̇ = w + d_Ω, ẇ = u + d_w with constant disturbances
+//! (`cascade_sim::testing::DoubleIntegrator`), the observer of `sm-observers`, the filter of
+//! `sm-filters`, sampled at 1 ms on the engine of `cascade-sim` (all three are needed to run
+//! the example, not to use this crate).
+//!
+//! ```rust
+//! use cascade_core::{Reference, Unshared, Vec3};
+//! use cascade_sim::testing::{CascadeState, CommandFn, DoubleIntegrator};
+//! use cascade_sim::{ClosedLoop, Simulation, Timing};
+//! use sm_filters::{FilterScheme, IntegralSlidingFilter, StageGains};
+//! use sm_observers::{Discretization::Implicit, Ftsmdo, FtsmdoGains, FtsmdoLoop};
+//! use st_control::{AlgebraicLoop, FilterStart, ReachingGains, StLoop, SuperTwistingCascade};
+//! use st_control::{SurfaceDerivative, SurfaceGains};
+//!
+//! const D_OMEGA: Vec3 = Vec3::new(0.02, -0.01, 0.0);
+//! const D_W: Vec3 = Vec3::new(0.5, -0.3, 0.2);
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let ftsmdo =
+//!         |alpha| FtsmdoLoop::new(FtsmdoGains { alpha, ..FtsmdoGains::PAPER }, Implicit, None);
+//!     let observer = Ftsmdo { attitude: ftsmdo(0.05)?, rate: ftsmdo(1.0)? };
+//!     let lp = |s, r| StLoop::new("w", s, r, SurfaceDerivative::Corrected, AlgebraicLoop::Exact);
+//!     let controller = SuperTwistingCascade {
+//!         outer: lp(SurfaceGains::PAPER_OUTER, ReachingGains::PAPER_OUTER)?,
+//!         inner: lp(SurfaceGains::PAPER_INNER, ReachingGains::PAPER_INNER)?,
+//!         filter: IntegralSlidingFilter::new(
+//!             StageGains::PAPER,
+//!             StageGains::PAPER,
+//!             FilterScheme::Implicit,
+//!         )?,
+//!         filter_start: FilterStart::FirstCommand,
+//!     };
+//!     let parts = ClosedLoop {
+//!         plant: Unshared(DoubleIntegrator { disturbance: |_| (D_OMEGA, D_W) }),
+//!         observer,
+//!         controller,
+//!         commands: CommandFn(|t| Reference {
+//!             omega_d: Vec3::new((0.5 * t).sin(), 0.2, -0.1),
+//!             omega_d_dot: Vec3::new(0.5 * (0.5 * t).cos(), 0.0, 0.0),
+//!         }),
+//!     };
+//!     let timing = Timing { sample_time: 1e-3, substeps: 1, duration: 3.0 };
+//!     let x0 = CascadeState { omega: Vec3::new(0.3, -0.2, 0.1), w: Vec3::zeros() };
+//!     let mut sim = Simulation::new(parts, timing, x0)?;
+//!     sim.run_to_end(&mut ());
+//!     let last = sim.last().ok_or("no sample")?;
+//!     assert!((last.sample.omega - last.reference.omega_d).norm() < 1e-4); // tracking error E
+//!     assert!((last.estimate.d_w - D_W).norm() < 1e-3); // the observer's d̂_w
+//!     Ok(())
+//! }
+//! ```
 
 mod gains;
 mod smc;
@@ -44,6 +98,11 @@ pub use smc::{ConventionalSmc, SmcLoopGains, SmcState};
 pub use supertwisting::{
     AlgebraicLoop, FilterStart, StLoop, StState, SuperTwistingCascade, SurfaceDerivative,
 };
+
+// The README's examples run as doctests too (without being part of the rendered docs).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 /// Why controller parameters are not usable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
