@@ -20,6 +20,34 @@
 //!   aerodynamic scale errors. [`cascade_core::Plant::sample`] always gives the nominal terms.
 //! - Every invalid state or vehicle is an error ([`DynamicsError`]) that names the quantity,
 //!   never a NaN carried forward.
+//!
+//! # Example: the plant at the paper's initial condition
+//!
+//! The cascade terms of [`cascade_core::Plant::sample`], a state derivative, and the bending
+//! modes found again in the [Jacobian](linearize::jacobian).
+//!
+//! ```rust
+//! use cascade_core::Plant;
+//! use rlv_aero::AeroData;
+//! use rlv_dynamics::linearize::{block, jacobian, modes};
+//! use rlv_dynamics::state::paper_initial_state;
+//! use rlv_dynamics::{idx, model, RlvInput, RlvPlant, Vehicle};
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let plant = RlvPlant::builder(Vehicle::winged_cone()?, AeroData::winged_cone()?).build()?;
+//!     let x = paper_initial_state(); // h = 30 km, v = 2400 m/s, α = 5.62°, β = 28.65°, μ = −5.46°
+//!     let y = plant.sample(0.0, &x)?;
+//!     assert_eq!(y.terms.g_omega, model::g_omega(x[idx::ALPHA], x[idx::BETA])); // Eq. (23)
+//!     let x_dot = plant.derivative(0.0, &x, &RlvInput::ZERO)?;
+//!     assert!(x_dot.iter().all(|v| v.is_finite()));
+//!     // The elastic block of the Jacobian has the vehicle's bending modes.
+//!     let a = jacobian(&plant, 0.0, &x, &RlvInput::ZERO)?;
+//!     let elastic = modes(&block(&a, &(idx::ETA..idx::ETA + 6).collect::<Vec<_>>()))?;
+//!     let first = plant.vehicle().modes[0].frequency;
+//!     assert!(elastic.iter().any(|m| (m.frequency - first).abs() < 1e-4));
+//!     Ok(())
+//! }
+//! ```
 
 pub mod authority;
 pub mod linearize;
@@ -34,6 +62,11 @@ pub use model::{
 };
 pub use state::{idx, State};
 pub use vehicle::Vehicle;
+
+// The README's examples run as doctests too (without being part of the rendered docs).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 /// Why the dynamics could not be evaluated, or a vehicle could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
