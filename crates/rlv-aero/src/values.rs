@@ -8,28 +8,48 @@ use crate::AeroError;
 
 /// One term of the coefficient build-up (`vehicle-data.md` §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[allow(missing_docs)]
 pub enum Term {
+    /// Lift CL_α(Mach, α).
     ClAlpha,
+    /// Drag CD_α(Mach, α).
     CdAlpha,
+    /// Pitching moment Cm_α(Mach, α).
     CmAlpha,
+    /// Rolling moment per sideslip, Cl_β(Mach, α).
     CRollBeta,
+    /// Roll damping in p b/2V, Cl_p(Mach, α).
     CRollP,
+    /// Rolling moment in r b/2V, Cl_r(Mach, α).
     CRollR,
+    /// Pitch damping in q c̄/2V, Cm_q(Mach, α).
     CmQ,
+    /// Yaw damping in r b/2V, Cn_r(Mach, α).
     CnR,
+    /// Yawing moment in p b/2V, Cn_p(Mach, α).
     CnP,
+    /// Yawing moment per sideslip, Cn_β(Mach, α).
     CnBeta,
+    /// Side force per sideslip, CY_β(Mach, α).
     CyBeta,
+    /// Lift of one elevon, CL_δ(Mach, α, δ).
     ClElevon,
+    /// Drag of one elevon, CD_δ(Mach, α, δ).
     CdElevon,
+    /// Drag of the rudder, CD_δr(Mach, α, δ_r).
     CdRudder,
+    /// Side force of one elevon, CY_δ(Mach, α, δ).
     CyElevon,
+    /// Side force of the rudder, CY_δr(Mach, α, δ_r).
     CyRudder,
+    /// Rolling moment of one elevon, Cl_δ(Mach, α, δ).
     CRollElevon,
+    /// Rolling moment of the rudder, Cl_δr(Mach, α, δ_r).
     CRollRudder,
+    /// Pitching moment of one elevon, Cm_δ(Mach, α, δ).
     CmElevon,
+    /// Yawing moment of one elevon, Cn_δ(Mach, α, δ).
     CnElevon,
+    /// Yawing moment of the rudder, Cn_δr(Mach, α, δ_r).
     CnRudder,
 }
 

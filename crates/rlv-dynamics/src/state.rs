@@ -12,21 +12,34 @@ use crate::DynamicsError;
 pub type State = SVector<f64, 18>;
 
 /// Index of each state component.
-#[allow(missing_docs)]
 pub mod idx {
+    /// Altitude h, m.
     pub const H: usize = 0;
+    /// Latitude, rad.
     pub const LAT: usize = 1;
+    /// Longitude, rad.
     pub const LON: usize = 2;
+    /// Speed v, m/s.
     pub const V: usize = 3;
+    /// Heading χ, rad.
     pub const CHI: usize = 4;
+    /// Flight-path angle γ, rad.
     pub const GAMMA: usize = 5;
+    /// Angle of attack α, rad.
     pub const ALPHA: usize = 6;
+    /// Sideslip β, rad.
     pub const BETA: usize = 7;
+    /// Bank μ, rad.
     pub const MU: usize = 8;
+    /// Roll rate p, rad/s.
     pub const P: usize = 9;
+    /// Pitch rate q, rad/s.
     pub const Q: usize = 10;
+    /// Yaw rate r, rad/s.
     pub const R: usize = 11;
+    /// First of the three modal coordinates η₁, η₂, η₃.
     pub const ETA: usize = 12;
+    /// First of the three modal rates η̇₁, η̇₂, η̇₃.
     pub const ETA_DOT: usize = 15;
 }
 

@@ -33,14 +33,20 @@ pub enum MassUnit {
 /// Eq. (24): the matrix is [[Ixx, −Ixy, −Ixz], [−Ixy, Iyy, −Iyz], [−Ixz, −Iyz, Izz]]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct InertiaFile {
+    /// The unit of every entry below.
     pub unit: InertiaUnit,
+    /// Roll moment of inertia I_xx.
     pub ixx: f64,
+    /// Pitch moment of inertia I_yy.
     pub iyy: f64,
+    /// Yaw moment of inertia I_zz.
     pub izz: f64,
+    /// Product of inertia I_xz (entered as −I_xz in the matrix).
     pub ixz: f64,
+    /// Product of inertia I_xy (entered as −I_xy in the matrix).
     pub ixy: f64,
+    /// Product of inertia I_yz (entered as −I_yz in the matrix).
     pub iyz: f64,
 }
 
@@ -57,18 +63,24 @@ pub struct ModeFile {
 /// A vehicle file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Vehicle")]
-#[allow(missing_docs)]
 pub struct VehicleFile {
+    /// The vehicle's name.
     pub name: String,
     /// Where each block of numbers comes from.
     pub provenance: Vec<String>,
+    /// The unit of `mass`.
     pub mass_unit: MassUnit,
+    /// Mass, in `mass_unit`.
     pub mass: f64,
+    /// Inertia about the body axes, Eq. (24).
     pub inertia: InertiaFile,
+    /// Reference geometry of the aerodynamic coefficients, SI.
     pub geometry: Geometry,
     /// Surface position limit, deg (the same for δ_a, δ_f, δ_t).
     pub surface_limit_deg: f64,
+    /// The three bending modes of Eq. (1).
     pub modes: [ModeFile; 3],
+    /// The elastic aerodynamic data of Eq. (2) and Remark 1.
     pub elastic: ElasticAero,
 }
 

@@ -14,12 +14,16 @@ use crate::ControlError;
     derive(serde::Serialize, serde::Deserialize),
     serde(deny_unknown_fields)
 )]
-#[allow(missing_docs)]
 pub struct SurfaceGains {
+    /// l₀ > 0, gain of the linear term E.
     pub l0: f64,
+    /// l₁ > 0, gain of sig^{(m+n)/n}(E).
     pub l1: f64,
+    /// l₂ > 0, gain of sig^{(n+m)/m}(E).
     pub l2: f64,
+    /// m, with m > n > 0.
     pub m: f64,
+    /// n > 0.
     pub n: f64,
 }
 
@@ -31,11 +35,14 @@ pub struct SurfaceGains {
     derive(serde::Serialize, serde::Deserialize),
     serde(deny_unknown_fields)
 )]
-#[allow(missing_docs)]
 pub struct ReachingGains {
+    /// λ₁ > 0, gain of the linear term −λ₁S.
     pub lambda1: f64,
+    /// λ₂ > 0, gain of −λ₂S/‖S‖^{1/2}.
     pub lambda2: f64,
+    /// λ₃ > 0, gain of the linear term of the integrator, ż = −λ₃S − ….
     pub lambda3: f64,
+    /// λ₄ > 0, gain of the switching term of the integrator, −λ₄S/‖S‖.
     pub lambda4: f64,
 }
 

@@ -17,39 +17,57 @@ use super::values::{
 /// A scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct Scenario {
+    /// Short name, used for output folders and in the summary.
     pub name: String,
+    /// One sentence on what the scenario shows.
     pub description: String,
     /// Each documented change from the paper, with its reason.
     #[serde(default)]
     pub deviations: Vec<String>,
+    /// Simulated duration, s.
     pub duration_s: Seconds,
     /// The sample time of the observer, filter, controller and allocation; at most
     /// `duration_s` (checked when built).
     pub sample_time_s: Seconds,
+    /// RK4 steps of the plant per sample (default 1).
     #[serde(default = "one")]
     pub plant_substeps: Count,
+    /// Write every n-th sample to the trajectory (default 10); metrics use every sample.
     #[serde(default = "ten")]
     pub log_every: Count,
+    /// The vehicle file (default: the built-in Winged-Cone vehicle).
     #[serde(default)]
     pub vehicle: VehicleSource,
+    /// The aerodynamic data (default: the built-in Winged-Cone tables).
     #[serde(default)]
     pub aero: AeroSource,
+    /// The atmosphere model (default: US 1976).
     #[serde(default)]
     pub atmosphere: AtmosphereSpec,
+    /// Where the speed of sound for the Mach number comes from.
     #[serde(default)]
     pub speed_of_sound: SoundSpec,
+    /// Earth rotation rate, rad/s (default 0, as in the paper).
     #[serde(default)]
     pub earth_rotation_radps: Finite,
+    /// The initial state.
     pub initial: Initial,
+    /// The attitude commands Ω_d(t).
     pub commands: CommandSpec,
+    /// How the moment command reaches the plant (directly, or through the surfaces).
     pub actuation: ActuationSpec,
+    /// True-plant disturbances and uncertainties.
     pub disturbances: DisturbanceSpec,
+    /// The disturbance observer.
     pub observer: ObserverSpec,
+    /// The command filter of the inner loop.
     pub filter: FilterSpec,
+    /// The controller.
     pub controller: ControllerSpec,
+    /// The disturbance and rate bounds the gain audit evaluates the conditions at.
     pub bounds: BoundsSpec,
+    /// Settings of the summary metrics.
     #[serde(default)]
     pub metrics: MetricsSpec,
 }
@@ -113,20 +131,31 @@ pub enum SoundSpec {
 /// inside ±89°, α inside ±90°.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct Initial {
+    /// Altitude h, m.
     pub altitude_m: AltitudeM,
+    /// Speed v, m/s.
     pub velocity_mps: SpeedMps,
+    /// Flight-path angle γ, deg.
     pub flight_path_deg: NonSingularDeg,
+    /// Heading χ, deg.
     pub heading_deg: Finite,
+    /// Latitude, deg.
     pub latitude_deg: NonSingularDeg,
+    /// Longitude, deg.
     pub longitude_deg: Finite,
+    /// Angle of attack α, deg.
     pub alpha_deg: AttackDeg,
+    /// Sideslip β, deg.
     pub beta_deg: NonSingularDeg,
+    /// Bank μ, deg.
     pub bank_deg: Finite,
+    /// Body rates [p, q, r], deg/s.
     pub rates_degps: [Finite; 3],
+    /// Modal coordinates η₁, η₂, η₃ (default 0).
     #[serde(default)]
     pub eta: [Finite; 3],
+    /// Modal rates η̇₁, η̇₂, η̇₃, per s (default 0).
     #[serde(default)]
     pub eta_dot_per_s: [Finite; 3],
 }
@@ -196,12 +225,12 @@ impl ActuationSpec {
 /// True-plant disturbances and uncertainties.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct DisturbanceSpec {
     /// d_Ω = fraction · F_Ω (the paper's ±10 %: 0.1 or −0.1).
     pub f_omega_fraction: Finite,
     /// Amplitude of the paper's d_w, ft·lbf (the paper's 10⁶).
     pub d_w_amplitude_ftlbf: Finite,
+    /// Scales of the true [I_xx, I_yy, I_zz] (default 1).
     #[serde(default = "unit3")]
     pub inertia_scale: [Positive; 3],
     /// Scales of the true [C_L, C_D, C_Y, C_l, C_m, C_n].
@@ -219,14 +248,20 @@ fn unit6() -> [Positive; 6] {
 /// One loop of the FTSMDO, Eqs. (27)–(31): α ≥ 0, k₁, k₂ > 0 and p > q > 0.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct FtsmdoLoopSpec {
+    /// Switching gain α ≥ 0 (condition (29): α ≥ d̄).
     pub alpha: NonNegative,
+    /// k₁ > 0, gain of sig^{p/q}.
     pub k1: Positive,
+    /// k₂ > 0, gain of sig^{q/p}.
     pub k2: Positive,
+    /// p, with p > q.
     pub p: Positive,
+    /// q > 0.
     pub q: Positive,
+    /// How the switching term is sampled.
     pub discretization: Discretization,
+    /// Time constant of an optional first-order smoothing of the estimate, s.
     #[serde(default)]
     pub smoothing_tau_s: Option<Seconds>,
 }
