@@ -22,10 +22,12 @@ pub enum AnyObserver {
 
 /// State of [`AnyObserver`].
 #[derive(Debug, Clone)]
-#[allow(missing_docs)]
 pub enum AnyObserverState {
+    /// No observer: no state.
     None,
+    /// The FTSMDO's state.
     Ftsmdo(FtsmdoState),
+    /// The linear observer's state.
     Linear(LinearDobState),
 }
 
@@ -72,10 +74,12 @@ pub enum AnyFilter {
 
 /// State of [`AnyFilter`].
 #[derive(Debug, Clone)]
-#[allow(missing_docs)]
 pub enum AnyFilterState {
+    /// The integral sliding-mode filter's two stages.
     IntegralSliding(IsfState),
+    /// Levant's differentiator.
     Levant(LevantState),
+    /// The first-order filter's output ψ.
     FirstOrder(Vec3),
 }
 
@@ -127,9 +131,11 @@ pub enum AnyController {
 /// sizes differ (the super-twisting state keeps F_w⁻¹) and boxing would only add a pointer to
 /// the per-sample path.
 #[derive(Debug, Clone)]
-#[allow(missing_docs, clippy::large_enum_variant)]
+#[allow(clippy::large_enum_variant)]
 pub enum AnyControllerState {
+    /// The super-twisting controller's integrators, filter and kept F_w⁻¹.
     SuperTwisting(StState<AnyFilterState>),
+    /// The conventional SMC's filter.
     Smc(SmcState<AnyFilterState>),
 }
 

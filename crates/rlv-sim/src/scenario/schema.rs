@@ -315,10 +315,12 @@ pub enum ObserverSpec {
 /// One stage of the integral sliding-mode filter, Eq. (51): κ, σ > 0 and μ_f > 0 s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct StageSpec {
+    /// κ of Eq. (51), rad/s².
     pub kappa: Positive,
+    /// σ of Eq. (51), rad/s.
     pub sigma: Positive,
+    /// μ of Eq. (51), s.
     pub mu_s: Seconds,
 }
 
@@ -393,12 +395,16 @@ pub enum FilterSpec {
 /// Gains of a fast sliding surface, Eqs. (37) and (60): l₀, l₁, l₂ > 0 and m > n > 0.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct SurfaceSpec {
+    /// l₀ of the surfaces (37)/(60).
     pub l0: Positive,
+    /// l₁ of the surfaces (37)/(60).
     pub l1: Positive,
+    /// l₂ of the surfaces (37)/(60).
     pub l2: Positive,
+    /// m of the exponent n/m (odd integers in the paper).
     pub m: Positive,
+    /// n of the exponent n/m.
     pub n: Positive,
 }
 
@@ -432,11 +438,14 @@ impl LoopCheck for SurfaceSpec {
 /// (63) are for the gain audit).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct ReachingSpec {
+    /// λ₁ of the reaching laws (38)/(61).
     pub lambda1: Positive,
+    /// λ₂ of the reaching laws (38)/(61).
     pub lambda2: Positive,
+    /// λ₃ of the reaching laws (38)/(61).
     pub lambda3: Positive,
+    /// λ₄ of the reaching laws (38)/(61).
     pub lambda4: Positive,
 }
 
@@ -461,10 +470,12 @@ impl LoopCheck for ReachingSpec {
 /// One loop of the conventional SMC: K (1/s), ρ and φ, all > 0.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct SmcLoopSpec {
+    /// Linear gain k of the surface feedback.
     pub k: Positive,
+    /// Switching gain ρ.
     pub rho: Positive,
+    /// Boundary-layer width φ of the saturated switching term.
     pub phi: Positive,
 }
 
@@ -524,7 +535,6 @@ pub enum ControllerSpec {
 /// Bounds used by the gain audit (Theorems 1–4); they do not affect the run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct BoundsSpec {
     /// d̄_Ω ≥ ‖d_Ω‖, rad/s.
     pub d_omega_radps: NonNegative,
@@ -545,7 +555,6 @@ pub struct BoundsSpec {
 /// Metric settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
 pub struct MetricsSpec {
     /// Tracking band for the settling time, deg.
     pub settle_band_deg: Positive,
