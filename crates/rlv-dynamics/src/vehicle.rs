@@ -172,10 +172,14 @@ impl Vehicle {
             }
         }
         let inertia = inertia_matrix(&f.inertia).map_err(|e| bad("inertia", e.to_string()))?;
-        if !(f.surface_limit_deg > 0.0 && f.surface_limit_deg <= 90.0) {
+        // The same bound as a scenario's override: beyond 45° the aerodynamic data do not apply.
+        if !(f.surface_limit_deg > 0.0 && f.surface_limit_deg <= 45.0) {
             return Err(bad(
                 "surface_limit_deg",
-                format!("{} must be in (0, 90]", f.surface_limit_deg),
+                format!(
+                    "{} must be in (0, 45] deg (beyond 45° the aerodynamic data do not apply)",
+                    f.surface_limit_deg
+                ),
             ));
         }
         for m in &f.modes {

@@ -134,6 +134,11 @@ fn invalid_vehicles_are_named_errors() {
             "surface_limit_deg: 0.0",
             "surface_limit_deg",
         ),
+        (
+            "surface_limit_deg: 20.0",
+            "surface_limit_deg: 60.0",
+            "(0, 45] deg",
+        ),
         ("mass: 9375.0", "mass: 9375.0, wingspan: 3.0", "wingspan"),
     ];
     for (from, to, needle) in cases {
