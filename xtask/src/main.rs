@@ -6,7 +6,12 @@
 //!   report under `docs/` (or compare a fresh run with what is committed).
 //! - `cargo xtask ci`: every check the project keeps, in one command (what CI runs): formatting,
 //!   clippy with warnings denied, the documentation with warnings denied, the block crates
-//!   without their default features, the test suite, and both generators in `--check` mode.
+//!   without their default features, the test suite, both generators in `--check` mode, and
+//!   `package`.
+//! - `cargo xtask package [--update-lock]`: package every published crate (each verified by a
+//!   build from its own tarball), then build and run `examples/outside-plant`, a crate outside
+//!   the workspace, against the unpacked packages (see docs/packaging.md). `--update-lock`
+//!   lets cargo rewrite the example's `Cargo.lock` instead of requiring it to be current.
 //!
 //! Arguments are parsed by `clap`: `--help` and `--version` work for every task, and an
 //! unknown flag or an extra argument is an error (a mistyped `--check` must not regenerate).
@@ -41,8 +46,19 @@ enum Task {
     /// docs/figures/ (and out/reproduction/).
     Reproduce(Mode),
     /// Run every check: fmt, clippy, doc, the block crates without serde, the tests, and
-    /// `gen-aero --check` and `reproduce --check`.
+    /// `gen-aero --check` and `reproduce --check`, and `package`.
     Ci,
+    /// Package the published crates, then build and run examples/outside-plant against them.
+    Package(PackageMode),
+}
+
+/// How `package` treats the outside example's lock file.
+#[derive(Debug, PartialEq, Eq, Args)]
+struct PackageMode {
+    /// Let cargo rewrite examples/outside-plant/Cargo.lock (after a dependency change) instead
+    /// of failing when it is not current.
+    #[arg(long)]
+    update_lock: bool,
 }
 
 /// Write, or check.
@@ -58,6 +74,7 @@ fn main() -> Result<()> {
         Task::GenAero(m) => gen_aero(m.check),
         Task::Reproduce(m) => reproduce::run(&root(), m.check),
         Task::Ci => ci(),
+        Task::Package(m) => package(m.update_lock),
     }
 }
 
@@ -115,7 +132,99 @@ fn ci() -> Result<()> {
     println!("== generated aerodynamic database");
     gen_aero(true)?;
     println!("== reproduction");
-    reproduce::run(&root(), true)
+    reproduce::run(&root(), true)?;
+    package(false)
+}
+
+/// The workspace packages that are not published.
+const UNPUBLISHED: [&str; 2] = ["xtask", "workspace-tests"];
+
+/// The crates the outside example depends on, as a user from crates.io would.
+const OUTSIDE_DEPENDENCIES: [&str; 5] = [
+    "cascade-core",
+    "cascade-sim",
+    "sm-observers",
+    "sm-filters",
+    "st-control",
+];
+
+/// The manifest of the crate outside the workspace.
+const OUTSIDE_EXAMPLE: &str = "examples/outside-plant/Cargo.toml";
+
+/// Packages every published crate (`cargo package` verifies each by building it from its
+/// tarball), then runs the outside example with its crates.io dependencies patched to the
+/// unpacked packages in `<target-dir>/package/`, so it sees only what a download would contain.
+fn package(update_lock: bool) -> Result<()> {
+    // A working tree with uncommitted changes is packaged as it is: CI checks the contents.
+    let mut args = vec!["package", "--workspace", "--locked", "--allow-dirty"];
+    for p in UNPUBLISHED {
+        args.extend(["--exclude", p]);
+    }
+    run_cargo("packaging", &args, &[])?;
+    let target = target_dir()?;
+    let unpacked = target.join("package");
+    let mut owned = Vec::new();
+    for c in OUTSIDE_DEPENDENCIES {
+        let dir = unpacked.join(format!("{c}-{}", env!("CARGO_PKG_VERSION")));
+        let dir = dir
+            .to_str()
+            .context("the target directory is not valid UTF-8")?;
+        let quoted = serde_json::to_string(dir)?;
+        owned.push(format!("patch.crates-io.{c}.path={quoted}"));
+    }
+    let mut args = vec!["run", "--manifest-path", OUTSIDE_EXAMPLE];
+    if !update_lock {
+        args.push("--locked");
+    }
+    for p in &owned {
+        args.extend(["--config", p.as_str()]);
+    }
+    let target = target
+        .to_str()
+        .context("the target directory is not valid UTF-8")?;
+    run_cargo("outside example", &args, &[("CARGO_TARGET_DIR", target)])
+}
+
+/// Runs cargo with `args` at the workspace root, failing with `what` if it fails.
+fn run_cargo(what: &str, args: &[&str], env: &[(&str, &str)]) -> Result<()> {
+    println!("== {what}: cargo {}", args.join(" "));
+    let status = std::process::Command::new(env!("CARGO"))
+        .args(args)
+        .envs(env.iter().copied())
+        .current_dir(root())
+        .status()
+        .with_context(|| format!("starting cargo for {what}"))?;
+    if !status.success() {
+        bail!("{what} failed: cargo {}", args.join(" "));
+    }
+    Ok(())
+}
+
+/// The workspace's target directory (`CARGO_TARGET_DIR` or `target/`), where `cargo package`
+/// leaves the packages.
+fn target_dir() -> Result<PathBuf> {
+    let out = std::process::Command::new(env!("CARGO"))
+        .args([
+            "metadata",
+            "--format-version",
+            "1",
+            "--no-deps",
+            "--offline",
+        ])
+        .current_dir(root())
+        .output()
+        .context("starting cargo metadata")?;
+    if !out.status.success() {
+        bail!(
+            "cargo metadata failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let meta: serde_json::Value = serde_json::from_slice(&out.stdout)?;
+    meta["target_directory"]
+        .as_str()
+        .map(PathBuf::from)
+        .context("cargo metadata gives no target_directory")
 }
 
 /// The workspace root.
@@ -173,6 +282,18 @@ mod tests {
             parse(&["gen-aero", "--check"]),
             Ok(Task::GenAero(Mode { check: true }))
         );
+        assert_eq!(
+            parse(&["package"]),
+            Ok(Task::Package(PackageMode { update_lock: false }))
+        );
+        assert_eq!(
+            parse(&["package", "--update-lock"]),
+            Ok(Task::Package(PackageMode { update_lock: true }))
+        );
+        assert_eq!(
+            parse(&["package", "--check"]),
+            Err(ErrorKind::UnknownArgument)
+        );
     }
 
     /// A mistyped flag must not fall back to writing the docs.
@@ -202,7 +323,7 @@ mod tests {
 
     #[test]
     fn help_and_version_for_every_task() {
-        for task in [&[][..], &["reproduce"], &["gen-aero"]] {
+        for task in [&[][..], &["reproduce"], &["gen-aero"], &["package"]] {
             for (flag, kind) in [
                 ("--help", ErrorKind::DisplayHelp),
                 ("--version", ErrorKind::DisplayVersion),
