@@ -204,7 +204,18 @@ fn controller() -> Result<SuperTwistingCascade<IntegralSlidingFilter>, Box<dyn s
     })
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// Prints the error (not its debug form) and fails the process when the run fails.
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let inertia = Mat3::new(12.0, 0.3, -0.2, 0.3, 15.0, 0.1, -0.2, 0.1, 9.0);
     let plant = RigidSpacecraft::new(inertia).ok_or("the inertia matrix is singular")?;
     let parts = ClosedLoop {
@@ -242,7 +253,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err(stop.to_string().into());
     }
     println!("largest |E| over the last second: {worst_late:.2e} rad (tolerance {TOLERANCE:.0e})");
-    if !(worst_late < TOLERANCE) || !(estimate_error < ESTIMATE_TOLERANCE) {
+    // Written so that a NaN error counts as not converged.
+    let converged = worst_late < TOLERANCE && estimate_error < ESTIMATE_TOLERANCE;
+    if !converged {
         return Err(format!(
             "did not converge: |E| = {worst_late:.2e} rad, |d̂_w − d_w| = {estimate_error:.2e}"
         )
