@@ -45,11 +45,14 @@ enum Task {
     /// Run the reproduction scenarios and write docs/reproduction.md, docs/data/ and
     /// docs/figures/ (and out/reproduction/).
     Reproduce(Mode),
-    /// Run every check: fmt, clippy, doc, the block crates without serde, the tests, and
-    /// `gen-aero --check` and `reproduce --check`, and `package`.
+    /// Run every check: fmt, clippy, doc, the block crates without serde, the tests,
+    /// `gen-aero --check` and `reproduce --check`, `package`, and `msrv`.
     Ci,
     /// Package the published crates, then build and run examples/outside-plant against them.
     Package(PackageMode),
+    /// Build the published crates with the stated minimum Rust version (installed with rustup
+    /// when it can be; skipped, with a message, when it cannot).
+    Msrv,
 }
 
 /// How `package` treats the outside example's lock file.
@@ -74,6 +77,7 @@ fn main() -> Result<()> {
         Task::GenAero(m) => gen_aero(m.check),
         Task::Reproduce(m) => reproduce::run(&root(), m.check),
         Task::Ci => ci(),
+        Task::Msrv => msrv(),
         Task::Package(m) => package(m.update_lock),
     }
 }
@@ -133,7 +137,46 @@ fn ci() -> Result<()> {
     gen_aero(true)?;
     println!("== reproduction");
     reproduce::run(&root(), true)?;
-    package(false)
+    package(false)?;
+    msrv()
+}
+
+/// Builds the published crates' libraries with the toolchain named by the workspace's
+/// `rust-version`. The toolchain comes from rustup; where rustup or the toolchain cannot be had,
+/// the build is skipped and says so (the lock-file test in `tests/workspace.rs` still checks that
+/// the stated version is the oldest the dependencies accept).
+fn msrv() -> Result<()> {
+    let version = env!("CARGO_PKG_RUST_VERSION");
+    println!("== minimum supported Rust version {version}");
+    let install = std::process::Command::new("rustup")
+        .args(["toolchain", "install", version, "--profile", "minimal"])
+        .status();
+    match install {
+        Ok(s) if s.success() => {}
+        Ok(_) | Err(_) => {
+            println!("skipped: the {version} toolchain cannot be installed with rustup here");
+            return Ok(());
+        }
+    }
+    let mut args = vec!["run", version, "cargo", "check", "--locked", "--workspace"];
+    for p in UNPUBLISHED {
+        args.extend(["--exclude", p]);
+    }
+    let target = target_dir()?.join("msrv");
+    println!("== rustup {}", args.join(" "));
+    let status = std::process::Command::new("rustup")
+        .args(&args)
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("CARGO")
+        .env_remove("RUSTC")
+        .env("CARGO_TARGET_DIR", target)
+        .current_dir(root())
+        .status()
+        .context("starting rustup")?;
+    if !status.success() {
+        bail!("the published crates do not build with Rust {version}, the stated rust-version");
+    }
+    Ok(())
 }
 
 /// The workspace packages that are not published.
