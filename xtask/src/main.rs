@@ -148,9 +148,19 @@ fn ci() -> Result<()> {
 fn msrv() -> Result<()> {
     let version = env!("CARGO_PKG_RUST_VERSION");
     println!("== minimum supported Rust version {version}");
-    let install = std::process::Command::new("rustup")
-        .args(["toolchain", "install", version, "--profile", "minimal"])
-        .status();
+    // Bounded: where the toolchain server cannot be reached, the install gives up in 5 minutes
+    // instead of holding CI.
+    let install_args = ["toolchain", "install", version, "--profile", "minimal"];
+    let install = std::process::Command::new("timeout")
+        .arg("300")
+        .arg("rustup")
+        .args(install_args)
+        .status()
+        .or_else(|_| {
+            std::process::Command::new("rustup")
+                .args(install_args)
+                .status()
+        });
     match install {
         Ok(s) if s.success() => {}
         Ok(_) | Err(_) => {
