@@ -122,16 +122,7 @@ fn ci() -> Result<()> {
         ("tests", vec!["test", "--workspace", "--locked"], &[]),
     ];
     for (what, args, env) in steps {
-        println!("== {what}: cargo {}", args.join(" "));
-        let status = std::process::Command::new(env!("CARGO"))
-            .args(&args)
-            .envs(env.iter().copied())
-            .current_dir(root())
-            .status()
-            .with_context(|| format!("starting cargo for {what}"))?;
-        if !status.success() {
-            bail!("{what} failed: cargo {}", args.join(" "));
-        }
+        run_cargo(what, &args, env)?;
     }
     println!("== generated aerodynamic database");
     gen_aero(true)?;
