@@ -98,15 +98,16 @@ fn internal_dependencies() -> Vec<(String, Vec<String>)> {
         .collect()
 }
 
-/// The crates that know nothing of the vehicle: the contract, the devices, the engine and the
-/// blocks.
-const GENERIC: [&str; 6] = [
+/// The crates that know nothing of the vehicle: the contract, the devices, the engine, the
+/// blocks and the plotter.
+const GENERIC: [&str; 7] = [
     "cascade-core",
     "cascade-devices",
     "cascade-sim",
     "sm-observers",
     "sm-filters",
     "st-control",
+    "svg-figures",
 ];
 
 #[test]
@@ -311,7 +312,7 @@ fn the_msrv_computation_sees_the_dependencies() {
 }
 
 /// Category slugs of crates.io that the packages may use (a subset of crates.io's list).
-const CATEGORIES: [&str; 7] = [
+const CATEGORIES: [&str; 8] = [
     "aerospace",
     "aerospace::simulation",
     "command-line-utilities",
@@ -319,13 +320,14 @@ const CATEGORIES: [&str; 7] = [
     "science",
     "science::robotics",
     "simulation",
+    "visualization",
 ];
 
 #[test]
 fn every_published_crate_has_complete_package_metadata() {
     let meta = full_metadata();
     let ids = published(&meta);
-    assert_eq!(ids.len(), 9, "the nine crates under crates/ are published");
+    assert_eq!(ids.len(), 10, "the ten crates under crates/ are published");
     let mut problems = Vec::new();
     for p in meta["packages"].as_array().expect("packages") {
         if !ids.contains(&p["id"].as_str().unwrap_or_default()) {

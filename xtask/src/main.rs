@@ -31,8 +31,8 @@ use clap::{Args, Parser, Subcommand};
 
 mod bench;
 mod fuzz;
+mod png;
 mod reproduce;
-mod svg;
 
 /// The project's automation.
 #[derive(Debug, Parser)]
@@ -309,7 +309,10 @@ fn package(update_lock: bool) -> Result<()> {
         args.extend(["--exclude", p]);
     }
     remove_stale_unpacks()?;
-    run_cargo("packaging", &args, &[])?;
+    // The packages are verified and the outside example built in the dev profile of a
+    // published manifest (no workspace profile applies): without debug information, which
+    // only costs compile time here.
+    run_cargo("packaging", &args, &[NO_DEBUG_INFO])?;
     let target = target_dir()?;
     let unpacked = target.join("package");
     let mut owned = Vec::new();
@@ -331,8 +334,15 @@ fn package(update_lock: bool) -> Result<()> {
     let target = target
         .to_str()
         .context("the target directory is not valid UTF-8")?;
-    run_cargo("outside example", &args, &[("CARGO_TARGET_DIR", target)])
+    run_cargo(
+        "outside example",
+        &args,
+        &[("CARGO_TARGET_DIR", target), NO_DEBUG_INFO],
+    )
 }
+
+/// Builds of the published packages carry no debug information (compile time).
+const NO_DEBUG_INFO: (&str, &str) = ("CARGO_PROFILE_DEV_DEBUG", "false");
 
 /// Removes earlier unpacked copies of this workspace's own packages from Cargo's source cache.
 ///

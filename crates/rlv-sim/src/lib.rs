@@ -68,6 +68,7 @@
 pub mod audit;
 pub mod blocks;
 pub mod budget;
+pub mod campaign;
 pub mod claims;
 pub mod domain;
 pub mod files;

@@ -224,7 +224,13 @@ fn has_line_column(stderr: &str, file: &str) -> bool {
 #[test]
 fn every_shipped_scenario_is_valid() {
     let mut files = vec![];
-    for dir in ["scenarios", "scenarios/gain-study"] {
+    // `check` takes scenarios and campaigns alike.
+    for dir in [
+        "scenarios",
+        "scenarios/gain-study",
+        "scenarios/realistic",
+        "scenarios/campaigns",
+    ] {
         for e in std::fs::read_dir(root().join(dir)).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "ron") {

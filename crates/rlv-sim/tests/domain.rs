@@ -355,7 +355,9 @@ fn every_committed_scenario_loads_on_the_grid() {
             let p = entry.unwrap().path();
             if p.is_dir() {
                 ron_files(&p, out);
-            } else if p.extension().is_some_and(|e| e == "ron") {
+            } else if p.extension().is_some_and(|e| e == "ron")
+                && !rlv_sim::campaign::is_campaign_text(&std::fs::read_to_string(&p).unwrap())
+            {
                 out.push(p);
             }
         }

@@ -10,10 +10,10 @@
 use std::path::Path;
 
 use anyhow::{bail, ensure, Result};
+use svg_figures::{render, Figure, Panel, Scale, Series, Trace};
 
 use super::report::{ms, plain};
 use super::runs::{Columns, Envelope, Envelopes, Run, Runs, FULL_RATE_S};
-use crate::svg::{render, Figure, Panel, Scale, Series, Trace};
 
 /// Every figure written, by file stem (`docs/figures/<stem>.svg`), in report order.
 pub const FIGURES: [&str; 10] = [
@@ -119,7 +119,7 @@ pub fn write(root: &Path, runs: &Runs) -> Result<()> {
         let svg = render(&figure(stem, &src)?);
         std::fs::write(dir.join(format!("{stem}.svg")), &svg)?;
         if README_PNG.contains(&stem) {
-            crate::svg::to_png(&svg, &dir.join(format!("{stem}.png")))?;
+            crate::png::to_png(&svg, &dir.join(format!("{stem}.png")))?;
         }
     }
     Ok(())
@@ -458,8 +458,8 @@ mod tests {
 
     use super::*;
     use crate::reproduce::runs::{DERIVED, ENVELOPE_BINS};
-    use crate::svg::layout;
     use rlv_sim::output::COLUMNS;
+    use svg_figures::layout;
 
     /// Envelopes of every channel over 40 s at 1 ms: a 65 Hz sine of amplitude `a` on every
     /// channel.

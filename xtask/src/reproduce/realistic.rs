@@ -491,8 +491,8 @@ const TRACKED: [(&str, &str, &str, bool); 3] = [
 const STUDY_COLORS: [&str; 4] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f"];
 
 /// The figure `stem` of [`FIGURES`].
-pub fn figure(stem: &str, runs: &Runs, section: &Section) -> Result<crate::svg::Figure> {
-    use crate::svg::{Figure, Panel, Scale, Series, Trace};
+pub fn figure(stem: &str, runs: &Runs, section: &Section) -> Result<svg_figures::Figure> {
+    use svg_figures::{Figure, Panel, Scale, Series, Trace};
     let deg = 180.0 / std::f64::consts::PI;
     match stem {
         "realistic-tracking" => {
@@ -585,7 +585,7 @@ pub fn write_figures(root: &std::path::Path, runs: &Runs, section: &Section) -> 
     let dir = root.join("docs/figures");
     std::fs::create_dir_all(&dir)?;
     for stem in FIGURES {
-        let svg = crate::svg::render(&figure(stem, runs, section)?);
+        let svg = svg_figures::render(&figure(stem, runs, section)?);
         std::fs::write(dir.join(format!("{stem}.svg")), svg)?;
     }
     Ok(())

@@ -117,12 +117,23 @@ impl Scenario {
 
     /// The plant: vehicle, aero data, environment, actuation and the true-plant perturbations.
     fn plant(&self, file: &str, base: &Path, timing: &Timing) -> Result<RlvPlant, ScenarioError> {
-        let vehicle = self.vehicle(file, base)?;
+        let mut vehicle = self.vehicle(file, base)?;
+        self.check_scales(file)?;
+        // The modes' scales act on the truth only (no block models the modes); at 1 they
+        // leave every bit as it was.
+        let d = &self.disturbances;
+        for (mode, (f, z)) in vehicle
+            .modes
+            .iter_mut()
+            .zip(d.mode_frequency_scale.iter().zip(&d.mode_damping_scale))
+        {
+            mode.frequency *= f.get();
+            mode.damping *= z.get();
+        }
         let allocator = self.allocator(&vehicle);
         let actuators = self.actuators(file, &allocator, timing)?;
         let atmosphere = self.atmosphere(file)?;
         let speed_of_sound = self.speed_of_sound(file)?;
-        self.check_scales(file)?;
         RlvPlant::builder(vehicle, self.aero(file, base)?)
             .atmosphere(atmosphere)
             .speed_of_sound(speed_of_sound)
@@ -216,7 +227,7 @@ impl Scenario {
     fn check_scales(&self, file: &str) -> Result<(), ScenarioError> {
         let (lo, hi) = rlv_dynamics::PERTURBATION_SCALE_RANGE;
         let d = &self.disturbances;
-        let lists: [(&'static str, &[super::values::Positive], &[&str]); 2] = [
+        let lists: [(&'static str, &[super::values::Positive], &[&str]); 4] = [
             (
                 "disturbances.inertia_scale",
                 &d.inertia_scale,
@@ -226,6 +237,16 @@ impl Scenario {
                 "disturbances.aero_scale",
                 &d.aero_scale,
                 &["C_L", "C_D", "C_Y", "C_l", "C_m", "C_n"],
+            ),
+            (
+                "disturbances.mode_frequency_scale",
+                &d.mode_frequency_scale,
+                &["omega_f1", "omega_f2", "omega_f3"],
+            ),
+            (
+                "disturbances.mode_damping_scale",
+                &d.mode_damping_scale,
+                &["xi_1", "xi_2", "xi_3"],
             ),
         ];
         for (field, values, names) in lists {

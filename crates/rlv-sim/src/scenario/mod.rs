@@ -20,12 +20,14 @@ use rlv_aero::ron_text;
 mod build;
 mod commands;
 mod error;
+mod overrides;
 mod schema;
 mod values;
 
 pub use build::Built;
 pub use commands::SineCommands;
 pub use error::ScenarioError;
+pub use overrides::{FieldPath, OverrideError};
 pub use schema::{
     ActuationSpec, ActuatorDynamicsSpec, AeroSource, AtmosphereSpec, AttitudeSensorSpec,
     BoundsSpec, CommandSpec, ControllerSpec, DevicesSpec, DisturbanceSpec, FilterSchemeSpec,

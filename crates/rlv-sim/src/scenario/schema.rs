@@ -355,6 +355,13 @@ pub struct DisturbanceSpec {
     /// Scales of the true [C_L, C_D, C_Y, C_l, C_m, C_n].
     #[serde(default = "unit6")]
     pub aero_scale: [Positive; 6],
+    /// Scales of the elastic modes' natural frequencies ω_f1..3 of Eq. (1) (default 1). The
+    /// controllers and observers do not model the modes, so these change the truth only.
+    #[serde(default = "unit3")]
+    pub mode_frequency_scale: [Positive; 3],
+    /// Scales of the modes' damping ratios ξ_1..3 (default 1).
+    #[serde(default = "unit3")]
+    pub mode_damping_scale: [Positive; 3],
 }
 
 fn unit3() -> [Positive; 3] {

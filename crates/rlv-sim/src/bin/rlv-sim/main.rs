@@ -5,6 +5,12 @@
 //!                                    write DIR/trajectory.csv (or .parquet, or both) and
 //!                                    DIR/summary.json
 //! rlv-sim check SCENARIO [--allow-large]   validate, estimate the cost, print the audit
+//! rlv-sim check CAMPAIGN               validate every design, path and pattern; the cost
+//! rlv-sim campaign CAMPAIGN --out DIR [--jobs K] [--runs N]
+//!                                    run a Monte Carlo campaign into DIR
+//! rlv-sim campaign report DIR          write DIR/report/report.md and its figures
+//! rlv-sim campaign rerun DIR --run N [--design NAME] [--campaign FILE]
+//!                                    run one run again, full rate, and compare with its row
 //! ```
 //!
 //! Exit codes: 0 success; 1 the run stopped early (its files are still written); 2 bad usage,
@@ -20,6 +26,8 @@
 //! `run` writes its files to hidden temporary files beside their final names and renames them
 //! when complete; it removes the outputs of an earlier run first. A trajectory that could not
 //! be written whole (a full disk) is not kept, and `summary.json` says why.
+
+mod campaign;
 
 use std::fmt;
 use std::io::{self, IsTerminal, Write};
@@ -62,14 +70,17 @@ enum Command {
         #[arg(long)]
         allow_large: bool,
     },
-    /// Validate a scenario, estimate its cost and print the gain audit of Theorems 1–4.
+    /// Validate a scenario (estimate its cost, print the gain audit of Theorems 1–4) or a
+    /// campaign (every design, dispersion path and metric pattern; the cost).
     Check {
-        /// The scenario file (RON).
+        /// The scenario or campaign file (RON).
         scenario: PathBuf,
         /// Accept a scenario above the size limits.
         #[arg(long)]
         allow_large: bool,
     },
+    /// Run a Monte Carlo campaign (or report on one, or rerun one of its runs).
+    Campaign(campaign::CampaignArgs),
 }
 
 fn main() -> ExitCode {
@@ -103,7 +114,11 @@ fn dispatch(cli: &Cli, console: &mut Console) -> u8 {
         Command::Check {
             scenario,
             allow_large,
-        } => check(scenario, *allow_large, console),
+        } => match campaign::is_campaign_file(scenario) {
+            true => campaign::check(scenario, console),
+            false => check(scenario, *allow_large, console),
+        },
+        Command::Campaign(args) => campaign::dispatch(args, console),
     };
     result.unwrap_or_else(|e| {
         console.err(format_args!("error: {e:#}\n"));
@@ -131,16 +146,16 @@ impl fmt::Display for Stream {
 /// After a stream failed, nothing more is written to it; [`Console::finish`] turns the first
 /// failure into the exit code.
 #[derive(Default)]
-struct Console {
+pub(crate) struct Console {
     failed: [Option<io::Error>; 2],
 }
 
 impl Console {
-    fn out(&mut self, text: fmt::Arguments) {
+    pub(crate) fn out(&mut self, text: fmt::Arguments) {
         let _ = self.write(Stream::Out, text);
     }
 
-    fn err(&mut self, text: fmt::Arguments) {
+    pub(crate) fn err(&mut self, text: fmt::Arguments) {
         let _ = self.write(Stream::Err, text);
     }
 
@@ -241,11 +256,11 @@ impl Probe<State, RlvInput> for Progress {
 
 /// SIGINT and SIGTERM, caught: the run ends at the next sample with its files written.
 #[derive(Clone, Default)]
-struct Interrupts(Arc<AtomicUsize>);
+pub(crate) struct Interrupts(Arc<AtomicUsize>);
 
 impl Interrupts {
     /// Catches SIGINT and SIGTERM from now on (the flag holds the last signal's number).
-    fn register() -> io::Result<Self> {
+    pub(crate) fn register() -> io::Result<Self> {
         let flag = Self::default();
         for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
             signal_hook::flag::register_usize(signal, Arc::clone(&flag.0), signal as usize)?;
@@ -254,7 +269,7 @@ impl Interrupts {
     }
 
     /// The signal caught, if any.
-    fn caught(&self) -> Option<usize> {
+    pub(crate) fn caught(&self) -> Option<usize> {
         Some(self.0.load(Ordering::Relaxed)).filter(|&s| s != 0)
     }
 }
@@ -270,7 +285,7 @@ impl Probe<State, RlvInput> for Interrupts {
 }
 
 /// The signal's name and the exit code for it (128 + its number).
-fn signal_name(signal: usize) -> (&'static str, u8) {
+pub(crate) fn signal_name(signal: usize) -> (&'static str, u8) {
     let name = match signal as i32 {
         signal_hook::consts::SIGINT => "SIGINT",
         signal_hook::consts::SIGTERM => "SIGTERM",

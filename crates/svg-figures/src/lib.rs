@@ -1,11 +1,46 @@
-//! A small SVG plotter for the reproduction's figures: a grid of panels sharing the time axis,
-//! one legend per figure, lines and min/max bands, linear and logarithmic y axes.
+//! Deterministic SVG figures: a grid of panels sharing one x axis, one legend per figure,
+//! lines, min/max bands, point markers (scatter plots) and step outlines (histograms), linear
+//! and logarithmic y axes.
 //!
-//! It writes SVG text with fixed-precision numbers and nothing that depends on the machine
-//! (no fonts are measured, no clock is read, no hash map is iterated), so the same figure gives
-//! the same bytes on every run. The layout is computed first ([`layout`]) and then drawn, so
-//! that the placement of the legend can be tested without parsing SVG. Why the project keeps
-//! this plotter rather than a plotting library: `docs/design-notes.md`, "Figures".
+//! One job: turn numbers into SVG text that is the same, byte for byte, on every machine. It
+//! writes fixed-precision numbers and nothing that depends on the machine (no fonts are
+//! measured, no clock is read, no hash map is iterated), so the same [`Figure`] gives the same
+//! bytes on every run and a figure committed to a repository can be checked by regenerating it.
+//!
+//! What it does not do: no data reduction (the caller decimates or bins), no axis inference
+//! beyond the y range (the x range is given), no text measurement (label widths are bounded
+//! by a per-character estimate), no interactivity.
+//!
+//! Key design decision: the layout is computed first ([`layout`]) and then drawn ([`render`]),
+//! so that the placement of the legend and the panels can be tested without parsing SVG. Ticks
+//! are "nice" steps of 1, 2 or 5 × 10^k computed as integer multiples ([`linear_ticks`]), so
+//! zero is exactly zero and an end that is a multiple gets its tick. Why the project keeps this
+//! plotter rather than a plotting library: `docs/design-notes.md`, "Figures".
+//!
+//! # Example
+//!
+//! ```
+//! use svg_figures::{render, Figure, Panel, Series, Trace};
+//!
+//! let fig = Figure {
+//!     title: "A ramp".into(),
+//!     subtitle: None,
+//!     xlabel: "t (s)".into(),
+//!     x_range: (0.0, 2.0),
+//!     columns: 1,
+//!     panels: vec![Panel::new(
+//!         "y",
+//!         vec![Series {
+//!             label: "ramp".into(),
+//!             color: "#1f77b4",
+//!             dashed: false,
+//!             trace: Trace::Line { x: vec![0.0, 2.0], y: vec![0.0, 1.0] },
+//!         }],
+//!     )],
+//! };
+//! let svg = render(&fig);
+//! assert!(svg.starts_with("<svg") && svg == render(&fig));
+//! ```
 
 use std::fmt::Write;
 
@@ -13,13 +48,41 @@ use std::fmt::Write;
 #[derive(Debug, Clone)]
 pub enum Trace {
     /// A line through the points (x, y); a non-finite value breaks it.
-    Line { x: Vec<f64>, y: Vec<f64> },
+    Line {
+        /// Abscissae, in the figure's x units.
+        x: Vec<f64>,
+        /// Ordinates, one per abscissa (extra values of the longer vector are ignored).
+        y: Vec<f64>,
+    },
     /// A min/max envelope per column at x: filled between `lo` and `hi`, outlined. Where a
     /// column holds one sample (`lo == hi`) the band is a line; a non-finite value breaks it.
     Band {
+        /// Abscissae of the columns.
         x: Vec<f64>,
+        /// Lower bound per column.
         lo: Vec<f64>,
+        /// Upper bound per column.
         hi: Vec<f64>,
+    },
+    /// A marker (a small filled circle) at each point (x, y): a scatter plot. A point with a
+    /// non-finite coordinate is not drawn.
+    Points {
+        /// Abscissae.
+        x: Vec<f64>,
+        /// Ordinates, one per abscissa.
+        y: Vec<f64>,
+    },
+    /// A histogram's step outline: bin `i` spans `edges[i]..edges[i + 1]` at height
+    /// `counts[i]`, drawn from the zero baseline up and back down (so the y range includes 0);
+    /// `filled` shades the area under it. `edges` has one more element than `counts` (extra
+    /// values are ignored); a non-finite value breaks the outline.
+    Steps {
+        /// Bin edges, increasing, `counts.len() + 1` of them.
+        edges: Vec<f64>,
+        /// Height of each bin (a count, or a density).
+        counts: Vec<f64>,
+        /// Whether the area under the outline is shaded.
+        filled: bool,
     },
 }
 
@@ -27,7 +90,13 @@ impl Trace {
     /// The points as (x, lower, upper).
     fn points(&self) -> Vec<(f64, f64, f64)> {
         match self {
-            Trace::Line { x, y } => x.iter().zip(y).map(|(x, y)| (*x, *y, *y)).collect(),
+            Trace::Line { x, y } | Trace::Points { x, y } => {
+                x.iter().zip(y).map(|(x, y)| (*x, *y, *y)).collect()
+            }
+            Trace::Steps { edges, counts, .. } => step_outline(edges, counts)
+                .into_iter()
+                .map(|(x, y)| (x, y, y))
+                .collect(),
             Trace::Band { x, lo, hi } => x
                 .iter()
                 .zip(lo.iter().zip(hi))
@@ -37,19 +106,40 @@ impl Trace {
     }
 }
 
+/// The outline of a histogram: from (e₀, 0) up to the first bin's height, across every bin,
+/// and down to (eₙ, 0) at the last edge; empty without a complete bin.
+fn step_outline(edges: &[f64], counts: &[f64]) -> Vec<(f64, f64)> {
+    let bins = counts.len().min(edges.len().saturating_sub(1));
+    if bins == 0 {
+        return Vec::new();
+    }
+    let mut out = Vec::with_capacity(2 * bins + 2);
+    out.push((edges[0], 0.0));
+    for (w, c) in edges.windows(2).zip(counts) {
+        out.push((w[0], *c));
+        out.push((w[1], *c));
+    }
+    out.push((edges[bins], 0.0));
+    out
+}
+
 /// One series of a panel.
 #[derive(Debug, Clone)]
 pub struct Series {
     /// The legend entry; series of one figure with the same label share one entry.
     pub label: String,
+    /// An SVG colour, e.g. `"#1f77b4"`.
     pub color: &'static str,
+    /// Whether a line (and its legend swatch) is dashed.
     pub dashed: bool,
+    /// What the series draws.
     pub trace: Trace,
 }
 
 /// The scale of a panel's y axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scale {
+    /// Linear, with "nice" ticks ([`linear_ticks`]).
     Linear,
     /// Logarithmic, in whole decades; values ≤ 0 are not drawn.
     Log,
@@ -60,11 +150,13 @@ pub enum Scale {
 pub struct Panel {
     /// A heading above the panel's plot area (for panels told apart by more than the y label).
     pub title: Option<String>,
+    /// The y axis label, drawn rotated left of the plot area.
     pub ylabel: String,
     /// Drawn last to first, so that the first (the quantity the panel is about) is on top.
     pub series: Vec<Series>,
     /// Fix the y-range to the data with x ≥ this value (earlier points are clipped).
     pub range_from_x: Option<f64>,
+    /// The y axis scale.
     pub scale: Scale,
 }
 
@@ -84,14 +176,18 @@ impl Panel {
 /// One figure: panels laid out row by row in `columns` columns, sharing the x range.
 #[derive(Debug, Clone)]
 pub struct Figure {
+    /// The heading, centred at the top.
     pub title: String,
     /// A second line under the title (how the data were sampled and decimated).
     pub subtitle: Option<String>,
+    /// The x axis label, under the bottom row of panels.
     pub xlabel: String,
     /// The x axis of every panel, from, to (both ends get a tick when they are multiples of
     /// the tick step).
     pub x_range: (f64, f64),
+    /// Panels per row (0 is taken as 1).
     pub columns: usize,
+    /// The panels, row by row.
     pub panels: Vec<Panel>,
 }
 
@@ -118,17 +214,22 @@ const SWATCH: f64 = 24.0;
 const SWATCH_GAP: f64 = 6.0;
 const ENTRY_GAP: f64 = 22.0;
 const LEGEND_ROW: f64 = 20.0;
+/// Radius of a point marker, px.
+const MARKER_R: f64 = 2.5;
 
 /// An axis-aligned rectangle, px.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
+    /// Left edge, px from the figure's left.
     pub x: f64,
+    /// Top edge, px from the figure's top.
     pub y: f64,
+    /// Width, px.
     pub w: f64,
+    /// Height, px.
     pub h: f64,
 }
 
-#[cfg(test)]
 impl Rect {
     /// Whether the two rectangles share interior points.
     pub fn overlaps(&self, o: &Rect) -> bool {
@@ -139,20 +240,30 @@ impl Rect {
 /// One legend entry: its swatch (a line at mid-height of the rectangle) and its text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegendEntry {
+    /// The series label.
     pub label: String,
+    /// The series colour.
     pub color: &'static str,
+    /// Whether the swatch is dashed.
     pub dashed: bool,
+    /// Whether the swatch is a marker (the series are [`Trace::Points`]) rather than a line.
+    pub marker: bool,
+    /// Where the swatch goes.
     pub swatch: Rect,
+    /// Where the text goes (its width estimated, see [`layout`]).
     pub text: Rect,
 }
 
 /// Where everything goes.
 #[derive(Debug, Clone)]
 pub struct Layout {
+    /// The figure's width, px.
     pub width: f64,
+    /// The figure's height, px.
     pub height: f64,
-    /// The legend's box (`None` when every panel has a single series), and its entries.
+    /// The legend's box (`None` when every panel has a single series).
     pub legend: Option<Rect>,
+    /// The legend's entries, in first-seen order.
     pub entries: Vec<LegendEntry>,
     /// The plot area of each panel, in panel order.
     pub plots: Vec<Rect>,
@@ -163,15 +274,19 @@ fn text_width(s: &str) -> f64 {
     s.chars().count() as f64 * CHAR_W
 }
 
-/// The legend's entries: one per distinct (label, colour, dash) in first-seen order, none when
-/// no panel has more than one series (its y label names what it shows).
-fn legend_items(fig: &Figure) -> Vec<(String, &'static str, bool)> {
+/// A legend item: label, colour, dashed, marker.
+type Item = (String, &'static str, bool, bool);
+
+/// The legend's entries: one per distinct (label, colour, dash, marker) in first-seen order,
+/// none when no panel has more than one series (its y label names what it shows).
+fn legend_items(fig: &Figure) -> Vec<Item> {
     if fig.panels.iter().all(|p| p.series.len() <= 1) {
         return Vec::new();
     }
-    let mut items: Vec<(String, &'static str, bool)> = Vec::new();
+    let mut items: Vec<Item> = Vec::new();
     for s in fig.panels.iter().flat_map(|p| &p.series) {
-        let item = (s.label.clone(), s.color, s.dashed);
+        let marker = matches!(s.trace, Trace::Points { .. });
+        let item = (s.label.clone(), s.color, s.dashed, marker);
         if !items.contains(&item) {
             items.push(item);
         }
@@ -214,15 +329,11 @@ pub fn layout(fig: &Figure) -> Layout {
 }
 
 /// The legend's box starting at `top`, and its entries.
-fn legend_box(
-    items: &[(String, &'static str, bool)],
-    top: f64,
-    width: f64,
-) -> (Rect, Vec<LegendEntry>) {
+fn legend_box(items: &[Item], top: f64, width: f64) -> (Rect, Vec<LegendEntry>) {
     let (left, right) = (ML, width - MR);
     let (mut x, mut row) = (left + 8.0, 0.0);
     let mut entries = Vec::new();
-    for (label, color, dashed) in items {
+    for (label, color, dashed, marker) in items {
         let w = SWATCH + SWATCH_GAP + text_width(label);
         if x + w > right - 8.0 && x > left + 8.0 {
             x = left + 8.0;
@@ -233,6 +344,7 @@ fn legend_box(
             label: label.clone(),
             color,
             dashed: *dashed,
+            marker: *marker,
             swatch: Rect {
                 x,
                 y,
@@ -355,6 +467,7 @@ fn trim_zeros(s: &str) -> &str {
 
 // ----- Drawing -----
 
+/// Escapes text for SVG character data.
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -412,6 +525,18 @@ fn draw_legend(s: &mut String, lay: &Layout) {
     );
     for e in &lay.entries {
         let mid = e.swatch.y + e.swatch.h / 2.0;
+        if e.marker {
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{:.1}" cy="{mid:.1}" r="{MARKER_R}" fill="{}"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+                e.swatch.x + e.swatch.w / 2.0,
+                e.color,
+                e.text.x,
+                mid + 4.0,
+                esc(&e.label)
+            );
+            continue;
+        }
         let _ = writeln!(
             s,
             r#"<line x1="{:.1}" y1="{mid:.1}" x2="{:.1}" y2="{mid:.1}" stroke="{}" stroke-width="2.5"{}/><text x="{:.1}" y="{:.1}">{}</text>"#,
@@ -600,8 +725,21 @@ fn runs(ax: &Axes, pts: &[(f64, f64, f64)]) -> Vec<Vec<(f64, f64, f64)>> {
     out
 }
 
+/// Draws a series of markers: one circle per drawable point, in one group.
+fn draw_points(s: &mut String, ax: &Axes, se: &Series, k: usize) {
+    let _ = write!(s, r#"<g fill="{}" clip-path="url(#c{k})">"#, se.color);
+    for (px, py, _) in runs(ax, &se.trace.points()).into_iter().flatten() {
+        let _ = write!(s, r#"<circle cx="{px:.2}" cy="{py:.2}" r="{MARKER_R}"/>"#);
+    }
+    s.push_str("</g>\n");
+}
+
 fn draw_series(s: &mut String, ax: &Axes, se: &Series, k: usize) {
+    if matches!(se.trace, Trace::Points { .. }) {
+        return draw_points(s, ax, se, k);
+    }
     let band = matches!(se.trace, Trace::Band { .. });
+    let shaded = matches!(se.trace, Trace::Steps { filled: true, .. });
     let mut d = String::new();
     for run in runs(ax, &se.trace.points()) {
         for (i, (px, _, ph)) in run.iter().enumerate() {
@@ -616,6 +754,8 @@ fn draw_series(s: &mut String, ax: &Axes, se: &Series, k: usize) {
     }
     let fill = if band {
         format!(r#" fill="{}" fill-opacity="0.3""#, se.color)
+    } else if shaded {
+        format!(r#" fill="{}" fill-opacity="0.2""#, se.color)
     } else {
         r#" fill="none""#.to_owned()
     };
@@ -627,25 +767,6 @@ fn draw_series(s: &mut String, ax: &Axes, se: &Series, k: usize) {
         if band { "0.8" } else { "1.3" },
         dash_attr(se.dashed)
     );
-}
-
-/// Rasterizes an SVG to PNG with an embedded font (DejaVu Sans), so no system font is needed.
-pub fn to_png(svg: &str, path: &std::path::Path) -> anyhow::Result<()> {
-    use resvg::{tiny_skia, usvg};
-    let mut opt = usvg::Options {
-        font_family: "DejaVu Sans".into(),
-        ..usvg::Options::default()
-    };
-    let db = opt.fontdb_mut();
-    db.load_font_data(dejavu::sans::regular().to_vec());
-    db.set_sans_serif_family("DejaVu Sans");
-    let tree = usvg::Tree::from_str(svg, &opt)?;
-    let size = tree.size().to_int_size();
-    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
-        .ok_or_else(|| anyhow::anyhow!("empty image"))?;
-    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
-    pixmap.save_png(path)?;
-    Ok(())
 }
 
 #[cfg(test)]
@@ -845,5 +966,118 @@ mod tests {
         assert_eq!(a, b);
         assert!(!a.contains("NaN") && !a.contains("inf"), "{a}");
         assert!(a.contains(r#"fill-opacity="0.3""#), "the band is filled");
+    }
+
+    /// Ticks over ranges that are not a time axis: (lo, hi) → every label.
+    const ARBITRARY: &[(f64, f64, &[&str])] = &[
+        (
+            20.0,
+            35.0,
+            &["20", "22", "24", "26", "28", "30", "32", "34"],
+        ),
+        (0.37, 0.91, &["0.4", "0.5", "0.6", "0.7", "0.8", "0.9"]),
+        (-7.5, -2.5, &["−7", "−6", "−5", "−4", "−3"]),
+        (
+            123.4,
+            123.9,
+            &["123.4", "123.5", "123.6", "123.7", "123.8", "123.9"],
+        ),
+        (1.0e6, 3.0e6, &["1e6", "1.5e6", "2e6", "2.5e6", "3e6"]),
+    ];
+
+    #[test]
+    fn ticks_over_arbitrary_ranges() {
+        for (lo, hi, want) in ARBITRARY {
+            let got: Vec<String> = linear_ticks(*lo, *hi).into_iter().map(|t| t.1).collect();
+            assert_eq!(got, *want, "ticks over [{lo}, {hi}]");
+        }
+    }
+
+    proptest::proptest! {
+        /// For any range, the ticks lie inside it, increase, are at least three, and have
+        /// distinct labels.
+        #[test]
+        fn ticks_of_any_range_are_inside_increasing_and_distinct(
+            lo in -1.0e7f64..1.0e7,
+            span_exp in -6.0f64..7.0,
+        ) {
+            let hi = lo + 10f64.powf(span_exp);
+            proptest::prop_assume!(hi > lo);
+            let ticks = linear_ticks(lo, hi);
+            let tol = 1e-9 * (hi - lo);
+            proptest::prop_assert!(ticks.len() >= 3, "{:?}", ticks);
+            for w in ticks.windows(2) {
+                proptest::prop_assert!(w[0].0 < w[1].0);
+                proptest::prop_assert_ne!(&w[0].1, &w[1].1);
+            }
+            for (v, _) in &ticks {
+                proptest::prop_assert!(*v >= lo - tol && *v <= hi + tol, "{} in [{}, {}]", v, lo, hi);
+            }
+        }
+    }
+
+    fn scatter_and_histogram() -> Figure {
+        let mut fig = figure(2, &["A", "B"], 2);
+        fig.x_range = (20.0, 35.0);
+        fig.panels[0].series[0].trace = Trace::Points {
+            x: vec![21.0, 25.0, f64::NAN, 34.0],
+            y: vec![1.0, 2.0, 3.0, f64::INFINITY],
+        };
+        fig.panels[1].series[0].trace = Trace::Steps {
+            edges: vec![20.0, 25.0, 30.0, 35.0],
+            counts: vec![2.0, 5.0, 1.0],
+            filled: true,
+        };
+        fig.panels[1].series[1].trace = Trace::Steps {
+            edges: vec![20.0, 25.0],
+            counts: vec![3.0, 99.0],
+            filled: false,
+        };
+        fig
+    }
+
+    #[test]
+    fn points_draw_one_marker_per_finite_point_and_a_marker_swatch() {
+        let fig = scatter_and_histogram();
+        let svg = render(&fig);
+        // Two finite points in the panel, plus the marker swatch of series "A".
+        assert_eq!(svg.matches("<circle").count(), 3, "{svg}");
+        let lay = layout(&fig);
+        assert!(lay.entries.iter().any(|e| e.label == "A" && e.marker));
+        assert!(lay.entries.iter().any(|e| e.label == "A" && !e.marker));
+        assert!(!svg.contains("NaN") && !svg.contains("inf"));
+        assert_eq!(svg, render(&fig.clone()));
+    }
+
+    #[test]
+    fn steps_outline_every_bin_from_the_zero_baseline() {
+        let outline = step_outline(&[20.0, 25.0, 30.0, 35.0], &[2.0, 5.0, 1.0]);
+        let want = [
+            (20.0, 0.0),
+            (20.0, 2.0),
+            (25.0, 2.0),
+            (25.0, 5.0),
+            (30.0, 5.0),
+            (30.0, 1.0),
+            (35.0, 1.0),
+            (35.0, 0.0),
+        ];
+        assert_eq!(outline, want);
+        // Extra counts are ignored; no complete bin draws nothing.
+        assert_eq!(step_outline(&[20.0, 25.0], &[3.0, 99.0]).len(), 4);
+        assert!(step_outline(&[1.0], &[3.0]).is_empty());
+        assert!(step_outline(&[], &[]).is_empty());
+        // The y range includes the baseline and the tallest bin (plus 5 % padding).
+        let fig = scatter_and_histogram();
+        let ((lo, hi), _) = y_axis(&fig.panels[1]);
+        assert!(
+            (lo + 0.25).abs() < 1e-12 && (hi - 5.25).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        let svg = render(&fig);
+        assert!(
+            svg.contains(r#"fill-opacity="0.2""#),
+            "the filled histogram is shaded"
+        );
     }
 }

@@ -1,0 +1,712 @@
+//! Running a prepared campaign: the runs in parallel and in order, the tables, the retained
+//! trajectories, the manifest; and the rerun of one run.
+
+use std::path::{Path, PathBuf};
+
+use cascade_sim::{Flow, Probe, ProbeError, Record};
+use rayon::prelude::*;
+use rlv_dynamics::{idx, RlvInput, State};
+use serde::{Deserialize, Serialize};
+
+use super::error::{chain, CampaignError};
+use super::spec::{Prepared, Requirement};
+use super::table::{self, RunRow, RunsWriter, SeriesRow, SeriesWriter};
+use crate::files::AtomicFile;
+use crate::output::ParquetRecorder;
+use crate::run_scenario_watched;
+
+/// Runs handed to the threads at a time: results are written in run order after each chunk,
+/// so memory holds one chunk whatever the run count, and the chunk does not depend on the
+/// thread count (the files are the same bytes for any `--jobs`).
+pub const CHUNK_RUNS: u64 = 32;
+
+/// How to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    /// Run only the first N runs (a prefix of the campaign); `None`: every planned run.
+    pub runs: Option<u64>,
+    /// Threads (0: rayon's default, one per core).
+    pub jobs: usize,
+}
+
+/// Where the campaign is, shown after each chunk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// Runs done (every design).
+    pub done: u64,
+    /// Runs to do.
+    pub total: u64,
+    /// (run, design) pairs that failed a requirement so far.
+    pub failed: u64,
+}
+
+/// A design's results over the campaign.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Tally {
+    /// The design.
+    pub design: String,
+    /// Runs.
+    pub runs: u64,
+    /// Runs that met every requirement.
+    pub passed: u64,
+    /// Per requirement, the runs that met it.
+    pub requirement_passed: Vec<u64>,
+    /// Runs that stopped before their end.
+    pub stopped: u64,
+}
+
+/// A full-rate trajectory kept, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Retained {
+    /// The design.
+    pub design: String,
+    /// The run.
+    pub run: u64,
+    /// `failure` or `worst`.
+    pub reason: String,
+    /// The file, relative to the results folder.
+    pub file: String,
+}
+
+/// `manifest.json`: what produced the results and how to reproduce them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The campaign's name.
+    pub campaign: String,
+    /// Its description.
+    pub description: String,
+    /// The version of `rlv-sim` that ran it.
+    pub version: String,
+    /// The campaign file, as given on the command line.
+    pub campaign_file: String,
+    /// SHA-256 of the campaign file, then of each scenario file.
+    pub hashes: Vec<FileHash>,
+    /// The master seed.
+    pub master_seed: u64,
+    /// The planned runs.
+    pub runs: u64,
+    /// The runs done (0..runs_done).
+    pub runs_done: u64,
+    /// Whether every requested run was done (false after an interruption).
+    pub complete: bool,
+    /// `Plain` or `LatinHypercube`.
+    pub sampling: String,
+    /// The designs' scenario names, in the tables' order.
+    pub designs: Vec<String>,
+    /// Each design's timing and integrator.
+    pub design_timing: Vec<DesignTiming>,
+    /// The dispersions.
+    pub dispersions: Vec<DispersionEntry>,
+    /// The requirements.
+    pub requirements: Vec<RequirementEntry>,
+    /// The coarse series period, s.
+    pub series_every_s: f64,
+    /// The full-rate trajectories kept.
+    pub retained: Vec<Retained>,
+    /// Pass counts per design.
+    pub tallies: Vec<Tally>,
+    /// Wall time of the campaign, s (filled by the command; not part of the results).
+    #[serde(default)]
+    pub wall_time_s: Option<f64>,
+}
+
+/// A file and its SHA-256.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileHash {
+    /// The file, as the campaign names it.
+    pub file: String,
+    /// Its SHA-256, hex.
+    pub sha256: String,
+}
+
+/// A design's timing, as run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignTiming {
+    /// The design.
+    pub design: String,
+    /// Its scenario file.
+    pub file: String,
+    /// The integrator.
+    pub integrator: String,
+    /// Sample time, s.
+    pub sample_time_s: f64,
+    /// RK4 steps per sample.
+    pub plant_substeps: u32,
+    /// Duration, s.
+    pub duration_s: f64,
+}
+
+/// A dispersion, as run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DispersionEntry {
+    /// Its name.
+    pub name: String,
+    /// Its field path.
+    pub path: String,
+    /// Its distribution, in words.
+    pub distribution: String,
+    /// The designs it applies to (empty: all).
+    pub only: Vec<String>,
+}
+
+/// A requirement, as evaluated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RequirementEntry {
+    /// Its name.
+    pub name: String,
+    /// What it asks.
+    pub description: String,
+}
+
+/// The coarse series of one run: every `every`-th sample.
+struct SeriesProbe {
+    every: u64,
+    rows: Vec<SeriesRow>,
+}
+
+impl Probe<State, RlvInput> for SeriesProbe {
+    fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
+        if r.k.is_multiple_of(self.every) {
+            let x = &r.x;
+            let e = |i: usize, j: usize| (x[i] - r.reference.omega_d[j]).to_degrees();
+            let u = r.control.u;
+            self.rows.push((
+                r.t,
+                [
+                    e(idx::ALPHA, 0),
+                    e(idx::BETA, 1),
+                    e(idx::MU, 2),
+                    u[0],
+                    u[1],
+                    u[2],
+                    x[idx::ETA],
+                    x[idx::ETA + 1],
+                    x[idx::ETA + 2],
+                ],
+            ));
+        }
+        Ok(Flow::Continue)
+    }
+}
+
+/// A row for a run whose scenario could not be made or built.
+fn invalid_row(p: &Prepared, run: u64, design: usize, values: &[f64], message: String) -> RunRow {
+    RunRow {
+        run,
+        design,
+        values: values.to_vec(),
+        completed: false,
+        stop_kind: Some("invalid".into()),
+        stop_time_s: Some(0.0),
+        stop_message: Some(message),
+        metrics: vec![None; p.metrics.len()],
+        requirements: vec![false; p.campaign.requirements.len()],
+    }
+}
+
+/// Runs one design in one run: its row, and its coarse series; `trajectory` also records every
+/// sample as Parquet.
+pub(crate) fn run_one(
+    p: &Prepared,
+    run: u64,
+    design: usize,
+    values: &[f64],
+    trajectory: Option<&Path>,
+) -> Result<(RunRow, Vec<SeriesRow>), CampaignError> {
+    let d = &p.designs[design];
+    let s = match p.scenario(design, values) {
+        Ok(s) => s,
+        Err(m) => return Ok((invalid_row(p, run, design, values, m), Vec::new())),
+    };
+    let file = d.file.display().to_string();
+    let built = match s.build(&file, d.file.parent().unwrap_or(Path::new("."))) {
+        Ok(b) => b,
+        Err(e) => return Ok((invalid_row(p, run, design, values, chain(&e)), Vec::new())),
+    };
+    let mut series = SeriesProbe {
+        every: d.series_every,
+        rows: Vec::new(),
+    };
+    let report = match trajectory {
+        None => run_scenario_watched(&s, &built, &mut (), &mut series),
+        Some(path) => {
+            let io = |source| CampaignError::Io {
+                path: path.display().to_string(),
+                what: "writing the trajectory",
+                source,
+            };
+            let f = AtomicFile::create(path).map_err(io)?;
+            let mut rec = ParquetRecorder::new(&built.plant, f, &s.name).map_err(|e| {
+                CampaignError::Table {
+                    path: path.display().to_string(),
+                    message: chain(&e),
+                }
+            })?;
+            let report = run_scenario_watched(&s, &built, &mut (), &mut (&mut series, &mut rec));
+            let f = rec.finish().map_err(|e| CampaignError::Table {
+                path: path.display().to_string(),
+                message: chain(&e),
+            })?;
+            f.commit().map_err(io)?;
+            report
+        }
+    };
+    let summary = &report.summary;
+    let mut metrics = vec![None; p.metrics.len()];
+    for (k, v) in table::flatten(summary) {
+        if let Some(i) = p.metrics.iter().position(|m| *m == k) {
+            metrics[i] = v.filter(|x| x.is_finite());
+        }
+    }
+    let requirements = p
+        .campaign
+        .requirements
+        .iter()
+        .zip(&p.patterns)
+        .map(|(r, pat)| match (r, pat) {
+            (Requirement::Completes { .. }, _) => summary.completed,
+            (Requirement::AtMost { limit, .. }, Some(pat)) => {
+                pat.max(&metrics).is_some_and(|v| v <= *limit)
+            }
+            (Requirement::AtLeast { limit, .. }, Some(pat)) => {
+                pat.min(&metrics).is_some_and(|v| v >= *limit)
+            }
+            _ => false,
+        })
+        .collect();
+    let stop = summary.stop.as_ref();
+    let row = RunRow {
+        run,
+        design,
+        values: values.to_vec(),
+        completed: summary.completed,
+        stop_kind: stop.map(|s| {
+            serde_json::to_value(s.kind)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_owned))
+                .unwrap_or_else(|| "other".into())
+        }),
+        stop_time_s: stop.map(|s| s.t_s),
+        stop_message: stop.map(|s| s.message.clone()),
+        metrics,
+        requirements,
+    };
+    Ok((row, series.rows))
+}
+
+/// What one design in one run gives: its row and its coarse series.
+type RunOutput = (RunRow, Vec<SeriesRow>);
+
+/// The score ranking the worst runs: the largest `worst_by` value, +∞ without one.
+fn score(p: &Prepared, row: &RunRow) -> f64 {
+    p.worst_by.max(&row.metrics).unwrap_or(f64::INFINITY)
+}
+
+/// The trajectory file of a kept run, relative to the results folder.
+pub fn trajectory_name(design: &str, run: u64) -> String {
+    format!("trajectories/{design}-run{run:06}.parquet")
+}
+
+/// The results of a campaign run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The manifest as written (without wall time).
+    pub manifest: Manifest,
+}
+
+/// Runs the first `options.runs` runs (or all) of the campaign into `out`: `runs.csv`,
+/// `runs.parquet`, `series.parquet`, `trajectories/` and `manifest.json`, each renamed into
+/// place when complete. `progress` is shown after each chunk; `stop` is asked between chunks
+/// and ends the campaign early with the runs done so far written (`complete: false`).
+pub fn run_campaign(
+    p: &Prepared,
+    campaign_file: &str,
+    out: &Path,
+    options: Options,
+    progress: &mut dyn FnMut(Progress),
+    stop: &dyn Fn() -> bool,
+) -> Result<Outcome, CampaignError> {
+    let planned = u64::from(p.campaign.runs.get());
+    let total = options.runs.unwrap_or(planned);
+    if total == 0 {
+        return Err(CampaignError::Selection {
+            problem: "--runs 0: run at least one".into(),
+        });
+    }
+    if total > planned && p.campaign.sampling == super::Sampling::LatinHypercube {
+        return Err(CampaignError::Selection {
+            problem: format!(
+                "--runs {total} is more than the {planned} planned runs of this Latin-hypercube campaign: its strata are cut for {planned} runs; raise `runs` in the file"
+            ),
+        });
+    }
+    let io = |path: &Path, what: &'static str| {
+        let path = path.display().to_string();
+        move |source| CampaignError::Io { path, what, source }
+    };
+    std::fs::create_dir_all(out.join("trajectories"))
+        .map_err(io(out, "creating the results folder"))?;
+    for stale in [
+        "runs.csv",
+        "runs.parquet",
+        "series.parquet",
+        "manifest.json",
+    ] {
+        crate::files::remove_stale(&out.join(stale))
+            .map_err(io(out, "removing an earlier result"))?;
+    }
+    // The trajectories kept by an earlier campaign in this folder.
+    let kept = out.join("trajectories");
+    let entries = std::fs::read_dir(&kept).map_err(io(&kept, "listing the kept trajectories"))?;
+    for entry in entries {
+        let path = entry
+            .map_err(io(&kept, "listing the kept trajectories"))?
+            .path();
+        if path.extension().is_some_and(|e| e == "parquet") {
+            crate::files::remove_stale(&path).map_err(io(&path, "removing an earlier result"))?;
+        }
+    }
+    let designs: Vec<String> = p.designs.iter().map(|d| d.name.clone()).collect();
+    let dispersions: Vec<(String, String)> = p
+        .campaign
+        .dispersions
+        .iter()
+        .map(|d| (d.name.clone(), d.path.clone()))
+        .collect();
+    let requirement_names: Vec<String> = p
+        .campaign
+        .requirements
+        .iter()
+        .map(|r| r.name().to_owned())
+        .collect();
+    let mut runs = RunsWriter::create(
+        out,
+        &p.campaign.name,
+        &designs,
+        &dispersions,
+        &p.metrics,
+        &requirement_names,
+    )?;
+    let mut series = SeriesWriter::create(out, &p.campaign.name, &designs)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs)
+        .build()
+        .map_err(|e| CampaignError::Selection {
+            problem: format!("cannot start {} threads: {e}", options.jobs),
+        })?;
+    let mut tallies: Vec<Tally> = designs
+        .iter()
+        .map(|d| Tally {
+            design: d.clone(),
+            runs: 0,
+            passed: 0,
+            requirement_passed: vec![0; requirement_names.len()],
+            stopped: 0,
+        })
+        .collect();
+    let retention = &p.campaign.retention;
+    let mut worst: Vec<Vec<(f64, u64)>> = vec![Vec::new(); designs.len()];
+    let mut failures: Vec<Vec<u64>> = vec![Vec::new(); designs.len()];
+    let mut done = 0;
+    let mut failed = 0;
+    let mut complete = true;
+    while done < total {
+        if stop() {
+            complete = false;
+            break;
+        }
+        let end = (done + CHUNK_RUNS).min(total);
+        let results: Vec<Result<Vec<RunOutput>, CampaignError>> = pool.install(|| {
+            (done..end)
+                .into_par_iter()
+                .map(|run| {
+                    let values = p.values(run);
+                    (0..designs.len())
+                        .map(|d| run_one(p, run, d, &values, None))
+                        .collect()
+                })
+                .collect()
+        });
+        let mut rows = Vec::new();
+        let mut chunk_series = Vec::new();
+        for r in results {
+            for (row, s) in r? {
+                let t = &mut tallies[row.design];
+                t.runs += 1;
+                t.passed += u64::from(row.pass());
+                t.stopped += u64::from(!row.completed);
+                for (c, ok) in t.requirement_passed.iter_mut().zip(&row.requirements) {
+                    *c += u64::from(*ok);
+                }
+                if !row.pass() {
+                    failed += 1;
+                    if failures[row.design].len() < retention.failures as usize {
+                        failures[row.design].push(row.run);
+                    }
+                }
+                let w = &mut worst[row.design];
+                w.push((score(p, &row), row.run));
+                // Largest score first; the earlier run first among equal scores.
+                w.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+                w.truncate(retention.worst as usize);
+                chunk_series.push((row.run, row.design, s));
+                rows.push(row);
+            }
+        }
+        runs.write(&rows)?;
+        let refs: Vec<(u64, usize, &[SeriesRow])> = chunk_series
+            .iter()
+            .map(|(r, d, s)| (*r, *d, s.as_slice()))
+            .collect();
+        series.write(&refs)?;
+        done = end;
+        progress(Progress {
+            done,
+            total,
+            failed,
+        });
+    }
+    runs.finish()?;
+    series.finish()?;
+    // The full-rate trajectories: the first failures and the worst runs of each design, run
+    // again (a run is a function of its index: the same bits).
+    let mut retained = Vec::new();
+    for (d, name) in designs.iter().enumerate() {
+        let mut keep: Vec<(u64, &str)> = failures[d].iter().map(|r| (*r, "failure")).collect();
+        for (_, r) in &worst[d] {
+            if !keep.iter().any(|(k, _)| k == r) {
+                keep.push((*r, "worst"));
+            }
+        }
+        for (run, reason) in keep {
+            let file = trajectory_name(name, run);
+            let values = p.values(run);
+            run_one(p, run, d, &values, Some(&out.join(&file)))?;
+            retained.push(Retained {
+                design: name.clone(),
+                run,
+                reason: reason.into(),
+                file,
+            });
+        }
+    }
+    let manifest = manifest(p, campaign_file, done, complete, retained, tallies);
+    write_manifest(out, &manifest)?;
+    Ok(Outcome { manifest })
+}
+
+fn manifest(
+    p: &Prepared,
+    campaign_file: &str,
+    done: u64,
+    complete: bool,
+    retained: Vec<Retained>,
+    tallies: Vec<Tally>,
+) -> Manifest {
+    Manifest {
+        campaign: p.campaign.name.clone(),
+        description: p.campaign.description.clone(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        campaign_file: campaign_file.into(),
+        hashes: p
+            .hashes
+            .iter()
+            .map(|(file, sha256)| FileHash {
+                file: file.clone(),
+                sha256: sha256.clone(),
+            })
+            .collect(),
+        master_seed: p.campaign.seed,
+        runs: u64::from(p.campaign.runs.get()),
+        runs_done: done,
+        complete,
+        sampling: format!("{:?}", p.campaign.sampling),
+        designs: p.designs.iter().map(|d| d.name.clone()).collect(),
+        design_timing: p
+            .designs
+            .iter()
+            .map(|d| DesignTiming {
+                design: d.name.clone(),
+                file: d.file.display().to_string(),
+                integrator: "classical Runge-Kutta (RK4), fixed step".into(),
+                sample_time_s: d.scenario.sample_time_s.get(),
+                plant_substeps: d.scenario.plant_substeps.get(),
+                duration_s: d.scenario.duration_s.get(),
+            })
+            .collect(),
+        dispersions: p
+            .campaign
+            .dispersions
+            .iter()
+            .map(|d| DispersionEntry {
+                name: d.name.clone(),
+                path: d.path.clone(),
+                distribution: d.distribution.to_string(),
+                only: d.only.clone(),
+            })
+            .collect(),
+        requirements: p
+            .campaign
+            .requirements
+            .iter()
+            .map(|r| RequirementEntry {
+                name: r.name().to_owned(),
+                description: r.describe(),
+            })
+            .collect(),
+        series_every_s: p.campaign.retention.series_every_s.get(),
+        retained,
+        tallies,
+        wall_time_s: None,
+    }
+}
+
+/// Writes `dir/manifest.json` (renamed into place when complete).
+pub fn write_manifest(dir: &Path, manifest: &Manifest) -> Result<(), CampaignError> {
+    let path = dir.join("manifest.json");
+    let io = |source| CampaignError::Io {
+        path: path.display().to_string(),
+        what: "writing the manifest",
+        source,
+    };
+    let mut f = AtomicFile::create(&path).map_err(io)?;
+    let text = serde_json::to_string_pretty(manifest).map_err(|e| CampaignError::Table {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    std::io::Write::write_all(&mut f, text.as_bytes()).map_err(io)?;
+    std::io::Write::write_all(&mut f, b"\n").map_err(io)?;
+    f.commit().map_err(io)?;
+    Ok(())
+}
+
+/// Reads `dir/manifest.json`.
+pub fn read_manifest(dir: &Path) -> Result<Manifest, CampaignError> {
+    let path = dir.join("manifest.json");
+    let text = crate::files::read_text(&path).map_err(|source| CampaignError::Input {
+        file: path.display().to_string(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| CampaignError::Results {
+        path: path.display().to_string(),
+        problem: format!("not a campaign manifest of this version ({e})"),
+    })
+}
+
+/// One design of a rerun run, compared with its row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rerun {
+    /// The design.
+    pub design: String,
+    /// The trajectory written, relative to the results folder.
+    pub trajectory: String,
+    /// The columns whose text differs from the campaign's row (empty: bit for bit the same).
+    pub differences: Vec<(String, String, String)>,
+}
+
+/// Runs run `run` of the campaign in `dir` again, for every design or the one named, writing
+/// its full-rate trajectory to `dir/rerun/`, and compares each row with the campaign's.
+/// `campaign_file` replaces the manifest's path to the campaign file (run from another
+/// folder); the files must hash as they did.
+pub fn rerun(
+    dir: &Path,
+    run: u64,
+    design: Option<&str>,
+    campaign_file: Option<&Path>,
+) -> Result<Vec<Rerun>, CampaignError> {
+    let manifest = read_manifest(dir)?;
+    let file =
+        campaign_file.map_or_else(|| PathBuf::from(&manifest.campaign_file), Path::to_path_buf);
+    let p = Prepared::load(&file)?;
+    for (now, then) in p.hashes.iter().zip(&manifest.hashes) {
+        if now.1 != then.sha256 {
+            return Err(CampaignError::Results {
+                path: now.0.clone(),
+                problem: format!(
+                    "has changed since the campaign ran (SHA-256 {} then, {} now): restore it to rerun a run of these results",
+                    then.sha256, now.1
+                ),
+            });
+        }
+    }
+    if run >= manifest.runs_done {
+        return Err(CampaignError::Selection {
+            problem: format!(
+                "--run {run}: the campaign in {} has runs 0 to {}",
+                dir.display(),
+                manifest.runs_done.saturating_sub(1)
+            ),
+        });
+    }
+    let designs: Vec<usize> = match design {
+        None => (0..p.designs.len()).collect(),
+        Some(name) => match p.designs.iter().position(|d| d.name == name) {
+            Some(i) => vec![i],
+            None => {
+                return Err(CampaignError::Selection {
+                    problem: format!(
+                        "--design {name}: the campaign's designs are {}",
+                        manifest.designs.join(", ")
+                    ),
+                })
+            }
+        },
+    };
+    let rows = read_rows(&dir.join("runs.csv"), run)?;
+    let names: Vec<String> = p.designs.iter().map(|d| d.name.clone()).collect();
+    let columns = table::run_columns(
+        &p.campaign.dispersion_names(),
+        &p.metrics,
+        &p.campaign
+            .requirements
+            .iter()
+            .map(|r| r.name().to_owned())
+            .collect::<Vec<_>>(),
+    );
+    std::fs::create_dir_all(dir.join("rerun")).map_err(|source| CampaignError::Io {
+        path: dir.join("rerun").display().to_string(),
+        what: "creating the rerun folder",
+        source,
+    })?;
+    let mut out = Vec::new();
+    for d in designs {
+        let values = p.values(run);
+        let trajectory = format!("rerun/{}-run{run:06}.parquet", names[d]);
+        let (row, _) = run_one(&p, run, d, &values, Some(&dir.join(&trajectory)))?;
+        let now = table::csv_fields(&row, &names);
+        let then = rows.iter().find(|r| r.get(1) == Some(names[d].as_str()));
+        let differences = match then {
+            None => vec![("design".into(), "(no row)".into(), names[d].clone())],
+            Some(then) => columns
+                .iter()
+                .zip(now.iter().zip(then.iter()))
+                .filter(|(_, (a, b))| a != b)
+                .map(|(c, (a, b))| (c.clone(), b.to_owned(), a.clone()))
+                .collect(),
+        };
+        out.push(Rerun {
+            design: names[d].clone(),
+            trajectory,
+            differences,
+        });
+    }
+    Ok(out)
+}
+
+/// The rows of run `run` in a runs table.
+fn read_rows(path: &Path, run: u64) -> Result<Vec<csv::StringRecord>, CampaignError> {
+    let bad = |e: csv::Error| CampaignError::Results {
+        path: path.display().to_string(),
+        problem: format!("cannot read the runs table: {e}"),
+    };
+    let mut reader = csv::Reader::from_path(path).map_err(bad)?;
+    let key = run.to_string();
+    let mut rows = Vec::new();
+    for r in reader.records() {
+        let r = r.map_err(bad)?;
+        if r.get(0) == Some(key.as_str()) {
+            rows.push(r);
+        }
+    }
+    Ok(rows)
+}

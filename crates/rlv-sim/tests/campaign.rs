@@ -1,0 +1,382 @@
+//! Campaigns through the `rlv-sim` command: the same bytes for any thread count, a prefix is
+//! the same runs, a rerun reproduces its row bit for bit, the tables agree, bad campaigns are
+//! refused before anything runs with the field and the fix.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use arrow_array::{Array, Float64Array, StringArray, UInt64Array};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn rlv_sim(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rlv-sim"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A fresh folder with two short designs (the realistic proposed design and the designed SMC,
+/// 1 s each) and a campaign over them.
+fn setup(name: &str, campaign: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rlv-sim-campaign-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    for (file, out) in [
+        ("scenarios/realistic/proposed.ron", "proposed.ron"),
+        ("scenarios/realistic/smc-designed.ron", "smc.ron"),
+    ] {
+        let text = std::fs::read_to_string(root().join(file))
+            .unwrap()
+            .replace("duration_s: 40.0", "duration_s: 1.0");
+        std::fs::write(d.join(out), text).unwrap();
+    }
+    std::fs::write(d.join("campaign.ron"), campaign).unwrap();
+    d
+}
+
+const CAMPAIGN: &str = r#"Campaign(
+    name: "test",
+    scenarios: ["proposed.ron", "smc.ron"],
+    runs: 6,
+    seed: 11,
+    dispersions: [
+        (name: "beta0", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+        (name: "dw", path: "disturbances.d_w_amplitude_ftlbf", distribution: TruncatedNormal(mean: 1.0e6, std: 3.0e5, low: 0.2e6, high: 2.0e6)),
+        (name: "noise", path: "devices.seed", distribution: Seed),
+        (name: "mode1", path: "disturbances.mode_frequency_scale[0]", distribution: LogUniform(low: 0.8, high: 1.25)),
+        (name: "l0", path: "controller.outer_surface.l0", distribution: Uniform(low: 0.9, high: 1.0), only: ["realistic-proposed"]),
+    ],
+    requirements: [
+        Completes(name: "completes"),
+        AtMost(name: "tight", metric: "channels.*.max_error_deg", limit: 0.5),
+    ],
+    retention: (series_every_s: 0.1, worst: 1, worst_by: "channels.*.rms_error_deg", failures: 2),
+)"#;
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn a_campaign_is_the_same_bytes_on_one_or_two_threads_and_a_prefix_is_the_same_runs() {
+    let d = setup("jobs", CAMPAIGN);
+    // A trajectory kept by an earlier campaign in the same folder is removed.
+    std::fs::create_dir_all(d.join("one/trajectories")).unwrap();
+    std::fs::write(d.join("one/trajectories/old-run000099.parquet"), b"stale").unwrap();
+    let (c1, o1, e1) = rlv_sim(
+        &d,
+        &["campaign", "campaign.ron", "--out", "one", "--jobs", "1"],
+    );
+    assert_eq!(c1, 0, "{o1}{e1}");
+    assert!(o1.contains("6 of 6 runs"), "{o1}");
+    let (c2, o2, e2) = rlv_sim(
+        &d,
+        &["campaign", "campaign.ron", "--out", "two", "--jobs", "2"],
+    );
+    assert_eq!(c2, 0, "{o2}{e2}");
+    for f in ["runs.csv", "runs.parquet", "series.parquet"] {
+        assert!(
+            read(&d.join("one").join(f)) == read(&d.join("two").join(f)),
+            "{f} differs between 1 and 2 threads"
+        );
+    }
+    // The manifests differ only in their wall time.
+    let m = |dir: &str| {
+        let mut v: serde_json::Value =
+            serde_json::from_slice(&read(&d.join(dir).join("manifest.json"))).unwrap();
+        assert!(v["wall_time_s"].as_f64().is_some());
+        v["wall_time_s"] = serde_json::Value::Null;
+        v
+    };
+    assert_eq!(m("one"), m("two"));
+    assert_eq!(m("one")["runs_done"], 6);
+
+    // --runs 3: the first three runs, the same rows.
+    let (c3, o3, e3) = rlv_sim(
+        &d,
+        &["campaign", "campaign.ron", "--out", "three", "--runs", "3"],
+    );
+    assert_eq!(c3, 0, "{o3}{e3}");
+    let full = String::from_utf8(read(&d.join("one/runs.csv"))).unwrap();
+    let part = String::from_utf8(read(&d.join("three/runs.csv"))).unwrap();
+    let lines: Vec<&str> = full.lines().collect();
+    assert_eq!(part.lines().count(), 1 + 3 * 2);
+    assert_eq!(part.lines().collect::<Vec<_>>(), lines[..7].to_vec());
+
+    // Rows in run order, each design once per run; the design-only dispersion drawn for both.
+    let mut reader = csv::Reader::from_reader(full.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| h == n)
+            .unwrap_or_else(|| panic!("no column {n}: {header:?}"))
+    };
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 12);
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r[col("run")], (i / 2).to_string());
+        let beta: f64 = r[col("d.beta0")].parse().unwrap();
+        assert!((20.0..=35.0).contains(&beta));
+        let seed: f64 = r[col("d.noise")].parse().unwrap();
+        assert_eq!(seed.fract(), 0.0);
+        let pass = &r[col("pass")] == "true";
+        assert_eq!(
+            pass,
+            &r[col("req.completes")] == "true" && &r[col("req.tight")] == "true"
+        );
+    }
+    assert_eq!(&rows[0][col("design")], "realistic-proposed");
+    assert_eq!(&rows[1][col("design")], "realistic-smc-designed");
+    assert_eq!(
+        rows[0][col("d.beta0")],
+        rows[1][col("d.beta0")],
+        "the designs of a run share its values"
+    );
+    for c in [
+        "m.channels.alpha.rms_error_deg",
+        "m.moments.roll.total_variation_nm",
+        "m.elastic.eta1.peak",
+    ] {
+        col(c);
+    }
+
+    // The Parquet table holds the CSV's values, bit for bit.
+    let file = std::fs::File::open(d.join("one/runs.parquet")).unwrap();
+    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
+        .unwrap()
+        .build()
+        .unwrap();
+    let mut n = 0;
+    for batch in reader {
+        let batch = batch.unwrap();
+        let runs = batch
+            .column_by_name("run")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<UInt64Array>()
+            .unwrap();
+        let designs = batch
+            .column_by_name("design")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<StringArray>()
+            .unwrap();
+        let rms = batch
+            .column_by_name("m.channels.beta.rms_error_deg")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<Float64Array>()
+            .unwrap();
+        for i in 0..batch.num_rows() {
+            let r = &rows[n];
+            assert_eq!(runs.value(i).to_string(), &r[col("run")]);
+            assert_eq!(designs.value(i), &r[col("design")]);
+            let text = &r[col("m.channels.beta.rms_error_deg")];
+            if text.is_empty() {
+                assert!(rms.is_null(i));
+            } else {
+                assert_eq!(
+                    rms.value(i).to_bits(),
+                    text.parse::<f64>().unwrap().to_bits()
+                );
+            }
+            n += 1;
+        }
+    }
+    assert_eq!(n, rows.len());
+
+    // The worst run of each design (largest RMS error over the channels) is kept at full
+    // rate, as a failure or as the worst.
+    let manifest = m("one");
+    let kept = manifest["retained"].as_array().unwrap();
+    for design in ["realistic-proposed", "realistic-smc-designed"] {
+        let score = |r: &csv::StringRecord| {
+            ["alpha", "beta", "mu"]
+                .iter()
+                .map(|c| {
+                    r[col(&format!("m.channels.{c}.rms_error_deg"))]
+                        .parse::<f64>()
+                        .unwrap_or(f64::INFINITY)
+                })
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let worst = rows
+            .iter()
+            .filter(|r| &r[col("design")] == design)
+            .max_by(|a, b| score(a).total_cmp(&score(b)).then(b[0].cmp(&a[0])))
+            .unwrap();
+        assert!(
+            kept.iter()
+                .any(|k| k["design"] == design && k["run"].as_u64() == worst[0].parse().ok()),
+            "{design}: run {} is the worst and is not kept: {kept:?}",
+            &worst[0]
+        );
+    }
+    for k in kept {
+        assert!(
+            d.join("one").join(k["file"].as_str().unwrap()).is_file(),
+            "{k}"
+        );
+    }
+    assert!(!d.join("one/trajectories/old-run000099.parquet").exists());
+    let files = std::fs::read_dir(d.join("one/trajectories"))
+        .unwrap()
+        .count();
+    assert_eq!(
+        files,
+        kept.len(),
+        "only the kept trajectories are in the folder"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_rerun_reproduces_its_row_bit_for_bit_and_a_changed_input_is_named() {
+    let d = setup("rerun", CAMPAIGN);
+    let (c, o, e) = rlv_sim(
+        &d,
+        &["campaign", "campaign.ron", "--out", "res", "--runs", "4"],
+    );
+    assert_eq!(c, 0, "{o}{e}");
+    let (c, o, e) = rlv_sim(&d, &["campaign", "rerun", "res", "--run", "3"]);
+    assert_eq!(c, 0, "{o}{e}");
+    assert_eq!(o.matches("bit for bit").count(), 2, "{o}");
+    assert!(d
+        .join("res/rerun/realistic-proposed-run000003.parquet")
+        .is_file());
+    // Out of range, an unknown design, a changed scenario file.
+    let (c, _, e) = rlv_sim(&d, &["campaign", "rerun", "res", "--run", "4"]);
+    assert_eq!(c, 2);
+    assert!(e.contains("runs 0 to 3"), "{e}");
+    let (c, _, e) = rlv_sim(
+        &d,
+        &["campaign", "rerun", "res", "--run", "1", "--design", "pid"],
+    );
+    assert_eq!(c, 2);
+    assert!(
+        e.contains("realistic-proposed, realistic-smc-designed"),
+        "{e}"
+    );
+    let text = std::fs::read_to_string(d.join("smc.ron")).unwrap();
+    std::fs::write(
+        d.join("smc.ron"),
+        text.replace("duration_s: 1.0", "duration_s: 1.5"),
+    )
+    .unwrap();
+    let (c, _, e) = rlv_sim(&d, &["campaign", "rerun", "res", "--run", "1"]);
+    assert_eq!(c, 2);
+    assert!(
+        e.contains("smc.ron") && e.contains("has changed since the campaign ran"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn check_validates_a_campaign_and_prints_its_cost() {
+    let d = setup("check", CAMPAIGN);
+    let (c, o, e) = rlv_sim(&d, &["check", "campaign.ron"]);
+    assert_eq!(c, 0, "{o}{e}");
+    assert!(o.contains("valid campaign `test`: 6 runs"), "{o}");
+    assert!(
+        o.contains("dispersion `dw`: disturbances.d_w_amplitude_ftlbf ~ TruncatedNormal"),
+        "{o}"
+    );
+    assert!(o.contains("12 simulations"), "{o}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Mistakes, each refused before a run with the place, the field and the fix.
+const MISTAKES: &[(&str, &str, &str)] = &[
+    (
+        "unknown field",
+        r#"path: "initial.beta_deg""#,
+        r#"path: "initial.beta""#,
+    ),
+    (
+        "range at an end",
+        "low: 20.0, high: 35.0",
+        "low: 20.0, high: 95.0",
+    ),
+    (
+        "metric pattern",
+        "channels.*.max_error_deg",
+        "channels.*.max_err",
+    ),
+    (
+        "design name",
+        r#"only: ["realistic-proposed"]"#,
+        r#"only: ["proposed"]"#,
+    ),
+    ("schema", "runs: 6,", "runs: 0,"),
+    ("duplicate name", r#"(name: "dw""#, r#"(name: "beta0""#),
+    ("missing scenario", r#""smc.ron"]"#, r#""smc2.ron"]"#),
+];
+
+#[test]
+fn bad_campaigns_name_the_field_and_the_fix() {
+    let expected: &[&[&str]] = &[
+        &["dispersion `beta0`", "initial.beta"],
+        &["dispersion `beta0`", "the value 95"],
+        &[
+            "requirements[1].metric",
+            "channels.*.max_err",
+            "matches no summary metric",
+        ],
+        &[
+            "dispersions[4].only",
+            "`proposed` is not a design",
+            "realistic-proposed",
+        ],
+        &["campaign.ron:4:", "runs", "1 to 10000000"],
+        &["dispersions[1].name", "`beta0` is used twice"],
+        &["scenarios[1]", "smc2.ron"],
+    ];
+    for ((what, from, to), fragments) in MISTAKES.iter().zip(expected) {
+        assert!(
+            CAMPAIGN.contains(from),
+            "{what}: the test's campaign lacks {from}"
+        );
+        let d = setup(
+            &format!("bad-{}", what.replace(' ', "-")),
+            &CAMPAIGN.replacen(from, to, 1),
+        );
+        let (c, o, e) = rlv_sim(&d, &["check", "campaign.ron"]);
+        assert_eq!(c, 2, "{what}: {o}{e}");
+        for f in *fragments {
+            assert!(e.contains(f), "{what}: `{f}` not in: {e}");
+        }
+        assert!(!e.contains("panicked"), "{e}");
+        let (c, _, e2) = rlv_sim(&d, &["campaign", "campaign.ron", "--out", "x"]);
+        assert_eq!(c, 2, "{what}: {e2}");
+        assert!(
+            !d.join("x/runs.csv").exists(),
+            "{what}: a refused campaign wrote results"
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
+
+#[test]
+fn a_latin_hypercube_campaign_refuses_more_runs_than_planned() {
+    let c = CAMPAIGN.replace("seed: 11,", "seed: 11, sampling: LatinHypercube,");
+    let d = setup("lhs", &c);
+    let (code, _, e) = rlv_sim(
+        &d,
+        &["campaign", "campaign.ron", "--out", "x", "--runs", "7"],
+    );
+    assert_eq!(code, 2);
+    assert!(e.contains("more than the 6 planned runs"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}
