@@ -69,6 +69,9 @@ pub struct Perturbations {
     pub inertia_scale: [f64; 3],
     /// Multiplicative error of the true coefficients [C_L, C_D, C_Y, C_l, C_m, C_n].
     pub aero_scale: [f64; 6],
+    /// Multiplicative error of the true mass, in Eqs. (6)–(8) and the true F_Ω of Eq. (25)
+    /// (the model terms keep the vehicle's mass).
+    pub mass_scale: f64,
 }
 
 impl Perturbations {
@@ -78,6 +81,7 @@ impl Perturbations {
         d_w_amplitude: 0.0,
         inertia_scale: [1.0; 3],
         aero_scale: [1.0; 6],
+        mass_scale: 1.0,
     };
 
     /// 10⁶ ft·lbf in N·m.
@@ -440,7 +444,7 @@ impl RlvPlant {
             forces,
             moment,
             generalized_forces,
-            f_omega: self.f_omega_with(x, &forces, angles),
+            f_omega: self.f_omega_with(x, &forces, angles, self.mass(nominal)),
             aero_out_of_range: c.out_of_range,
         }
     }
@@ -486,12 +490,22 @@ impl RlvPlant {
 
     /// F_Ω of Eq. (25) at state `x` with forces [L, D, Y], rad/s.
     pub fn f_omega(&self, x: &State, forces: &Vec3) -> Vec3 {
-        self.f_omega_with(x, forces, &Angles::of(x))
+        self.f_omega_with(x, forces, &Angles::of(x), self.vehicle.mass)
     }
 
-    fn f_omega_with(&self, x: &State, forces: &Vec3, a: &Angles) -> Vec3 {
+    /// The mass of the model (`nominal`) or of the true plant (with `mass_scale`), kg.
+    #[inline]
+    fn mass(&self, nominal: bool) -> f64 {
+        if nominal {
+            self.vehicle.mass
+        } else {
+            self.vehicle.mass * self.perturbations.mass_scale
+        }
+    }
+
+    fn f_omega_with(&self, x: &State, forces: &Vec3, a: &Angles, m: f64) -> Vec3 {
         let (g, _) = self.gravity(x[idx::H]);
-        let (m, v) = (self.vehicle.mass, x[idx::V]);
+        let v = x[idx::V];
         let (l, y) = (forces[0], forces[2]);
         let (cg, tg) = (a.gamma.1, a.gamma.0 / a.gamma.1);
         let (sm, cm) = a.mu;
@@ -583,7 +597,7 @@ impl RlvPlant {
     fn translational(&self, x: &State, forces: &Vec3, a: &Angles, dx: &mut State) {
         let (h, v) = (x[idx::H], x[idx::V]);
         let (g, r) = self.gravity(h);
-        let (m, we) = (self.vehicle.mass, self.earth.rotation);
+        let (m, we) = (self.mass(false), self.earth.rotation);
         let (l, d, y) = (forces[0], forces[1], forces[2]);
         let ((sg, cg), (sc, cc), (sl, cl), (sm, cm)) = (a.gamma, a.chi, a.lat, a.mu);
         dx[idx::H] = v * sg; // (3)
@@ -620,7 +634,7 @@ impl RlvPlant {
         let w = Vec3::new(x[idx::P], x[idx::Q], x[idx::R]);
         Ok(CascadeTerms {
             g_omega: g_omega_from(at.angles.alpha, at.angles.beta),
-            f_omega: self.f_omega_with(x, &forces, &at.angles),
+            f_omega: self.f_omega_with(x, &forces, &at.angles, self.vehicle.mass),
             g_w: -self.inertia_inv * cross_matrix(&w) * self.vehicle.inertia,
             f_w: self.inertia_inv,
         })

@@ -272,6 +272,7 @@ proptest! {
                     d_w_amplitude: rlv_dynamics::Perturbations::PAPER_D_W_AMPLITUDE,
                     inertia_scale: [1.1, 0.9, 1.05],
                     aero_scale: [0.9, 1.1, 0.95, 1.05, 0.9, 1.1],
+                    mass_scale: 0.95,
                 })
                 .build()
                 .unwrap();
@@ -349,6 +350,62 @@ fn singular_inertia_is_an_error_naming_the_matrix() {
         assert_eq!(*p.true_inertia(), before);
         assert_eq!(*p.perturbations(), rlv_dynamics::Perturbations::NONE);
     }
+}
+
+/// The true mass of the perturbed plant, and the model's.
+#[test]
+fn true_mass_follows_the_perturbations_and_the_model_keeps_the_vehicles() {
+    // The true plant with mass_scale s moves as the vehicle of mass s·m (Eqs. (6)–(8) and the
+    // true F_Ω), while the model terms (21)–(25) stay those of mass m.
+    let s = 1.25;
+    let scaled = rlv_dynamics::Perturbations {
+        mass_scale: s,
+        ..rlv_dynamics::Perturbations::NONE
+    };
+    let mut truth = plant();
+    truth.set_perturbations(scaled).unwrap();
+    let mut heavy_vehicle = Vehicle::winged_cone().unwrap();
+    heavy_vehicle.mass *= s;
+    let heavy = RlvPlant::builder(heavy_vehicle, AeroData::winged_cone().unwrap())
+        .build()
+        .unwrap();
+    let nominal = plant();
+    let mut x = State::zeros();
+    x[idx::H] = 30_000.0;
+    x[idx::V] = 2400.0;
+    x[idx::GAMMA] = -0.02;
+    x[idx::ALPHA] = 0.1;
+    x[idx::BETA] = 0.3;
+    x[idx::MU] = -0.1;
+    let input = RlvInput::ZERO;
+    let (a, _) = truth.derivative_with(0.0, &x, &input).unwrap();
+    let (b, _) = heavy.derivative_with(0.0, &x, &input).unwrap();
+    let (c, _) = nominal.derivative_with(0.0, &x, &input).unwrap();
+    for k in [idx::V, idx::GAMMA, idx::CHI, idx::ALPHA, idx::BETA, idx::MU] {
+        assert!(
+            (a[k] - b[k]).abs() <= 1e-12 * b[k].abs().max(1e-9),
+            "state {k}: {} vs {}",
+            a[k],
+            b[k]
+        );
+    }
+    assert!(
+        (a[idx::V] - c[idx::V]).abs() > 1e-3 * c[idx::V].abs(),
+        "the mass scale changed nothing"
+    );
+    let d = Deflections::from_array([0.0; 3]);
+    let model = truth.terms_with(&x, &d).unwrap().f_omega;
+    assert_eq!(model, nominal.terms_with(&x, &d).unwrap().f_omega);
+    let bad = rlv_dynamics::Perturbations {
+        mass_scale: 0.0,
+        ..rlv_dynamics::Perturbations::NONE
+    };
+    let e = builder()
+        .perturbations(bad)
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("mass_scale"), "{e}");
 }
 
 /// The true inertia follows the perturbations however they are set: diagonal entries scale by

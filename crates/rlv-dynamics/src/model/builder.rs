@@ -180,8 +180,15 @@ const AERO_SCALES: [&str; 6] = [
 /// outside it.
 fn check_scales(p: &Perturbations) -> Result<(), DynamicsError> {
     let (lo, hi) = PERTURBATION_SCALE_RANGE;
-    let names = INERTIA_SCALES.iter().chain(&AERO_SCALES);
-    let values = p.inertia_scale.iter().chain(&p.aero_scale);
+    let names = INERTIA_SCALES
+        .iter()
+        .chain(&AERO_SCALES)
+        .chain(&["mass_scale"]);
+    let values = p
+        .inertia_scale
+        .iter()
+        .chain(&p.aero_scale)
+        .chain(std::slice::from_ref(&p.mass_scale));
     match names.zip(values).find(|(_, v)| !(lo..=hi).contains(*v)) {
         Some((name, value)) => Err(DynamicsError::Argument {
             name,

@@ -227,7 +227,7 @@ impl Scenario {
     fn check_scales(&self, file: &str) -> Result<(), ScenarioError> {
         let (lo, hi) = rlv_dynamics::PERTURBATION_SCALE_RANGE;
         let d = &self.disturbances;
-        let lists: [(&'static str, &[super::values::Positive], &[&str]); 4] = [
+        let lists: [(&'static str, &[super::values::Positive], &[&str]); 5] = [
             (
                 "disturbances.inertia_scale",
                 &d.inertia_scale,
@@ -237,6 +237,11 @@ impl Scenario {
                 "disturbances.aero_scale",
                 &d.aero_scale,
                 &["C_L", "C_D", "C_Y", "C_l", "C_m", "C_n"],
+            ),
+            (
+                "disturbances.mass_scale",
+                std::slice::from_ref(&d.mass_scale),
+                &["m"],
             ),
             (
                 "disturbances.mode_frequency_scale",
@@ -384,6 +389,7 @@ impl Scenario {
             d_w_amplitude: d.d_w_amplitude_ftlbf.get() * FT_LBF,
             inertia_scale: d.inertia_scale.map(f64::from),
             aero_scale: d.aero_scale.map(f64::from),
+            mass_scale: d.mass_scale.get(),
         }
     }
 

@@ -355,6 +355,10 @@ pub struct DisturbanceSpec {
     /// Scales of the true [C_L, C_D, C_Y, C_l, C_m, C_n].
     #[serde(default = "unit6")]
     pub aero_scale: [Positive; 6],
+    /// Scale of the true mass (default 1): the true plant's Eqs. (6)–(8) and F_Ω; the blocks'
+    /// model keeps the vehicle's mass.
+    #[serde(default = "unit1")]
+    pub mass_scale: Positive,
     /// Scales of the elastic modes' natural frequencies ω_f1..3 of Eq. (1) (default 1). The
     /// controllers and observers do not model the modes, so these change the truth only.
     #[serde(default = "unit3")]
@@ -364,6 +368,9 @@ pub struct DisturbanceSpec {
     pub mode_damping_scale: [Positive; 3],
 }
 
+fn unit1() -> Positive {
+    Positive::ONE
+}
 fn unit3() -> [Positive; 3] {
     [Positive::ONE; 3]
 }
