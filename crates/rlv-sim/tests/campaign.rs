@@ -322,6 +322,13 @@ const MISTAKES: &[(&str, &str, &str)] = &[
     ("schema", "runs: 6,", "runs: 0,"),
     ("duplicate name", r#"(name: "dw""#, r#"(name: "beta0""#),
     ("missing scenario", r#""smc.ron"]"#, r#""smc2.ron"]"#),
+    ("not a number", r#"path: "devices.seed""#, r#"path: "name""#),
+    ("negative std", "std: 3.0e5", "std: -3.0e5"),
+    (
+        "bounds inverted",
+        "low: 20.0, high: 35.0",
+        "low: 35.0, high: 20.0",
+    ),
 ];
 
 #[test]
@@ -342,6 +349,17 @@ fn bad_campaigns_name_the_field_and_the_fix() {
         &["campaign.ron:4:", "runs", "1 to 10000000"],
         &["dispersions[1].name", "`beta0` is used twice"],
         &["scenarios[1]", "smc2.ron"],
+        &["dispersion `noise`", "`name`", "not a number"],
+        &[
+            "campaign.ron:8:",
+            "distribution",
+            "`std` is -300000: it must be above 0",
+        ],
+        &[
+            "campaign.ron:7:",
+            "distribution",
+            "`low` (35) must be below `high` (20)",
+        ],
     ];
     for ((what, from, to), fragments) in MISTAKES.iter().zip(expected) {
         assert!(
