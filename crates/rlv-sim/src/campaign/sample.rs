@@ -272,8 +272,9 @@ impl Distribution {
                 libm::exp(l + u * (h - l)).clamp(*low, *high)
             }
             Distribution::Choice(values) => {
-                let i = ((u * values.len() as f64) as usize).min(values.len() - 1);
-                values[i]
+                // Empty only when built in code (the file form refuses it): no value.
+                let i = ((u * values.len() as f64) as usize).min(values.len().saturating_sub(1));
+                values.get(i).copied().unwrap_or(f64::NAN)
             }
             Distribution::Seed => (u * 9_007_199_254_740_992.0).floor(),
         }
@@ -378,10 +379,14 @@ impl Sampler {
         }
     }
 
-    /// The uniform number of dispersion `index` in run `run`. A Latin-hypercube run index must
-    /// be below the planned run count (checked by the caller).
+    /// The uniform number of dispersion `index` in run `run` (NaN for an index past the
+    /// dispersions). A Latin-hypercube run index must be below the planned run count (checked
+    /// by the caller).
     pub fn unit(&self, index: usize, run: u64) -> f64 {
-        let u = unit(self.master_seed, run, &self.names[index]);
+        let Some(name) = self.names.get(index) else {
+            return f64::NAN;
+        };
+        let u = unit(self.master_seed, run, name);
         match self.strata.get(index) {
             None => u,
             Some(s) => {

@@ -502,8 +502,8 @@ impl Prepared {
         })
     }
 
-    /// The dispersed values of run `run`, one per dispersion (NaN where it applies to no
-    /// design... never: every dispersion has a value in every run).
+    /// The dispersed values of run `run`, one per dispersion, in the campaign's order (a
+    /// dispersion restricted by `only` still has its value in every run).
     pub fn values(&self, run: u64) -> Vec<f64> {
         self.campaign
             .dispersions
