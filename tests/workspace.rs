@@ -60,6 +60,35 @@ fn generated_docs_are_current_with_the_scenarios() {
     }
 }
 
+#[test]
+fn every_shipped_campaign_has_its_committed_report() {
+    // `cargo xtask campaigns` publishes one folder per campaign of scenarios/campaigns/ and
+    // links it from the README; `--check` (in CI) reruns the rows of each folder.
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let xtask = std::fs::read_to_string(root().join("xtask/src/campaigns.rs")).unwrap();
+    let mut count = 0;
+    for e in std::fs::read_dir(root().join("scenarios/campaigns")).unwrap() {
+        let p = e.unwrap().path();
+        let n = p.file_stem().unwrap().to_string_lossy().into_owned();
+        for f in ["report.md", "rows.csv", "manifest.json", "cost.md"] {
+            assert!(
+                root().join(format!("docs/campaigns/{n}/{f}")).exists(),
+                "docs/campaigns/{n}/{f} is missing: add `{n}` to CAMPAIGNS in xtask/src/campaigns.rs and run `cargo xtask campaigns`"
+            );
+        }
+        assert!(
+            readme.contains(&format!("(docs/campaigns/{n}/report.md)")),
+            "the README's campaign summary does not link docs/campaigns/{n}/report.md: run `cargo xtask campaigns`"
+        );
+        assert!(
+            xtask.contains(&format!("\"{n}\"")),
+            "`{n}` is not in CAMPAIGNS of xtask/src/campaigns.rs"
+        );
+        count += 1;
+    }
+    assert!(count >= 2, "scenarios/campaigns/ holds {count} campaigns");
+}
+
 /// The workspace's packages and their dependencies on each other (every kind: normal, dev and
 /// build), from `cargo metadata`.
 fn internal_dependencies() -> Vec<(String, Vec<String>)> {

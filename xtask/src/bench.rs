@@ -48,20 +48,13 @@ pub(crate) fn run(root: &Path, target: &Path, write: bool, binary: Option<&Path>
     }
     let binary = match binary {
         Some(b) => b.to_path_buf(),
-        None => {
-            crate::run_cargo(
-                "release build of rlv-sim",
-                &["build", "--locked", "--release", "-p", "rlv-sim"],
-                &[],
-            )?;
-            target.join("release/rlv-sim")
-        }
+        None => crate::release_rlv_sim(target)?,
     };
     let bench = Bench::new(root, target, binary)?;
     let report = bench.report()?;
     println!("{report}");
     if write {
-        write_block(&root.join("docs/performance.md"), &report)?;
+        crate::write_block(&root.join("docs/performance.md"), BEGIN, END, &report)?;
     }
     Ok(())
 }
@@ -94,9 +87,9 @@ struct Counted {
 
 /// What `/usr/bin/time` measured for one plain run.
 #[derive(Clone, Copy)]
-struct Timed {
-    cpu_s: f64,
-    peak_rss_kib: u64,
+pub(crate) struct Timed {
+    pub(crate) cpu_s: f64,
+    pub(crate) peak_rss_kib: u64,
 }
 
 impl Bench {
@@ -144,21 +137,10 @@ impl Bench {
     /// Counts the instructions of one process under callgrind.
     fn callgrind(&self, scenario: &Path, tag: &str) -> Result<Counted> {
         let profile = self.scratch.join(format!("callgrind-{tag}.out"));
-        let mut c = Command::new("valgrind");
-        c.args(["--tool=callgrind", "--dump-instr=no"])
-            .arg(format!("--callgrind-out-file={}", profile.display()))
-            .args(self.run_line(scenario, tag));
-        let out = c.output().context("starting valgrind")?;
-        if !out.status.success() {
-            bail!(
-                "callgrind run `{tag}` failed: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        let text = std::fs::read_to_string(&profile)
-            .with_context(|| format!("reading {}", profile.display()))?;
-        let instructions = total_instructions(&text)
-            .with_context(|| format!("{} has no `summary:` line", profile.display()))?;
+        let line = self.run_line(scenario, tag);
+        let words: Vec<&std::ffi::OsStr> = line.iter().map(OsString::as_os_str).collect();
+        let instructions =
+            instructions_of(&words, &profile).with_context(|| format!("callgrind run `{tag}`"))?;
         Ok(Counted {
             instructions,
             profile,
@@ -366,6 +348,27 @@ fn load_average() -> String {
         .unwrap_or_else(|| "unknown".to_owned())
 }
 
+/// Runs `command` (program and arguments) under callgrind, writing its profile to `profile`,
+/// and returns the instructions it executed.
+pub(crate) fn instructions_of(command: &[&std::ffi::OsStr], profile: &Path) -> Result<u64> {
+    let out = Command::new("valgrind")
+        .args(["--tool=callgrind", "--dump-instr=no"])
+        .arg(format!("--callgrind-out-file={}", profile.display()))
+        .args(command)
+        .output()
+        .context("starting valgrind (install valgrind)")?;
+    if !out.status.success() {
+        bail!(
+            "the run under callgrind failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let text = std::fs::read_to_string(profile)
+        .with_context(|| format!("reading {}", profile.display()))?;
+    total_instructions(&text)
+        .with_context(|| format!("{} has no `summary:` line", profile.display()))
+}
+
 /// The total of a callgrind output file (its `summary:` or `totals:` line).
 fn total_instructions(text: &str) -> Option<u64> {
     text.lines()
@@ -378,7 +381,7 @@ fn total_instructions(text: &str) -> Option<u64> {
 }
 
 /// `%U %S %M` of GNU time: CPU seconds and peak RSS in KiB.
-fn parse_time(text: &str) -> Option<Timed> {
+pub(crate) fn parse_time(text: &str) -> Option<Timed> {
     let last = text.lines().rev().find(|l| !l.trim().is_empty())?;
     let mut f = last.split_whitespace();
     let user: f64 = f.next()?.parse().ok()?;
@@ -438,29 +441,6 @@ fn annotate_line(l: &str) -> Option<(u64, String)> {
     // `file:function`: the file (or `???`) ends at the first colon.
     let (_, name) = place.split_once(':')?;
     (!name.is_empty()).then(|| (ir, name.to_owned()))
-}
-
-/// Replaces the generated block of `path` (between [`BEGIN`] and [`END`]) with `report`.
-fn write_block(path: &Path, report: &str) -> Result<()> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let (Some(b), Some(e)) = (text.find(BEGIN), text.find(END)) else {
-        bail!(
-            "{} has no `{BEGIN}` … `{END}` block to fill",
-            path.display()
-        );
-    };
-    if e < b {
-        bail!("{}: the bench markers are out of order", path.display());
-    }
-    let new = format!(
-        "{}{BEGIN}\n{report}{END}{}",
-        &text[..b],
-        &text[e + END.len()..]
-    );
-    std::fs::write(path, new).with_context(|| format!("writing {}", path.display()))?;
-    println!("wrote the measurements into {}", path.display());
-    Ok(())
 }
 
 #[cfg(test)]

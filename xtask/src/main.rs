@@ -5,11 +5,14 @@
 //!   committed files are current).
 //! - `cargo xtask reproduce [--check]`: run the reproduction scenarios, write the figures and the
 //!   report under `docs/` (or compare a fresh run with what is committed).
+//! - `cargo xtask campaigns [--check | --reuse]`: run the Monte Carlo campaigns of `scenarios/campaigns/`
+//!   with the release `rlv-sim` and write their robustness reports under `docs/campaigns/` and
+//!   their summary in the README (or rerun the committed rows and compare, bit for bit).
 //! - `cargo xtask ci`: every check the project keeps, in one command (what CI runs): formatting,
 //!   clippy with warnings denied, the documentation with warnings denied, the block crates
 //!   without their default features, the test suite, `fuzz` with 10⁵ inputs, a Parquet
-//!   trajectory read by pyarrow (where it is installed), both generators in `--check` mode, and
-//!   `package`.
+//!   trajectory read by pyarrow (where it is installed), the three generators in `--check` mode,
+//!   and `package`.
 //! - `cargo xtask fuzz [--inputs N] [--seed S] [--failures DIR]`: mutate scenario, vehicle and
 //!   aero files and check that every parse either accepts or refuses with a located message,
 //!   never panics (see `fuzz.rs`); failing inputs are written to DIR.
@@ -20,6 +23,9 @@
 //! - `cargo xtask bench [--write] [--binary PATH]`: instruction counts (callgrind), CPU time, peak RSS and
 //!   throughput of the release `rlv-sim` on `scenarios/paper.ron` (see docs/performance.md);
 //!   `--write` puts the report in docs/performance.md.
+//! - `cargo xtask bench-campaign [--write] [--runs N]`: wall and CPU time, peak RSS and output
+//!   size of a 1,000- and a 10,000-run campaign of `scenarios/paper.ron`, and the instructions
+//!   per run (see docs/performance.md).
 //!
 //! Arguments are parsed by `clap`: `--help` and `--version` work for every task, and an
 //! unknown flag or an extra argument is an error (a mistyped `--check` must not regenerate).
@@ -30,6 +36,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 
 mod bench;
+mod campaigns;
 mod fuzz;
 mod png;
 mod reproduce;
@@ -56,8 +63,12 @@ enum Task {
     /// Run the reproduction scenarios and write docs/reproduction.md, docs/data/ and
     /// docs/figures/ (and out/reproduction/).
     Reproduce(Mode),
+    /// Run the campaigns of scenarios/campaigns/ and write docs/campaigns/ and the README's
+    /// summary (or, with --check, run the committed rows again and compare).
+    Campaigns(CampaignsMode),
     /// Run every check: fmt, clippy, doc, the block crates without serde, the tests, `fuzz`,
-    /// the Parquet trajectory read by pyarrow, `gen-aero --check` and `reproduce --check`,
+    /// the Parquet trajectory read by pyarrow, `gen-aero --check`, `reproduce --check` and
+    /// `campaigns --check`,
     /// `package`, and `msrv`.
     Ci,
     /// Package the published crates, then build and run examples/outside-plant against them.
@@ -71,6 +82,21 @@ enum Task {
     /// Measure the release rlv-sim on scenarios/paper.ron: instructions per sample and per
     /// process (callgrind), CPU time, peak RSS, throughput on both cores.
     Bench(BenchMode),
+    /// Measure a campaign of the paper scenario at 1,000 and 10,000 runs with the release
+    /// rlv-sim on both cores: wall and CPU time, peak RSS, output size.
+    BenchCampaign(BenchCampaignMode),
+}
+
+/// Print the campaign measurements, or also write them.
+#[derive(Debug, PartialEq, Eq, Args)]
+struct BenchCampaignMode {
+    /// Also put the report in docs/performance.md (between its campaign-bench markers).
+    #[arg(long)]
+    write: bool,
+    /// Runs of the largest campaign (a tenth of them also runs); fewer than the target's
+    /// 10,000 check the command quickly.
+    #[arg(long, default_value_t = campaigns::BENCH_RUNS)]
+    runs: u32,
 }
 
 /// Print the measurements, or also write them.
@@ -107,6 +133,18 @@ struct FuzzArgs {
     failures: Option<PathBuf>,
 }
 
+/// Run and write, publish the last results again, or check.
+#[derive(Debug, PartialEq, Eq, Args)]
+struct CampaignsMode {
+    /// Do not write: run the committed rows again and fail if they differ.
+    #[arg(long, conflicts_with = "reuse")]
+    check: bool,
+    /// Do not run the campaigns: write the reports from the results of the last run in the
+    /// target directory.
+    #[arg(long)]
+    reuse: bool,
+}
+
 /// Write, or check.
 #[derive(Debug, PartialEq, Eq, Args)]
 struct Mode {
@@ -119,11 +157,13 @@ fn main() -> Result<()> {
     match Cli::parse().task {
         Task::GenAero(m) => gen_aero(m.check),
         Task::Reproduce(m) => reproduce::run(&root(), m.check),
+        Task::Campaigns(m) => campaigns::run(&root(), &target_dir()?, m.check, m.reuse),
         Task::Ci => ci(),
         Task::Fuzz(a) => fuzz_task(&a),
         Task::Msrv => msrv(),
         Task::Package(m) => package(m.update_lock),
         Task::Bench(m) => bench::run(&root(), &target_dir()?, m.write, m.binary.as_deref()),
+        Task::BenchCampaign(m) => campaigns::bench(&root(), &target_dir()?, m.write, m.runs),
     }
 }
 
@@ -179,6 +219,8 @@ fn ci() -> Result<()> {
     gen_aero(true)?;
     println!("== reproduction");
     reproduce::run(&root(), true)?;
+    println!("== campaign reports");
+    campaigns::run(&root(), &target_dir()?, true, false)?;
     package(false)?;
     msrv()
 }
@@ -451,6 +493,38 @@ fn root() -> PathBuf {
     manifest.parent().unwrap_or(manifest).to_path_buf()
 }
 
+/// Builds the release `rlv-sim` (fat LTO, as a user installs it) and returns its path.
+pub(crate) fn release_rlv_sim(target: &Path) -> Result<PathBuf> {
+    run_cargo(
+        "release build of rlv-sim",
+        &["build", "--locked", "--release", "-p", "rlv-sim"],
+        &[],
+    )?;
+    Ok(target.join("release/rlv-sim"))
+}
+
+/// Replaces what lies between the markers `begin` and `end` of the file at `path` with `text`.
+pub(crate) fn write_block(path: &Path, begin: &str, end: &str, text: &str) -> Result<()> {
+    let old =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let (Some(b), Some(e)) = (old.find(begin), old.find(end)) else {
+        bail!(
+            "{} has no `{begin}` … `{end}` block to fill",
+            path.display()
+        );
+    };
+    if e < b {
+        bail!(
+            "{}: the markers `{begin}` and `{end}` are out of order",
+            path.display()
+        );
+    }
+    let new = format!("{}{begin}\n{text}{end}{}", &old[..b], &old[e + end.len()..]);
+    std::fs::write(path, new).with_context(|| format!("writing {}", path.display()))?;
+    println!("wrote the generated block into {}", path.display());
+    Ok(())
+}
+
 /// Writes `text` to `path`, or with `check` fails if the file differs.
 pub(crate) fn write_or_check(path: &Path, text: &str, check: bool) -> Result<()> {
     write_or_check_bytes(path, text.as_bytes(), check)
@@ -510,6 +584,13 @@ mod tests {
         assert_eq!(
             parse(&["gen-aero", "--check"]),
             Ok(Task::GenAero(Mode { check: true }))
+        );
+        assert_eq!(
+            parse(&["campaigns", "--check"]),
+            Ok(Task::Campaigns(CampaignsMode {
+                check: true,
+                reuse: false
+            }))
         );
         assert_eq!(
             parse(&["package"]),

@@ -72,6 +72,10 @@ pub struct Perturbations {
     /// Multiplicative error of the true mass, in Eqs. (6)–(8) and the true F_Ω of Eq. (25)
     /// (the model terms keep the vehicle's mass).
     pub mass_scale: f64,
+    /// Time shift t₀ of d_w, s: the plant carries d_w(t + t₀). d_w is periodic in 1000 s (the
+    /// least common multiple of the 200 s and 250 s periods of its sines), so t₀ in
+    /// [0, 1000] reaches every phase; 0 is the paper's.
+    pub d_w_time_shift: f64,
 }
 
 impl Perturbations {
@@ -82,7 +86,12 @@ impl Perturbations {
         inertia_scale: [1.0; 3],
         aero_scale: [1.0; 6],
         mass_scale: 1.0,
+        d_w_time_shift: 0.0,
     };
+
+    /// d_w of the paper's Section 4.1 is periodic in this time, s (the range of
+    /// [`Perturbations::d_w_time_shift`] is [0, this]).
+    pub const D_W_PERIOD: f64 = 1000.0;
 
     /// 10⁶ ft·lbf in N·m.
     pub const PAPER_D_W_AMPLITUDE: f64 = 1.0e6 * 1.355_817_9;
@@ -518,13 +527,15 @@ impl RlvPlant {
         )
     }
 
-    /// The rate disturbance d_w(t) of the paper's Section 4.1, rad/s², with the given amplitude
-    /// (N·m) over the nominal diagonal inertia.
+    /// The rate disturbance d_w(t + t₀) of the paper's Section 4.1, rad/s², with the given
+    /// amplitude (N·m) over the nominal diagonal inertia and the time shift t₀ of
+    /// [`Perturbations::d_w_time_shift`] (0 in the paper).
     pub fn paper_d_w(&self, t: f64) -> Vec3 {
         let a = self.perturbations.d_w_amplitude;
         if a == 0.0 {
             return Vec3::zeros();
         }
+        let t = t + self.perturbations.d_w_time_shift;
         // sin and cos of πt/100 = 5θ and πt/125 = 4θ with θ = πt/500, from one sincos:
         // (cos θ + i sin θ)^4 and ^5.
         let (s1, c1) = sin_cos(core::f64::consts::PI * t / 500.0);

@@ -273,6 +273,7 @@ proptest! {
                     inertia_scale: [1.1, 0.9, 1.05],
                     aero_scale: [0.9, 1.1, 0.95, 1.05, 0.9, 1.1],
                     mass_scale: 0.95,
+                    d_w_time_shift: 321.0,
                 })
                 .build()
                 .unwrap();
@@ -309,6 +310,46 @@ fn paper_d_w_matches_its_formula() {
             (d - direct).norm() <= 1e-13 * direct.norm(),
             "t = {t}: {d} vs {direct}"
         );
+    }
+}
+
+/// The time shift moves d_w along time: d_w with shift t₀ at t equals the paper's at t + t₀, a
+/// whole period (1000 s) changes it by rounding only, and a shift outside [0, 1000] s (or NaN)
+/// is an error naming it that leaves the plant as it was.
+#[test]
+fn d_w_time_shift_moves_the_disturbance_along_time() {
+    let paper = rlv_dynamics::Perturbations {
+        d_w_amplitude: rlv_dynamics::Perturbations::PAPER_D_W_AMPLITUDE,
+        ..rlv_dynamics::Perturbations::NONE
+    };
+    let (mut p, mut shifted) = (plant(), plant());
+    p.set_perturbations(paper).unwrap();
+    shifted
+        .set_perturbations(rlv_dynamics::Perturbations {
+            d_w_time_shift: 137.5,
+            ..paper
+        })
+        .unwrap();
+    for k in 0..=400 {
+        let t = k as f64 * 0.1;
+        assert_eq!(shifted.paper_d_w(t), p.paper_d_w(t + 137.5), "t = {t}");
+        let next_period = p.paper_d_w(t + 1000.0);
+        assert!((next_period - p.paper_d_w(t)).norm() <= 1e-12 * next_period.norm());
+    }
+    assert_ne!(shifted.paper_d_w(0.0), p.paper_d_w(0.0));
+    for bad in [-1.0, 1000.5, f64::NAN] {
+        let err = shifted
+            .set_perturbations(rlv_dynamics::Perturbations {
+                d_w_time_shift: bad,
+                ..paper
+            })
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("d_w_time_shift") && err.contains("[0, 1000]"),
+            "{err}"
+        );
+        assert_eq!(shifted.perturbations().d_w_time_shift, 137.5);
     }
 }
 

@@ -196,6 +196,18 @@ fn each_refused_input_names_the_field_the_range_and_the_fix() {
             ],
         ),
         (
+            "a d_w time shift past its period",
+            &[(
+                DISTURBANCES,
+                "d_w_amplitude_ftlbf: 1.0e6, d_w_time_shift_s: 1500.0)",
+            )],
+            &[
+                "field `disturbances.d_w_time_shift_s`",
+                "1500 s is more than 1000 s",
+                "periodic in 1000 s",
+            ],
+        ),
+        (
             "an inertia scale twenty times the model",
             &[(
                 DISTURBANCES,

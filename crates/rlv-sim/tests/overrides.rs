@@ -60,6 +60,28 @@ fn the_skipped_fields_are_the_ones_restored() {
     assert_eq!(schema.matches("skip_serializing_if").count(), 2);
 }
 
+/// A shortened scenario has the samples asked for, at least one and at most the whole run, and
+/// differs from the original in its duration only.
+#[test]
+fn a_shortened_scenario_keeps_everything_but_its_duration() {
+    let s = load("paper.ron");
+    assert_eq!(s.samples(), 40_000);
+    for (asked, got) in [
+        (4, 4),
+        (0, 1),
+        (1, 1),
+        (500, 500),
+        (40_000, 40_000),
+        (10_000_000, 40_000),
+    ] {
+        let t = s.shortened(asked).unwrap();
+        assert_eq!(t.samples(), got, "{asked} samples asked");
+        let mut back = t.clone();
+        back.duration_s = s.duration_s;
+        assert_eq!(back, s);
+    }
+}
+
 /// Overrides that each type accepts: `get` reads the new value back, only that field changed
 /// (setting it back gives the original), and the integer fields read as whole numbers.
 #[test]
@@ -71,6 +93,7 @@ fn good_overrides_change_only_their_field() {
         ("paper.ron", "disturbances.d_w_amplitude_ftlbf", 2.0e6),
         ("paper.ron", "disturbances.aero_scale[2]", 1.1),
         ("paper.ron", "disturbances.inertia_scale[0]", 0.9),
+        ("paper.ron", "disturbances.d_w_time_shift_s", 250.0),
         ("paper.ron", "devices.seed", 7.0),
         ("paper.ron", "devices.seed", 9_007_199_254_740_992.0),
         (
@@ -263,6 +286,7 @@ fn each_refusal_names_the_path_and_the_fix() {
         ("paper.ron", "devices.computation_delay_samples", 20_000.0, "field `devices.computation_delay_samples`: 20000 must be a whole number of samples from 0 to 10000"),
         ("paper.ron", "disturbances.inertia_scale[0]", -1.0, "cannot set `disturbances.inertia_scale[0]`: field `disturbances.inertia_scale[0]`: -1 must be finite and > 0"),
         ("paper.ron", "disturbances.aero_scale[5]", 0.0, "field `disturbances.aero_scale[5]`: 0 must be finite and > 0"),
+        ("paper.ron", "disturbances.d_w_time_shift_s", -1.0, "field `disturbances.d_w_time_shift_s`: -1 must be finite and ≥ 0"),
         ("paper.ron", "initial.beta_deg", f64::NAN, "cannot set `initial.beta_deg`: field `initial.beta_deg`: NaN must be finite and strictly inside ±89°"),
         ("paper.ron", "initial.beta_deg", 89.0, "89 must be finite and strictly inside ±89°"),
         ("paper.ron", "initial.heading_deg", f64::NEG_INFINITY, "field `initial.heading_deg`: -inf must be finite"),

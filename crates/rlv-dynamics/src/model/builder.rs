@@ -176,8 +176,8 @@ const AERO_SCALES: [&str; 6] = [
     "aero_scale[5] (C_n)",
 ];
 
-/// Every scale factor in [`PERTURBATION_SCALE_RANGE`], or the error that names the first one
-/// outside it.
+/// Every scale factor in [`PERTURBATION_SCALE_RANGE`] and the d_w time shift in [0, 1000] s,
+/// or the error that names the first one outside its range.
 fn check_scales(p: &Perturbations) -> Result<(), DynamicsError> {
     let (lo, hi) = PERTURBATION_SCALE_RANGE;
     let names = INERTIA_SCALES
@@ -189,14 +189,21 @@ fn check_scales(p: &Perturbations) -> Result<(), DynamicsError> {
         .iter()
         .chain(&p.aero_scale)
         .chain(std::slice::from_ref(&p.mass_scale));
-    match names.zip(values).find(|(_, v)| !(lo..=hi).contains(*v)) {
-        Some((name, value)) => Err(DynamicsError::Argument {
+    if let Some((name, value)) = names.zip(values).find(|(_, v)| !(lo..=hi).contains(*v)) {
+        return Err(DynamicsError::Argument {
             name,
             value: *value,
             requirement: "in [0.1, 10] (a true plant within ten times its model; 1 for none)",
-        }),
-        None => Ok(()),
+        });
     }
+    if !(0.0..=Perturbations::D_W_PERIOD).contains(&p.d_w_time_shift) {
+        return Err(DynamicsError::Argument {
+            name: "d_w_time_shift",
+            value: p.d_w_time_shift,
+            requirement: "in [0, 1000] s (d_w is periodic in 1000 s; 0 for the paper's phase)",
+        });
+    }
+    Ok(())
 }
 
 impl SpeedOfSound {

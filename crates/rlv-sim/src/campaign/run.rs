@@ -254,7 +254,7 @@ pub(crate) fn run_one(
     let summary = &report.summary;
     let mut metrics = vec![None; p.metrics.len()];
     for (k, v) in table::flatten(summary) {
-        if let Some(i) = p.metrics.iter().position(|m| *m == k) {
+        if let Some(&i) = p.metric_columns.get(&k) {
             metrics[i] = v.filter(|x| x.is_finite());
         }
     }

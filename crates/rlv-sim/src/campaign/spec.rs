@@ -212,6 +212,8 @@ pub struct Prepared {
     pub paths: Vec<FieldPath>,
     /// The summary metrics, in column order (the union over designs).
     pub metrics: Vec<String>,
+    /// Each metric's column, by name.
+    pub metric_columns: std::collections::HashMap<String, usize>,
     /// Each requirement's metric pattern (`None` for `Completes`).
     pub patterns: Vec<Option<MetricPattern>>,
     /// The pattern ranking the worst runs.
@@ -494,6 +496,11 @@ impl Prepared {
             file: path.to_path_buf(),
             designs,
             paths,
+            metric_columns: metrics
+                .iter()
+                .enumerate()
+                .map(|(i, m)| (m.clone(), i))
+                .collect(),
             metrics,
             patterns,
             worst_by,

@@ -15,7 +15,7 @@ use parquet::file::properties::WriterProperties;
 use super::error::CampaignError;
 use crate::files::AtomicFile;
 use crate::metrics::Summary;
-use crate::scenario::{FieldPath, Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError};
 
 /// Summary keys that are not metrics of the run: its name, its outcome (columns of their own),
 /// the machine's timing (not deterministic) and the list of non-finite paths.
@@ -92,15 +92,7 @@ pub(crate) fn probe_metrics(
     scenario: &Scenario,
     file: &Path,
 ) -> Result<Vec<String>, ScenarioError> {
-    let short = (scenario.sample_time_s.get() * 4.0).min(scenario.duration_s.get());
-    let probe = scenario
-        .with_overrides(&[(
-            "duration_s"
-                .parse::<FieldPath>()
-                .map_err(|e| invalid_probe(file, &e))?,
-            short,
-        )])
-        .map_err(|e| invalid_probe(file, &e))?;
+    let probe = scenario.shortened(4).map_err(|e| invalid_probe(file, &e))?;
     let built = probe.build(
         &file.display().to_string(),
         file.parent().unwrap_or(Path::new(".")),

@@ -223,7 +223,7 @@ impl Scenario {
     }
 
     /// Every inertia and aerodynamic scale of the true plant within
-    /// [`rlv_dynamics::PERTURBATION_SCALE_RANGE`].
+    /// [`rlv_dynamics::PERTURBATION_SCALE_RANGE`], and the d_w time shift within one period.
     fn check_scales(&self, file: &str) -> Result<(), ScenarioError> {
         let (lo, hi) = rlv_dynamics::PERTURBATION_SCALE_RANGE;
         let d = &self.disturbances;
@@ -264,6 +264,14 @@ impl Scenario {
                     ));
                 }
             }
+        }
+        let shift = d.d_w_time_shift_s.get();
+        if shift > Perturbations::D_W_PERIOD {
+            return Err(invalid(
+                file,
+                "disturbances.d_w_time_shift_s",
+                format!("{} s is more than 1000 s; d_w is periodic in 1000 s, so a shift in [0, 1000] reaches every phase (0 for the paper's)", short(shift)),
+            ));
         }
         Ok(())
     }
@@ -390,6 +398,7 @@ impl Scenario {
             inertia_scale: d.inertia_scale.map(f64::from),
             aero_scale: d.aero_scale.map(f64::from),
             mass_scale: d.mass_scale.get(),
+            d_w_time_shift: d.d_w_time_shift_s.get(),
         }
     }
 

@@ -344,6 +344,22 @@ impl Scenario {
     }
 }
 
+impl Scenario {
+    /// Samples in the run: duration_s / sample_time_s, rounded (as the engine's
+    /// `Timing::samples` counts them).
+    pub fn samples(&self) -> u64 {
+        (self.duration_s.get() / self.sample_time_s.get()).round() as u64
+    }
+
+    /// This scenario cut to its first `samples` samples (at least one, at most the whole run):
+    /// the short runs that read a design's metric names and time its cost.
+    pub fn shortened(&self, samples: u64) -> Result<Scenario, OverrideError> {
+        let n = samples.min(self.samples()).max(1);
+        let duration = "duration_s".parse::<FieldPath>()?;
+        self.with_overrides(&[(duration, n as f64 * self.sample_time_s.get())])
+    }
+}
+
 /// Sets the number at `path`; returns the path as the deserializer names it.
 fn set(tree: &mut Node, path: &FieldPath, value: f64) -> Result<String, OverrideError> {
     let mut walk = Walk::new(path);

@@ -349,6 +349,11 @@ pub struct DisturbanceSpec {
     pub f_omega_fraction: Finite,
     /// Amplitude of the paper's d_w, ft·lbf (the paper's 10⁶).
     pub d_w_amplitude_ftlbf: Finite,
+    /// Time shift t₀ of d_w, s, in [0, 1000] (default 0, the paper's): the plant carries
+    /// d_w(t + t₀), so a campaign can disperse the phase of its sines (d_w is periodic in
+    /// 1000 s).
+    #[serde(default)]
+    pub d_w_time_shift_s: NonNegative,
     /// Scales of the true [I_xx, I_yy, I_zz] (default 1).
     #[serde(default = "unit3")]
     pub inertia_scale: [Positive; 3],

@@ -7,7 +7,6 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 use rlv_sim::campaign::{self, Options, Prepared, Progress};
-use rlv_sim::scenario::FieldPath;
 
 use crate::{signal_name, Console, Interrupts};
 
@@ -82,22 +81,16 @@ pub fn dispatch(args: &CampaignArgs, console: &mut Console) -> Result<u8> {
 fn sample_cost(p: &Prepared) -> Result<Vec<f64>> {
     let mut costs = Vec::new();
     for d in &p.designs {
-        let samples =
-            500.0_f64.min((d.scenario.duration_s.get() / d.scenario.sample_time_s.get()).round());
         let short = d
             .scenario
-            .with_overrides(&[(
-                "duration_s"
-                    .parse::<FieldPath>()
-                    .map_err(|e| anyhow::anyhow!("{e}"))?,
-                samples * d.scenario.sample_time_s.get(),
-            )])
+            .shortened(500)
             .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let samples = short.samples() as f64;
         let file = d.file.display().to_string();
         let built = short.build(&file, d.file.parent().unwrap_or(Path::new(".")))?;
         let t0 = Instant::now();
         let _ = rlv_sim::run_scenario(&short, &built, &mut ());
-        costs.push(t0.elapsed().as_secs_f64() / samples.max(1.0));
+        costs.push(t0.elapsed().as_secs_f64() / samples);
     }
     Ok(costs)
 }
@@ -114,8 +107,7 @@ fn estimate(p: &Prepared, runs: u64, jobs: usize) -> Result<String> {
     let mut samples = 0.0;
     let mut cpu = 0.0;
     for (d, c) in p.designs.iter().zip(&costs) {
-        let n =
-            (d.scenario.duration_s.get() / d.scenario.sample_time_s.get()).round() * runs as f64;
+        let n = d.scenario.samples() as f64 * runs as f64;
         samples += n;
         cpu += n * c;
     }
