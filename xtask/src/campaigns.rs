@@ -9,9 +9,10 @@
 //! of the last run again without running (after a change to the report alone).
 //!
 //! With `--check` (part of `cargo xtask ci`) nothing is written: the committed rows are run
-//! again from the campaign files and must match bit for bit, through
-//! [`rlv_sim::campaign::rerun`], which also refuses a campaign or scenario file that no longer
-//! hashes as it did when the report was made.
+//! again from the campaign files through [`rlv_sim::campaign::rerun`], which refuses a campaign
+//! or scenario file that no longer hashes as it did when the report was made, and each must
+//! agree with its row by the rules the reproduction's checks use for the design's
+//! `sensitivity` (the same bits on the machine that made them; within the rules elsewhere).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -139,7 +140,10 @@ fn generate(root: &Path, target: &Path, binary: &Path, name: &str, reuse: bool) 
     ))
 }
 
-/// Reruns the committed rows of campaign `name` and fails unless each matches bit for bit.
+/// Reruns the committed rows of campaign `name` and fails unless each agrees with its row by
+/// the rules the reproduction's checks use for the design's `sensitivity`
+/// ([`rlv_sim::regression::rule`]): the same bits here, but a last-bit difference of a
+/// platform's maths library must not fail a check.
 fn check_one(root: &Path, target: &Path, name: &str) -> Result<()> {
     let docs = root.join("docs/campaigns").join(name);
     let scratch = target.join("campaigns-check").join(name);
@@ -158,22 +162,67 @@ fn check_one(root: &Path, target: &Path, name: &str) -> Result<()> {
     let file = root.join(campaign_file(name));
     let stale =
         || format!("docs/campaigns/{name} is stale: regenerate it with `cargo xtask campaigns`");
+    let prepared = rlv_sim::campaign::Prepared::load(&file).with_context(stale)?;
     for run in 0..CHECKED_RUNS {
         println!("== campaign {name}: run {run} again");
         let reruns =
             rlv_sim::campaign::rerun(&scratch, run, None, Some(&file)).with_context(stale)?;
         for r in reruns {
-            if let Some((column, then, now)) = r.differences.first() {
+            let sensitivity = prepared
+                .designs
+                .iter()
+                .find(|d| d.name == r.design)
+                .map(|d| d.scenario.sensitivity)
+                .with_context(|| format!("design {} is not in {}", r.design, file.display()))?;
+            let refused: Vec<_> = r
+                .differences
+                .iter()
+                .filter(|(column, then, now)| !agrees(sensitivity, column, then, now))
+                .collect();
+            if let Some((column, then, now)) = refused.first() {
                 bail!(
-                    "{}: run {run} of design {} gives {column} = {now}, the committed row {then} (columns that differ: {})",
+                    "{}: run {run} of design {} gives {column} = {now}, the committed row {then} (columns that differ beyond the rules of a {} scenario: {})",
                     stale(),
                     r.design,
-                    r.differences.len()
+                    sensitivity.name(),
+                    refused.len()
+                );
+            }
+            if !r.differences.is_empty() {
+                println!(
+                    "   {}: {} columns differ in their last digits, within the rules of a {} scenario",
+                    r.design,
+                    r.differences.len(),
+                    sensitivity.name()
                 );
             }
         }
     }
     Ok(())
+}
+
+/// Whether a rerun's `now` agrees with the committed `then` in `column` of the runs table:
+/// metrics and the stop time by [`rlv_sim::regression::rule`]; the verdicts of a chattering or
+/// diverging run may flip with its metrics near a limit; the stop message (its numbers) follows
+/// the stop's kind and time; everything else (run, design, the dispersed values, completed,
+/// the stop's kind, a smooth run's verdicts) exactly.
+fn agrees(s: rlv_sim::regression::Sensitivity, column: &str, then: &str, now: &str) -> bool {
+    use rlv_sim::regression::{rule, Sensitivity};
+    let number = |path: &str| match (then.parse::<f64>(), now.parse::<f64>()) {
+        (Ok(a), Ok(b)) => rule(s, path).accepts(a, 0.0, b),
+        _ => then == now,
+    };
+    if let Some(metric) = column.strip_prefix("m.") {
+        number(&format!("summary.{metric}"))
+    } else if column == "stop_time_s" {
+        number("summary.stop.t_s")
+    } else if column == "stop_message" {
+        true
+    } else if column == "pass" || column.starts_with("req.") {
+        s != Sensitivity::Smooth || then == now
+    } else {
+        then == now
+    }
 }
 
 /// The markers of the campaign benchmark's block in docs/performance.md.
@@ -417,6 +466,86 @@ fn folder_bytes(dir: &Path) -> Result<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rlv_sim::regression::Sensitivity;
+
+    #[test]
+    fn rerun_rows_agree_by_the_rules_of_their_sensitivity() {
+        let rows: &[(Sensitivity, &str, &str, &str, bool)] = &[
+            (
+                Sensitivity::Smooth,
+                "m.channels.alpha.rms_error_deg",
+                "0.004132025330593261",
+                "0.004132025330593267",
+                true,
+            ),
+            (
+                Sensitivity::Smooth,
+                "m.channels.alpha.rms_error_deg",
+                "0.004132",
+                "0.004133",
+                false,
+            ),
+            (
+                Sensitivity::Smooth,
+                "m.channels.alpha.rms_error_deg",
+                "0.004132",
+                "",
+                false,
+            ),
+            (
+                Sensitivity::Chaotic,
+                "m.channels.alpha.rms_error_deg",
+                "0.004",
+                "0.006",
+                true,
+            ),
+            (
+                Sensitivity::Chaotic,
+                "m.channels.alpha.rms_error_deg",
+                "0.004",
+                "0.4",
+                false,
+            ),
+            (
+                Sensitivity::Smooth,
+                "stop_time_s",
+                "5.518",
+                "5.518000000000001",
+                true,
+            ),
+            (
+                Sensitivity::Smooth,
+                "stop_message",
+                "at t = 5.518 s",
+                "at t = 5.518000000000001 s",
+                true,
+            ),
+            (Sensitivity::Smooth, "pass", "true", "false", false),
+            (
+                Sensitivity::Chaotic,
+                "req.settles within 5 s",
+                "true",
+                "false",
+                true,
+            ),
+            (Sensitivity::Chaotic, "completed", "true", "false", false),
+            (Sensitivity::Chaotic, "stop_kind", "", "plant", false),
+            (
+                Sensitivity::Smooth,
+                "d.beta0_deg",
+                "28.650000000000002",
+                "28.65",
+                false,
+            ),
+        ];
+        for (s, column, then, now, expected) in rows {
+            assert_eq!(
+                agrees(*s, column, then, now),
+                *expected,
+                "{s:?} {column}: {then} vs {now}"
+            );
+        }
+    }
 
     #[test]
     fn the_pass_table_is_the_first_table_of_its_section() {

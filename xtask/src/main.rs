@@ -7,7 +7,7 @@
 //!   report under `docs/` (or compare a fresh run with what is committed).
 //! - `cargo xtask campaigns [--check | --reuse]`: run the Monte Carlo campaigns of `scenarios/campaigns/`
 //!   with the release `rlv-sim` and write their robustness reports under `docs/campaigns/` and
-//!   their summary in the README (or rerun the committed rows and compare, bit for bit).
+//!   their summary in the README (or rerun the committed rows and compare them).
 //! - `cargo xtask ci`: every check the project keeps, in one command (what CI runs): formatting,
 //!   clippy with warnings denied, the documentation with warnings denied, the block crates
 //!   without their default features, the test suite, `fuzz` with 10⁵ inputs, a Parquet
