@@ -221,8 +221,61 @@ fn ci() -> Result<()> {
     reproduce::run(&root(), true)?;
     println!("== campaign reports");
     campaigns::run(&root(), &target_dir()?, true, false)?;
+    slurm_local()?;
     package(false)?;
     msrv()
+}
+
+/// The `rlv-sim` the test step built (`target/debug/rlv-sim`), built now where it is missing.
+fn tested_rlv_sim() -> Result<PathBuf> {
+    let bin = target_dir()?.join("debug/rlv-sim");
+    if !bin.is_file() {
+        run_cargo(
+            "build of rlv-sim",
+            &["build", "--locked", "-p", "rlv-sim", "--bin", "rlv-sim"],
+            &[],
+        )?;
+    }
+    Ok(bin)
+}
+
+/// A campaign sharded on a real one-node Slurm (`scripts/slurm-local-test`: a 4-task array
+/// and its dependent merge equal to the single-process campaign byte for byte; a cancelled
+/// task named by merge and repaired by resume). It needs root (it installs `slurm-wlm` and
+/// `munge` from the distribution where they are missing, and starts and stops its own
+/// daemons); elsewhere, or with `RLV_SIM_SKIP_SLURM=1`, it is skipped and says so.
+fn slurm_local() -> Result<()> {
+    println!("== campaign on a one-node Slurm (scripts/slurm-local-test)");
+    let root_user = std::process::Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.trim_ascii() == b"0");
+    let can_have_slurm = ["slurmctld", "apt-get"].iter().any(|c| {
+        std::process::Command::new("sh")
+            .args(["-c", &format!("command -v {c}")])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    });
+    if std::env::var_os("RLV_SIM_SKIP_SLURM").is_some() || !root_user || !can_have_slurm {
+        println!(
+            "skipped: the Slurm test runs as root where Slurm is installed or apt-get can install it (and RLV_SIM_SKIP_SLURM is unset); run scripts/slurm-local-test there"
+        );
+        return Ok(());
+    }
+    let bin = tested_rlv_sim()?;
+    let status = std::process::Command::new("bash")
+        .arg("scripts/slurm-local-test")
+        .arg(&bin)
+        .arg("scenarios/campaigns/paper.ron")
+        .env("RUNS", "8")
+        .env("SLURM_TEST_TIMEOUT", "600")
+        .current_dir(root())
+        .status()
+        .context("starting scripts/slurm-local-test")?;
+    if !status.success() {
+        bail!("the Slurm test failed ({status}): its output above says where");
+    }
+    Ok(())
 }
 
 /// `cargo xtask fuzz`.
@@ -243,15 +296,9 @@ fn parquet_with_pyarrow() -> Result<()> {
     let out = out
         .to_str()
         .context("the target directory is not valid UTF-8")?;
-    let run = [
-        "run",
-        "--locked",
-        "--quiet",
-        "-p",
-        "rlv-sim",
-        "--bin",
-        "rlv-sim",
-        "--",
+    // The binary the test step built: `cargo run` would build it again with other features.
+    let bin = tested_rlv_sim()?;
+    let args = [
         "run",
         "scenarios/paper.ron",
         "--out",
@@ -259,7 +306,19 @@ fn parquet_with_pyarrow() -> Result<()> {
         "--format",
         "both",
     ];
-    run_cargo("trajectory as CSV and Parquet", &run, &[])?;
+    println!(
+        "== trajectory as CSV and Parquet: rlv-sim {}",
+        args.join(" ")
+    );
+    let status = std::process::Command::new(&bin)
+        .args(args)
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .status()
+        .with_context(|| format!("starting {}", bin.display()))?;
+    if !status.success() {
+        bail!("rlv-sim run scenarios/paper.ron --format both failed ({status})");
+    }
     println!("== Parquet trajectory read by pyarrow");
     let status = std::process::Command::new("python3")
         .args(["tests/python/check_parquet.py", out, "paper"])

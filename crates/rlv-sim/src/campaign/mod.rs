@@ -11,6 +11,8 @@
 //! - [`table`]: the summary flattened into named metrics, and the `runs` (CSV and Parquet) and
 //!   `series` (Parquet) writers.
 //! - [`run`](mod@run): the runner ([`run_campaign`]), the manifest, and [`rerun`].
+//! - [`shard`]: a campaign split into shards (Slurm array tasks), their [`merge`] into the
+//!   single-process results byte for byte, and the [`resume`] of missing runs.
 //! - [`report`]: the robustness report (markdown and SVG) of a results folder.
 //!
 //! Determinism: run *i* is a function of the campaign file, the scenario files and *i*
@@ -21,13 +23,15 @@ mod error;
 pub mod report;
 pub mod run;
 pub mod sample;
+pub mod shard;
 pub mod spec;
 pub mod table;
 
 pub use error::CampaignError;
 pub use run::{
-    read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, Tally,
-    CHUNK_RUNS,
+    read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, ShardEntry,
+    Tally, CHUNK_RUNS,
 };
 pub use sample::{Distribution, Sampling};
+pub use shard::{merge, resume, Merged, Shard};
 pub use spec::{is_campaign_text, Campaign, Dispersion, Prepared, Requirement, Retention};

@@ -9,6 +9,7 @@ use rlv_dynamics::{idx, RlvInput, State};
 use serde::{Deserialize, Serialize};
 
 use super::error::{chain, CampaignError};
+use super::shard::{self, Shard};
 use super::spec::{Prepared, Requirement};
 use super::table::{self, RunRow, RunsWriter, SeriesRow, SeriesWriter};
 use crate::files::AtomicFile;
@@ -27,6 +28,9 @@ pub struct Options {
     pub runs: Option<u64>,
     /// Threads (0: rayon's default, one per core).
     pub jobs: usize,
+    /// Run only this shard of the runs, into `out/shard-i/` ([`Shard`]); `None`: every run
+    /// into `out`.
+    pub shard: Option<Shard>,
 }
 
 /// Where the campaign is, shown after each chunk.
@@ -85,7 +89,8 @@ pub struct Manifest {
     pub master_seed: u64,
     /// The planned runs.
     pub runs: u64,
-    /// The runs done (0..runs_done).
+    /// The runs done: runs 0..runs_done of a whole campaign; of a shard, the first runs_done
+    /// of its assigned runs.
     pub runs_done: u64,
     /// Whether every requested run was done (false after an interruption).
     pub complete: bool,
@@ -108,6 +113,21 @@ pub struct Manifest {
     /// Wall time of the campaign, s (filled by the command; not part of the results).
     #[serde(default)]
     pub wall_time_s: Option<f64>,
+    /// The part of the campaign these results hold, when they are a shard or a resume (absent
+    /// for a whole campaign, and for merged results).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardEntry>,
+}
+
+/// The part of a campaign a shard's results hold.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardEntry {
+    /// `i/N` for shard *i* of *N*, `resume` for the runs a resume did.
+    pub label: String,
+    /// The runs assigned, as half-open ranges `[first, end)` in increasing order.
+    pub runs: Vec<[u64; 2]>,
+    /// The runs of the whole campaign that was split (its `runs`, or `--runs N`).
+    pub of_runs: u64,
 }
 
 /// A file and its SHA-256.
@@ -312,34 +332,94 @@ pub fn trajectory_name(design: &str, run: u64) -> String {
 pub struct Outcome {
     /// The manifest as written (without wall time).
     pub manifest: Manifest,
+    /// The folder the results are in (`out`, or `out/shard-i` for a shard).
+    pub dir: PathBuf,
 }
 
-/// Runs the first `options.runs` runs (or all) of the campaign into `out`: `runs.csv`,
-/// `runs.parquet`, `series.parquet`, `trajectories/` and `manifest.json`, each renamed into
-/// place when complete. `progress` is shown after each chunk; `stop` is asked between chunks
-/// and ends the campaign early with the runs done so far written (`complete: false`).
-pub fn run_campaign(
-    p: &Prepared,
-    campaign_file: &str,
-    out: &Path,
-    options: Options,
-    progress: &mut dyn FnMut(Progress),
-    stop: &dyn Fn() -> bool,
-) -> Result<Outcome, CampaignError> {
-    let planned = u64::from(p.campaign.runs.get());
-    let total = options.runs.unwrap_or(planned);
-    if total == 0 {
-        return Err(CampaignError::Selection {
-            problem: "--runs 0: run at least one".into(),
-        });
+/// The tallies and the runs to keep at full rate, kept as rows arrive in run order: the same
+/// bookkeeping for a campaign, a shard and a merge, so merged results keep the same runs.
+pub(crate) struct Books {
+    pub(crate) tallies: Vec<Tally>,
+    worst: Vec<Vec<(f64, u64)>>,
+    failures: Vec<Vec<u64>>,
+    /// (run, design) pairs that failed a requirement.
+    pub(crate) failed: u64,
+}
+
+impl Books {
+    pub(crate) fn new(p: &Prepared) -> Self {
+        let n = p.designs.len();
+        Self {
+            tallies: p
+                .designs
+                .iter()
+                .map(|d| Tally {
+                    design: d.name.clone(),
+                    runs: 0,
+                    passed: 0,
+                    requirement_passed: vec![0; p.campaign.requirements.len()],
+                    stopped: 0,
+                })
+                .collect(),
+            worst: vec![Vec::new(); n],
+            failures: vec![Vec::new(); n],
+            failed: 0,
+        }
     }
-    if total > planned && p.campaign.sampling == super::Sampling::LatinHypercube {
-        return Err(CampaignError::Selection {
-            problem: format!(
-                "--runs {total} is more than the {planned} planned runs of this Latin-hypercube campaign: its strata are cut for {planned} runs; raise `runs` in the file"
-            ),
-        });
+
+    /// Counts a row (rows in run order).
+    pub(crate) fn add(&mut self, p: &Prepared, row: &RunRow) {
+        let retention = &p.campaign.retention;
+        let t = &mut self.tallies[row.design];
+        t.runs += 1;
+        t.passed += u64::from(row.pass());
+        t.stopped += u64::from(!row.completed);
+        for (c, ok) in t.requirement_passed.iter_mut().zip(&row.requirements) {
+            *c += u64::from(*ok);
+        }
+        if !row.pass() {
+            self.failed += 1;
+            if self.failures[row.design].len() < retention.failures as usize {
+                self.failures[row.design].push(row.run);
+            }
+        }
+        let w = &mut self.worst[row.design];
+        w.push((score(p, row), row.run));
+        // Largest score first; the earlier run first among equal scores.
+        w.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        w.truncate(retention.worst as usize);
     }
+
+    /// The runs to keep at full rate: per design, the first failures then the worst runs not
+    /// already kept, as (design, run, reason).
+    pub(crate) fn kept(&self) -> Vec<(usize, u64, &'static str)> {
+        let mut out = Vec::new();
+        for d in 0..self.tallies.len() {
+            let mut keep: Vec<(u64, &str)> =
+                self.failures[d].iter().map(|r| (*r, "failure")).collect();
+            for (_, r) in &self.worst[d] {
+                if !keep.iter().any(|(k, _)| k == r) {
+                    keep.push((*r, "worst"));
+                }
+            }
+            out.extend(keep.into_iter().map(|(r, why)| (d, r, why)));
+        }
+        out
+    }
+}
+
+/// The run indices of `ranges` in chunks of at most [`CHUNK_RUNS`], in order.
+pub(crate) fn chunks(ranges: &[[u64; 2]]) -> impl Iterator<Item = Vec<u64>> + '_ {
+    let mut runs = ranges.iter().flat_map(|[a, b]| *a..*b).peekable();
+    std::iter::from_fn(move || {
+        runs.peek()?;
+        Some(runs.by_ref().take(CHUNK_RUNS as usize).collect())
+    })
+}
+
+/// Creates `out` (and its `trajectories/`) and removes the results of an earlier campaign in
+/// it: the tables, the manifest and the kept trajectories (shard folders in it are left).
+pub(crate) fn fresh_results_folder(out: &Path) -> Result<(), CampaignError> {
     let io = |path: &Path, what: &'static str| {
         let path = path.display().to_string();
         move |source| CampaignError::Io { path, what, source }
@@ -366,6 +446,14 @@ pub fn run_campaign(
             crate::files::remove_stale(&path).map_err(io(&path, "removing an earlier result"))?;
         }
     }
+    Ok(())
+}
+
+/// The runs and series writers of a campaign's tables in `out`.
+pub(crate) fn writers(
+    p: &Prepared,
+    out: &Path,
+) -> Result<(RunsWriter, SeriesWriter), CampaignError> {
     let designs: Vec<String> = p.designs.iter().map(|d| d.name.clone()).collect();
     let dispersions: Vec<(String, String)> = p
         .campaign
@@ -379,7 +467,7 @@ pub fn run_campaign(
         .iter()
         .map(|r| r.name().to_owned())
         .collect();
-    let mut runs = RunsWriter::create(
+    let runs = RunsWriter::create(
         out,
         &p.campaign.name,
         &designs,
@@ -387,41 +475,162 @@ pub fn run_campaign(
         &p.metrics,
         &requirement_names,
     )?;
-    let mut series = SeriesWriter::create(out, &p.campaign.name, &designs)?;
+    let series = SeriesWriter::create(out, &p.campaign.name, &designs)?;
+    Ok((runs, series))
+}
+
+/// Writes the full-rate trajectories of the runs `books` keeps into `out/trajectories/`: copied
+/// from `found` where a shard already has one (the same bits), run again otherwise (a run is a
+/// function of its index). The manifest's list of them.
+pub(crate) fn keep_trajectories(
+    p: &Prepared,
+    out: &Path,
+    books: &Books,
+    found: &dyn Fn(&str) -> Option<PathBuf>,
+) -> Result<Vec<Retained>, CampaignError> {
+    let mut retained = Vec::new();
+    for (d, run, reason) in books.kept() {
+        let name = &p.designs[d].name;
+        let file = trajectory_name(name, run);
+        let target = out.join(&file);
+        match found(&file) {
+            Some(source) => {
+                let tmp = out.join(format!("{file}.partial"));
+                std::fs::copy(&source, &tmp)
+                    .and_then(|_| std::fs::rename(&tmp, &target))
+                    .map_err(|source| CampaignError::Io {
+                        path: target.display().to_string(),
+                        what: "copying a kept trajectory",
+                        source,
+                    })?;
+            }
+            None => {
+                run_one(p, run, d, &p.values(run), Some(&target))?;
+            }
+        }
+        retained.push(Retained {
+            design: name.clone(),
+            run,
+            reason: reason.into(),
+            file,
+        });
+    }
+    Ok(retained)
+}
+
+/// Writes a chunk's rows and their coarse series (each `(run, design, rows)`), in order.
+pub(crate) fn write_chunk(
+    runs: &mut RunsWriter,
+    series: &mut SeriesWriter,
+    rows: &[RunRow],
+    chunk_series: &[(u64, usize, Vec<SeriesRow>)],
+) -> Result<(), CampaignError> {
+    runs.write(rows)?;
+    let refs: Vec<(u64, usize, &[SeriesRow])> = chunk_series
+        .iter()
+        .map(|(r, d, s)| (*r, *d, s.as_slice()))
+        .collect();
+    series.write(&refs)
+}
+
+/// Runs the first `options.runs` runs (or all) of the campaign into `out`: `runs.csv`,
+/// `runs.parquet`, `series.parquet`, `trajectories/` and `manifest.json`, each renamed into
+/// place when complete. With `options.shard` = shard *i* of *N*, only that shard's runs
+/// ([`Shard::runs`]) into `out/shard-i/`, which is written as `out/.shard-i.partial/` and
+/// renamed into place when its manifest is written, so a killed task leaves no folder that
+/// looks like a shard. `progress` is shown after each chunk; `stop` is asked between chunks
+/// and ends the campaign early with the runs done so far written (`complete: false`).
+pub fn run_campaign(
+    p: &Prepared,
+    campaign_file: &str,
+    out: &Path,
+    options: Options,
+    progress: &mut dyn FnMut(Progress),
+    stop: &dyn Fn() -> bool,
+) -> Result<Outcome, CampaignError> {
+    let planned = u64::from(p.campaign.runs.get());
+    let total = options.runs.unwrap_or(planned);
+    if total == 0 {
+        return Err(CampaignError::Selection {
+            problem: "--runs 0: run at least one".into(),
+        });
+    }
+    if total > planned && p.campaign.sampling == super::Sampling::LatinHypercube {
+        return Err(CampaignError::Selection {
+            problem: format!(
+                "--runs {total} is more than the {planned} planned runs of this Latin-hypercube campaign: its strata are cut for {planned} runs; raise `runs` in the file"
+            ),
+        });
+    }
+    match options.shard {
+        None => run_ranges(
+            p,
+            campaign_file,
+            out,
+            &[[0, total]],
+            None,
+            options.jobs,
+            progress,
+            stop,
+        ),
+        Some(s) => {
+            let range = s.runs(total)?;
+            let entry = ShardEntry {
+                label: s.to_string(),
+                runs: vec![[range.start, range.end]],
+                of_runs: total,
+            };
+            shard::run_into_folder(out, &s.folder(), |dir| {
+                run_ranges(
+                    p,
+                    campaign_file,
+                    dir,
+                    &entry.runs.clone(),
+                    Some(entry),
+                    options.jobs,
+                    progress,
+                    stop,
+                )
+            })
+        }
+    }
+}
+
+/// Runs the runs of `ranges` into `out` (see [`run_campaign`]).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_ranges(
+    p: &Prepared,
+    campaign_file: &str,
+    out: &Path,
+    ranges: &[[u64; 2]],
+    shard: Option<ShardEntry>,
+    jobs: usize,
+    progress: &mut dyn FnMut(Progress),
+    stop: &dyn Fn() -> bool,
+) -> Result<Outcome, CampaignError> {
+    let total: u64 = ranges.iter().map(|[a, b]| b - a).sum();
+    fresh_results_folder(out)?;
+    let (mut runs, mut series) = writers(p, out)?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs)
+        .num_threads(jobs)
         .build()
         .map_err(|e| CampaignError::Selection {
-            problem: format!("cannot start {} threads: {e}", options.jobs),
+            problem: format!("cannot start {jobs} threads: {e}"),
         })?;
-    let mut tallies: Vec<Tally> = designs
-        .iter()
-        .map(|d| Tally {
-            design: d.clone(),
-            runs: 0,
-            passed: 0,
-            requirement_passed: vec![0; requirement_names.len()],
-            stopped: 0,
-        })
-        .collect();
-    let retention = &p.campaign.retention;
-    let mut worst: Vec<Vec<(f64, u64)>> = vec![Vec::new(); designs.len()];
-    let mut failures: Vec<Vec<u64>> = vec![Vec::new(); designs.len()];
+    let mut books = Books::new(p);
     let mut done = 0;
-    let mut failed = 0;
     let mut complete = true;
-    while done < total {
+    for chunk in chunks(ranges) {
         if stop() {
             complete = false;
             break;
         }
-        let end = (done + CHUNK_RUNS).min(total);
         let results: Vec<Result<Vec<RunOutput>, CampaignError>> = pool.install(|| {
-            (done..end)
-                .into_par_iter()
-                .map(|run| {
+            chunk
+                .par_iter()
+                .map(|&run| {
                     let values = p.values(run);
-                    (0..designs.len())
+                    (0..p.designs.len())
                         .map(|d| run_one(p, run, d, &values, None))
                         .collect()
                 })
@@ -431,71 +640,32 @@ pub fn run_campaign(
         let mut chunk_series = Vec::new();
         for r in results {
             for (row, s) in r? {
-                let t = &mut tallies[row.design];
-                t.runs += 1;
-                t.passed += u64::from(row.pass());
-                t.stopped += u64::from(!row.completed);
-                for (c, ok) in t.requirement_passed.iter_mut().zip(&row.requirements) {
-                    *c += u64::from(*ok);
-                }
-                if !row.pass() {
-                    failed += 1;
-                    if failures[row.design].len() < retention.failures as usize {
-                        failures[row.design].push(row.run);
-                    }
-                }
-                let w = &mut worst[row.design];
-                w.push((score(p, &row), row.run));
-                // Largest score first; the earlier run first among equal scores.
-                w.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-                w.truncate(retention.worst as usize);
+                books.add(p, &row);
                 chunk_series.push((row.run, row.design, s));
                 rows.push(row);
             }
         }
-        runs.write(&rows)?;
-        let refs: Vec<(u64, usize, &[SeriesRow])> = chunk_series
-            .iter()
-            .map(|(r, d, s)| (*r, *d, s.as_slice()))
-            .collect();
-        series.write(&refs)?;
-        done = end;
+        write_chunk(&mut runs, &mut series, &rows, &chunk_series)?;
+        done += chunk.len() as u64;
         progress(Progress {
             done,
             total,
-            failed,
+            failed: books.failed,
         });
     }
     runs.finish()?;
     series.finish()?;
-    // The full-rate trajectories: the first failures and the worst runs of each design, run
-    // again (a run is a function of its index: the same bits).
-    let mut retained = Vec::new();
-    for (d, name) in designs.iter().enumerate() {
-        let mut keep: Vec<(u64, &str)> = failures[d].iter().map(|r| (*r, "failure")).collect();
-        for (_, r) in &worst[d] {
-            if !keep.iter().any(|(k, _)| k == r) {
-                keep.push((*r, "worst"));
-            }
-        }
-        for (run, reason) in keep {
-            let file = trajectory_name(name, run);
-            let values = p.values(run);
-            run_one(p, run, d, &values, Some(&out.join(&file)))?;
-            retained.push(Retained {
-                design: name.clone(),
-                run,
-                reason: reason.into(),
-                file,
-            });
-        }
-    }
-    let manifest = manifest(p, campaign_file, done, complete, retained, tallies);
+    let retained = keep_trajectories(p, out, &books, &|_| None)?;
+    let mut manifest = manifest(p, campaign_file, done, complete, retained, books.tallies);
+    manifest.shard = shard;
     write_manifest(out, &manifest)?;
-    Ok(Outcome { manifest })
+    Ok(Outcome {
+        manifest,
+        dir: out.to_path_buf(),
+    })
 }
 
-fn manifest(
+pub(crate) fn manifest(
     p: &Prepared,
     campaign_file: &str,
     done: u64,
@@ -558,6 +728,7 @@ fn manifest(
         retained,
         tallies,
         wall_time_s: None,
+        shard: None,
     }
 }
 
@@ -593,6 +764,23 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, CampaignError> {
     })
 }
 
+/// Refuses a campaign whose files do not hash as they did when `manifest`'s results were made.
+pub(crate) fn check_hashes(p: &Prepared, manifest: &Manifest) -> Result<(), CampaignError> {
+    let changed = p.hashes.len() != manifest.hashes.len();
+    for (now, then) in p.hashes.iter().zip(&manifest.hashes) {
+        if changed || now.1 != then.sha256 {
+            return Err(CampaignError::Results {
+                path: now.0.clone(),
+                problem: format!(
+                    "has changed since the campaign ran (SHA-256 {} then, {} now): restore it to rerun, resume or merge these results",
+                    then.sha256, now.1
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// One design of a rerun run, compared with its row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rerun {
@@ -618,18 +806,8 @@ pub fn rerun(
     let file =
         campaign_file.map_or_else(|| PathBuf::from(&manifest.campaign_file), Path::to_path_buf);
     let p = Prepared::load(&file)?;
-    for (now, then) in p.hashes.iter().zip(&manifest.hashes) {
-        if now.1 != then.sha256 {
-            return Err(CampaignError::Results {
-                path: now.0.clone(),
-                problem: format!(
-                    "has changed since the campaign ran (SHA-256 {} then, {} now): restore it to rerun a run of these results",
-                    then.sha256, now.1
-                ),
-            });
-        }
-    }
-    if run >= manifest.runs_done {
+    check_hashes(&p, &manifest)?;
+    if manifest.shard.is_none() && run >= manifest.runs_done {
         return Err(CampaignError::Selection {
             problem: format!(
                 "--run {run}: the campaign in {} has runs 0 to {}",
@@ -653,6 +831,14 @@ pub fn rerun(
         },
     };
     let rows = read_rows(&dir.join("runs.csv"), run)?;
+    if rows.is_empty() {
+        return Err(CampaignError::Selection {
+            problem: format!(
+                "--run {run}: the results in {} have no row for it (a shard holds only its own runs; rerun it from the shard that ran it, or from the merged results)",
+                dir.display()
+            ),
+        });
+    }
     let names: Vec<String> = p.designs.iter().map(|d| d.name.clone()).collect();
     let columns = table::run_columns(
         &p.campaign.dispersion_names(),

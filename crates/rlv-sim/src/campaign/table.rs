@@ -562,3 +562,79 @@ impl SeriesWriter {
         Ok(())
     }
 }
+
+/// Reads a `runs.parquet` written for the campaign `p` back into rows (in the file's order):
+/// what a merge of shards reads. Refuses a table whose columns are not this campaign's.
+pub fn read_runs(path: &Path, p: &super::Prepared) -> Result<Vec<RunRow>, CampaignError> {
+    use arrow_array::Array;
+    let bad = |problem: String| CampaignError::Results {
+        path: path.display().to_string(),
+        problem,
+    };
+    let file = std::fs::File::open(path).map_err(io(path, "opening the runs table"))?;
+    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+        .and_then(|b| b.build())
+        .map_err(|e| bad(format!("cannot read the runs table: {e}")))?;
+    let requirements: Vec<String> = p
+        .campaign
+        .requirements
+        .iter()
+        .map(|r| r.name().to_owned())
+        .collect();
+    let columns = run_columns(&p.campaign.dispersion_names(), &p.metrics, &requirements);
+    let designs: Vec<&str> = p.designs.iter().map(|d| d.name.as_str()).collect();
+    let (nv, nm, nr) = (
+        p.campaign.dispersions.len(),
+        p.metrics.len(),
+        requirements.len(),
+    );
+    let not_this = || {
+        bad("is not the runs table of this campaign (its columns differ): was it written by another campaign file or version?".into())
+    };
+    let mut rows = Vec::new();
+    for batch in reader {
+        let b = batch.map_err(|e| bad(format!("cannot read the runs table: {e}")))?;
+        let names: Vec<&String> = b.schema_ref().fields().iter().map(|f| f.name()).collect();
+        if names.len() != columns.len() || names.iter().zip(&columns).any(|(a, b)| *a != b) {
+            return Err(not_this());
+        }
+        let c = |i: usize| b.column(i).as_any();
+        let f64s = |i: usize| c(i).downcast_ref::<Float64Array>().ok_or_else(not_this);
+        let bools = |i: usize| c(i).downcast_ref::<BooleanArray>().ok_or_else(not_this);
+        let strs = |i: usize| c(i).downcast_ref::<StringArray>().ok_or_else(not_this);
+        let run = c(0).downcast_ref::<UInt64Array>().ok_or_else(not_this)?;
+        let design = strs(1)?;
+        let values: Vec<&Float64Array> = (0..nv).map(|k| f64s(2 + k)).collect::<Result<_, _>>()?;
+        let at = 2 + nv;
+        let (completed, kind, time, message) =
+            (bools(at)?, strs(at + 1)?, f64s(at + 2)?, strs(at + 3)?);
+        let metrics: Vec<&Float64Array> = (0..nm)
+            .map(|k| f64s(at + 4 + k))
+            .collect::<Result<_, _>>()?;
+        let reqs: Vec<&BooleanArray> = (0..nr)
+            .map(|k| bools(at + 4 + nm + k))
+            .collect::<Result<_, _>>()?;
+        let opt_f = |a: &Float64Array, i: usize| (!a.is_null(i)).then(|| a.value(i));
+        let opt_s = |a: &StringArray, i: usize| (!a.is_null(i)).then(|| a.value(i).to_owned());
+        for i in 0..b.num_rows() {
+            let name = design.value(i);
+            let d = designs.iter().position(|n| *n == name).ok_or_else(|| {
+                bad(format!(
+                    "names the design `{name}`, which the campaign does not have"
+                ))
+            })?;
+            rows.push(RunRow {
+                run: run.value(i),
+                design: d,
+                values: values.iter().map(|a| a.value(i)).collect(),
+                completed: completed.value(i),
+                stop_kind: opt_s(kind, i),
+                stop_time_s: opt_f(time, i),
+                stop_message: opt_s(message, i),
+                metrics: metrics.iter().map(|a| opt_f(a, i)).collect(),
+                requirements: reqs.iter().map(|a| a.value(i)).collect(),
+            });
+        }
+    }
+    Ok(rows)
+}

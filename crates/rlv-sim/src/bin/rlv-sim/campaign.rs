@@ -28,10 +28,36 @@ pub struct CampaignArgs {
     /// Run only runs 0..N-1 of the campaign (a prefix: the same values as in the full campaign).
     #[arg(long, value_name = "N")]
     runs: Option<u64>,
+    /// Run only shard i of N (`i/N`: runs ⌊i·R/N⌋ to ⌊(i+1)·R/N⌋−1) into DIR/shard-i/, or
+    /// `slurm`: the shard of this Slurm array task (SLURM_ARRAY_TASK_ID of the array's
+    /// SLURM_ARRAY_TASK_COUNT). Merge the shards with `rlv-sim campaign merge DIR`.
+    #[arg(long, value_name = "i/N|slurm")]
+    shard: Option<String>,
 }
 
 #[derive(Debug, Subcommand)]
 enum Action {
+    /// Merge the shards in DIR (shard-i/, resume-k/) into DIR's results, checking that every
+    /// run is there exactly once and every shard is of the same campaign and version.
+    Merge {
+        /// The results folder holding the shards.
+        dir: PathBuf,
+        /// The campaign file, where it is not at the path the shards' manifests record.
+        #[arg(long, value_name = "FILE")]
+        campaign: Option<PathBuf>,
+    },
+    /// Run only the runs that no shard in DIR holds (of failed, killed or preempted tasks) into
+    /// DIR/resume-k/; then merge.
+    Resume {
+        /// The results folder holding the shards.
+        dir: PathBuf,
+        /// The campaign file, where it is not at the path the shards' manifests record.
+        #[arg(long, value_name = "FILE")]
+        campaign: Option<PathBuf>,
+        /// Threads (default: one per core).
+        #[arg(long, value_name = "K")]
+        jobs: Option<usize>,
+    },
     /// Write DIR/report/report.md and its figures from a results folder.
     Report {
         /// The results folder.
@@ -69,8 +95,21 @@ pub fn dispatch(args: &CampaignArgs, console: &mut Console) -> Result<u8> {
             design,
             campaign,
         }) => rerun(dir, *run, design.as_deref(), campaign.as_deref(), console),
+        Some(Action::Merge { dir, campaign }) => merge(dir, campaign.as_deref(), console),
+        Some(Action::Resume {
+            dir,
+            campaign,
+            jobs,
+        }) => resume(dir, campaign.as_deref(), *jobs, console),
         None => match (&args.campaign, &args.out) {
-            (Some(file), Some(out)) => run(file, out, args.jobs, args.runs, console),
+            (Some(file), Some(out)) => {
+                let shard = match args.shard.as_deref() {
+                    None => None,
+                    Some("slurm") => Some(campaign::Shard::from_slurm(|k| std::env::var(k).ok())?),
+                    Some(s) => Some(s.parse::<campaign::Shard>()?),
+                };
+                run(file, out, args.jobs, args.runs, shard, console)
+            }
             _ => anyhow::bail!("name the campaign file and --out DIR"),
         },
     }
@@ -173,57 +212,74 @@ pub fn check(path: &Path, console: &mut Console) -> Result<u8> {
     Ok(0)
 }
 
-fn run(
-    path: &Path,
-    out: &Path,
-    jobs: Option<usize>,
-    runs: Option<u64>,
-    console: &mut Console,
-) -> Result<u8> {
-    let p = Prepared::load(path)?;
+/// A progress bar on a terminal (hidden otherwise) for `total` runs.
+fn progress_bar(total: u64) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:32}] {pos}/{len} runs, {msg}, ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_message("0 failed");
+    bar
+}
+
+/// Runs a campaign (or its shard, or a resume) with a progress bar, stopping between chunks
+/// on SIGINT or SIGTERM; the outcome with its wall time written into its manifest, and the
+/// signal caught.
+fn with_progress(
+    total: u64,
+    work: impl FnOnce(
+        &mut dyn FnMut(Progress),
+        &dyn Fn() -> bool,
+    ) -> Result<Option<campaign::Outcome>, campaign::CampaignError>,
+) -> Result<(Option<campaign::Outcome>, Option<usize>)> {
     let interrupts = Interrupts::register().context("catching SIGINT and SIGTERM")?;
-    let jobs = threads(jobs);
-    let total = runs.unwrap_or(u64::from(p.campaign.runs.get()));
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(total);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:32}] {pos}/{len} runs, {msg}, ETA {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        bar.set_message("0 failed");
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = progress_bar(total);
     let t0 = Instant::now();
     let mut show = |pr: Progress| {
         bar.set_position(pr.done);
         bar.set_message(format!("{} failed", pr.failed));
     };
     let stop = || interrupts.caught().is_some();
-    let outcome = campaign::run_campaign(
-        &p,
-        &path.display().to_string(),
-        out,
-        Options { runs, jobs },
-        &mut show,
-        &stop,
-    )?;
+    let outcome = work(&mut show, &stop)?;
     bar.finish_and_clear();
-    let mut manifest = outcome.manifest;
-    manifest.wall_time_s = Some(t0.elapsed().as_secs_f64());
-    campaign::run::write_manifest(out, &manifest)?;
+    let outcome = match outcome {
+        Some(mut o) => {
+            o.manifest.wall_time_s = Some(t0.elapsed().as_secs_f64());
+            campaign::run::write_manifest(&o.dir, &o.manifest)?;
+            Some(o)
+        }
+        None => None,
+    };
+    Ok((outcome, interrupts.caught()))
+}
+
+/// What a campaign run printed: where, and each design's pass rate.
+fn print_outcome(outcome: &campaign::Outcome, of: u64, jobs: usize, console: &mut Console) {
+    let manifest = &outcome.manifest;
+    let part = manifest
+        .shard
+        .as_ref()
+        .map_or_else(String::new, |s| format!(" (shard {})", s.label));
     console.out(format_args!(
-        "{}: {} of {} runs on {jobs} threads in {:.1} s; results in {}\n",
+        "{}{part}: {} of {} runs on {jobs} threads in {:.1} s; results in {}\n",
         manifest.campaign,
         manifest.runs_done,
-        total,
+        of,
         manifest.wall_time_s.unwrap_or(0.0),
-        out.display()
+        outcome.dir.display()
     ));
+    print_tallies(manifest, console);
+}
+
+/// Each design's pass rate with its interval.
+fn print_tallies(manifest: &campaign::Manifest, console: &mut Console) {
     for t in &manifest.tallies {
         let (lo, hi) = campaign::report::wilson(t.passed, t.runs, 1.959_963_984_540_054);
         console.out(format_args!(
@@ -237,17 +293,116 @@ fn run(
             t.stopped
         ));
     }
+}
+
+/// The exit code after a signal, with the message saying what was kept.
+fn interrupted(signal: usize, done: u64, console: &mut Console) -> u8 {
+    let (name, code) = signal_name(signal);
+    console.err(format_args!(
+        "interrupted by {name}: the {done} runs done are written (manifest: complete = false)\n"
+    ));
+    code
+}
+
+fn run(
+    path: &Path,
+    out: &Path,
+    jobs: Option<usize>,
+    runs: Option<u64>,
+    shard: Option<campaign::Shard>,
+    console: &mut Console,
+) -> Result<u8> {
+    let p = Prepared::load(path)?;
+    let jobs = threads(jobs);
+    let total = runs.unwrap_or(u64::from(p.campaign.runs.get()));
+    let mine = match shard {
+        Some(s) => {
+            let r = s.runs(total)?;
+            r.end - r.start
+        }
+        None => total,
+    };
+    let (outcome, signal) = with_progress(mine, |show, stop| {
+        campaign::run_campaign(
+            &p,
+            &path.display().to_string(),
+            out,
+            Options { runs, jobs, shard },
+            show,
+            stop,
+        )
+        .map(Some)
+    })?;
+    let Some(outcome) = outcome else {
+        return Ok(0);
+    };
+    print_outcome(&outcome, mine, jobs, console);
+    match shard {
+        None => console.out(format_args!(
+            "  report: rlv-sim campaign report {}\n",
+            out.display()
+        )),
+        Some(_) => console.out(format_args!(
+            "  when every shard is done: rlv-sim campaign merge {}\n",
+            out.display()
+        )),
+    }
+    if let Some(signal) = signal {
+        return Ok(interrupted(signal, outcome.manifest.runs_done, console));
+    }
+    Ok(0)
+}
+
+fn merge(dir: &Path, file: Option<&Path>, console: &mut Console) -> Result<u8> {
+    let merged = campaign::merge(dir, file)?;
+    let m = &merged.outcome.manifest;
+    console.out(format_args!(
+        "{}: {} runs merged from {} ({}); results in {}\n",
+        m.campaign,
+        m.runs_done,
+        merged.shards.len(),
+        merged.shards.join(", "),
+        dir.display()
+    ));
+    print_tallies(m, console);
     console.out(format_args!(
         "  report: rlv-sim campaign report {}\n",
-        out.display()
+        dir.display()
     ));
-    if let Some(signal) = interrupts.caught() {
-        let (name, code) = signal_name(signal);
-        console.err(format_args!(
-            "interrupted by {name}: the {} runs done are written (manifest: complete = false)\n",
-            manifest.runs_done
+    Ok(0)
+}
+
+fn resume(
+    dir: &Path,
+    file: Option<&Path>,
+    jobs: Option<usize>,
+    console: &mut Console,
+) -> Result<u8> {
+    let jobs = threads(jobs);
+    // The bar's length is not known before the survey; it counts the runs as they are done.
+    let (outcome, signal) = with_progress(0, |show, stop| {
+        campaign::resume(dir, file, jobs, show, stop)
+    })?;
+    let Some(outcome) = outcome else {
+        console.out(format_args!(
+            "{}: no run is missing; merge it: rlv-sim campaign merge {}\n",
+            dir.display(),
+            dir.display()
         ));
-        return Ok(code);
+        return Ok(0);
+    };
+    let assigned: u64 = outcome
+        .manifest
+        .shard
+        .as_ref()
+        .map_or(0, |s| s.runs.iter().map(|[a, b]| b - a).sum());
+    print_outcome(&outcome, assigned, jobs, console);
+    console.out(format_args!(
+        "  now merge: rlv-sim campaign merge {}\n",
+        dir.display()
+    ));
+    if let Some(signal) = signal {
+        return Ok(interrupted(signal, outcome.manifest.runs_done, console));
     }
     Ok(0)
 }
