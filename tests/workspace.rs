@@ -448,3 +448,54 @@ fn the_outside_example_depends_on_packages_not_on_the_workspace() {
         );
     }
 }
+
+/// Every package of a `cargo tree` (name, version and features, one line each) outside the
+/// workspace.
+fn dependency_features(args: &[&str]) -> std::collections::BTreeMap<String, String> {
+    let out = std::process::Command::new(env!("CARGO"))
+        .args([
+            "tree",
+            "--offline",
+            "--locked",
+            "--prefix",
+            "none",
+            "--no-dedupe",
+        ])
+        .args(["--format", "{p}|{f}"])
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        // Workspace packages carry their path: they are built again anyway (another profile).
+        .filter(|l| !l.contains('(') && !l.trim().is_empty())
+        .filter_map(|l| l.split_once('|'))
+        .map(|(p, f)| (p.trim().to_owned(), f.trim().to_owned()))
+        .collect()
+}
+
+#[test]
+fn building_xtask_and_then_the_tests_compiles_each_dependency_once() {
+    // `cargo xtask ci` builds xtask, then `cargo test --workspace`: a dependency whose features
+    // differ between the two builds (turned on by a dev-dependency) is compiled twice, with
+    // everything that depends on it. xtask/Cargo.toml turns those features on too.
+    let xtask = dependency_features(&["-p", "xtask", "-e", "normal,build"]);
+    let tests = dependency_features(&["--workspace", "-e", "normal,build,dev"]);
+    let differ: Vec<String> = xtask
+        .iter()
+        .filter(|(p, f)| tests.get(*p).is_some_and(|g| g != *f))
+        .map(|(p, f)| format!("{p}: [{f}] for xtask, [{}] for the tests", tests[p]))
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "add these features to the list in xtask/Cargo.toml:\n{}",
+        differ.join("\n")
+    );
+    assert!(xtask.len() > 50, "{xtask:?}");
+}

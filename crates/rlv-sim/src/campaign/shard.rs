@@ -34,7 +34,7 @@ use parquet::arrow::arrow_reader::{ParquetRecordBatchReader, ParquetRecordBatchR
 use super::error::CampaignError;
 use super::run::{
     chunks, fresh_results_folder, keep_trajectories, manifest, read_manifest, run_ranges,
-    write_chunk, write_manifest, writers, Books, Manifest, Options, Outcome, Progress, ShardEntry,
+    write_chunk, write_manifest, writers, Books, Manifest, Outcome, Progress, ShardEntry,
 };
 use super::spec::Prepared;
 use super::table::{self, RunRow, SeriesRow};
@@ -522,11 +522,6 @@ pub fn resume(
         runs: missing.clone(),
         of_runs: survey.total,
     };
-    let options = Options {
-        runs: None,
-        jobs,
-        shard: None,
-    };
     run_into_folder(dir, &name, |work| {
         run_ranges(
             &survey.prepared,
@@ -534,7 +529,7 @@ pub fn resume(
             work,
             &missing,
             Some(entry),
-            options.jobs,
+            jobs,
             progress,
             stop,
         )

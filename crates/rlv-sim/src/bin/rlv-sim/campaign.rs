@@ -243,6 +243,7 @@ fn with_progress(
     let bar = progress_bar(total);
     let t0 = Instant::now();
     let mut show = |pr: Progress| {
+        bar.set_length(pr.total);
         bar.set_position(pr.done);
         bar.set_message(format!("{} failed", pr.failed));
     };
@@ -379,7 +380,7 @@ fn resume(
     console: &mut Console,
 ) -> Result<u8> {
     let jobs = threads(jobs);
-    // The bar's length is not known before the survey; it counts the runs as they are done.
+    // The runs to do are known after the survey: the bar takes its length from the progress.
     let (outcome, signal) = with_progress(0, |show, stop| {
         campaign::resume(dir, file, jobs, show, stop)
     })?;

@@ -6,8 +6,12 @@
 //!                                    DIR/summary.json
 //! rlv-sim check SCENARIO [--allow-large]   validate, estimate the cost, print the audit
 //! rlv-sim check CAMPAIGN               validate every design, path and pattern; the cost
-//! rlv-sim campaign CAMPAIGN --out DIR [--jobs K] [--runs N]
-//!                                    run a Monte Carlo campaign into DIR
+//! rlv-sim campaign CAMPAIGN --out DIR [--jobs K] [--runs N] [--shard i/N|slurm]
+//!                                    run a Monte Carlo campaign (or one shard) into DIR
+//! rlv-sim campaign merge DIR [--campaign FILE]
+//!                                    merge the shards in DIR into one campaign's results
+//! rlv-sim campaign resume DIR [--campaign FILE] [--jobs K]
+//!                                    run only the runs no shard in DIR holds
 //! rlv-sim campaign report DIR          write DIR/report/report.md and its figures
 //! rlv-sim campaign rerun DIR --run N [--design NAME] [--campaign FILE]
 //!                                    run one run again, full rate, and compare with its row
