@@ -495,14 +495,15 @@ pub(crate) fn keep_trajectories(
         let target = out.join(&file);
         match found(&file) {
             Some(source) => {
-                let tmp = out.join(format!("{file}.partial"));
-                std::fs::copy(&source, &tmp)
-                    .and_then(|_| std::fs::rename(&tmp, &target))
-                    .map_err(|source| CampaignError::Io {
-                        path: target.display().to_string(),
-                        what: "copying a kept trajectory",
-                        source,
-                    })?;
+                let io = |source| CampaignError::Io {
+                    path: target.display().to_string(),
+                    what: "copying a kept trajectory",
+                    source,
+                };
+                let mut to = AtomicFile::create(&target).map_err(io)?;
+                let mut from = std::fs::File::open(&source).map_err(io)?;
+                std::io::copy(&mut from, &mut to).map_err(io)?;
+                to.commit().map_err(io)?;
             }
             None => {
                 run_one(p, run, d, &p.values(run), Some(&target))?;
