@@ -316,16 +316,27 @@ impl Bench {
         writeln!(w)?;
         writeln!(
             w,
-            "Top inclusive costs of the whole process below `rlv_sim::run` (callgrind, millions \
-             of instructions):"
+            "Machine: {}, {} cores; the whole process ran at {:.1} G instructions per CPU \
+             second (the ratio compares machines: CPU times scale inversely with it, \
+             instruction counts do not change).",
+            cpu_model(),
+            std::thread::available_parallelism().map_or(0, |n| n.get()),
+            wi as f64 / 1e9 / t_whole.cpu_s.max(1e-9)
+        )?;
+        writeln!(w)?;
+        writeln!(
+            w,
+            "Top inclusive costs of the whole process below the command's entry (callgrind, \
+             millions of instructions):"
         )?;
         writeln!(w)?;
         writeln!(w, "| M instr. | % | function |")?;
         writeln!(w, "|---|---|---|")?;
-        // The wrappers above the command (`main`, the runtime's entry points) say nothing.
+        // The wrappers above the command (`main`, the runtime's entry points, the command's
+        // dispatch, whichever of them the optimiser kept) say nothing.
         let start = top
             .iter()
-            .position(|(_, name)| name == "rlv_sim::run")
+            .rposition(|(_, name)| WRAPPERS.contains(&name.as_str()))
             .map_or(0, |k| k + 1);
         for (ir, name) in top[start..].iter().take(TOP_FUNCTIONS) {
             let share = 100.0 * *ir as f64 / wi.max(1) as f64;
@@ -338,6 +349,26 @@ impl Bench {
         }
         Ok(md)
     }
+}
+
+/// The functions above the simulation in a profile of `rlv-sim run`.
+const WRAPPERS: [&str; 4] = [
+    "rlv_sim::main",
+    "rlv_sim::dispatch",
+    "rlv_sim::run",
+    "std::sys::backtrace::__rust_begin_short_backtrace",
+];
+
+/// The processor's model name (`/proc/cpuinfo`), or "unknown".
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("model name")?.split_once(':'))
+                .map(|(_, v)| v.trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown".to_owned())
 }
 
 /// The load average of the machine (`/proc/loadavg`), or "unknown".
@@ -396,7 +427,7 @@ pub(crate) fn parse_time(text: &str) -> Option<Timed> {
 /// The inclusive costs of `callgrind_annotate --inclusive=yes`, largest first.
 fn inclusive_costs(profile: &Path) -> Result<Vec<(u64, String)>> {
     let out = Command::new("callgrind_annotate")
-        .args(["--inclusive=yes", "--threshold=99.9"])
+        .args(["--inclusive=yes", "--threshold=99.9", "--auto=no"])
         .arg(profile)
         .output()
         .context("starting callgrind_annotate")?;
@@ -438,9 +469,30 @@ fn annotate_line(l: &str) -> Option<(u64, String)> {
         None => rest,
     };
     let place = rest.split(" [").next()?.trim();
-    // `file:function`: the file (or `???`) ends at the first colon.
-    let (_, name) = place.split_once(':')?;
-    (!name.is_empty()).then(|| (ir, name.to_owned()))
+    // `file:function`: the file (or `???`) ends at the first colon that is not part of a
+    // path separator `::`; a function without a file has none.
+    let name = match single_colon(place) {
+        Some(k) => &place[k + 1..],
+        None => place,
+    };
+    (!name.is_empty() && name != "PROGRAM TOTALS").then(|| (ir, name.to_owned()))
+}
+
+/// The position of the first `:` of `s` that is not half of a `::`.
+fn single_colon(s: &str) -> Option<usize> {
+    let b = s.as_bytes();
+    let mut k = 0;
+    while k < b.len() {
+        if b[k] == b':' {
+            if b.get(k + 1) == Some(&b':') {
+                k += 2;
+                continue;
+            }
+            return Some(k);
+        }
+        k += 1;
+    }
+    None
 }
 
 #[cfg(test)]
@@ -482,12 +534,19 @@ Ir                    file:function
   550,000 (55.0%)  src/traits.rs:cascade_sim::engine::Simulation::run
   500,000 (50.0%)  => src/model.rs:rlv_dynamics::model::RlvPlant::derivative (6,000x)
   700,000  ???:rlv_sim::main
+  300,000 (30.0%)  core::array::from_fn(|k| lo[k] + f * (hi[k] - lo[k])) [/bin/rlv-sim]
+  200,000 (20.0%)  0x000000000001ab70 [/bin/rlv-sim]
 ";
         let rows = parse_annotate(text);
         let expected = [
             (1_000_000, "main"),
             (700_000, "rlv_sim::main"),
             (600_000, "cascade_sim::engine::Simulation::run"),
+            (
+                300_000,
+                "core::array::from_fn(|k| lo[k] + f * (hi[k] - lo[k]))",
+            ),
+            (200_000, "0x000000000001ab70"),
         ];
         let got: Vec<(u64, &str)> = rows.iter().map(|r| (r.0, r.1.as_str())).collect();
         assert_eq!(got, expected);

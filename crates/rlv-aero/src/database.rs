@@ -29,7 +29,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::ron_text::{self, RonError};
-use crate::table::{Axis, OutOfRange, Table, TableError};
+use crate::table::{Axis, OutOfRange, Stack, Table, TableError};
 use crate::Term;
 
 /// One axis as written in a database file.
@@ -164,6 +164,69 @@ pub struct TableSet {
     tables: Vec<Table>,
     shared: bool,
     zero: Option<ZeroSlices>,
+    stacks: Option<Stacks>,
+}
+
+/// The tables of a shared-grid database stacked by what the build-up asks together (see
+/// [`crate::table::Stack`]): the force terms and the moment terms, basic, of an elevon and of
+/// the rudder, in the lane order of [`lane`].
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Stacks {
+    /// CL_α, CD_α, CY_β.
+    pub basic_forces: Stack<3>,
+    /// Cm_α, Cl_β, Cl_p, Cl_r, Cm_q, Cn_r, Cn_p, Cn_β.
+    pub basic_moments: Stack<8>,
+    /// CL_δ, CD_δ, CY_δ.
+    pub elevon_forces: Stack<3>,
+    /// Cl_δ, Cm_δ, Cn_δ.
+    pub elevon_moments: Stack<3>,
+    /// CD_δr, CY_δr.
+    pub rudder_forces: Stack<2>,
+    /// Cl_δr, Cn_δr.
+    pub rudder_moments: Stack<2>,
+}
+
+/// Where a term sits in [`Stacks`]: whether in a moment stack, and its lane.
+#[inline(always)]
+pub(crate) const fn lane(term: Term) -> (bool, usize) {
+    match term {
+        Term::ClAlpha | Term::ClElevon | Term::CdRudder => (false, 0),
+        Term::CdAlpha | Term::CdElevon | Term::CyRudder => (false, 1),
+        Term::CyBeta | Term::CyElevon => (false, 2),
+        Term::CmAlpha | Term::CRollElevon | Term::CRollRudder => (true, 0),
+        Term::CRollBeta | Term::CmElevon | Term::CnRudder => (true, 1),
+        Term::CRollP | Term::CnElevon => (true, 2),
+        Term::CRollR => (true, 3),
+        Term::CmQ => (true, 4),
+        Term::CnR => (true, 5),
+        Term::CnP => (true, 6),
+        Term::CnBeta => (true, 7),
+    }
+}
+
+impl Stacks {
+    fn of(tables: &[Table]) -> Option<Self> {
+        let t = |term: Term| &tables[term as usize];
+        use Term::*;
+        Some(Self {
+            basic_forces: Stack::of([t(ClAlpha), t(CdAlpha), t(CyBeta)])?,
+            basic_moments: Stack::of([
+                t(CmAlpha),
+                t(CRollBeta),
+                t(CRollP),
+                t(CRollR),
+                t(CmQ),
+                t(CnR),
+                t(CnP),
+                t(CnBeta),
+            ])?,
+            elevon_forces: Stack::of([t(ClElevon), t(CdElevon), t(CyElevon)])?,
+            elevon_moments: Stack::of([t(CRollElevon), t(CmElevon), t(CnElevon)])?,
+            rudder_forces: Stack::of([t(CdRudder), t(CyRudder)])?,
+            rudder_moments: Stack::of([t(CRollRudder), t(CnRudder)])?,
+        })
+        .filter(|s| s.basic_forces.axes() == 2 && s.elevon_forces.axes() == 3)
+    }
 }
 
 /// The increment tables at zero deflection (see [`TableSet::zero_slices`]).
@@ -295,11 +358,13 @@ impl TableSet {
         let shared =
             same(Term::ClAlpha, |t| !t.has_delta()) && same(Term::ClElevon, |t| t.has_delta());
         let zero = shared.then(|| zero_slices(&tables)).flatten();
+        let stacks = shared.then(|| Stacks::of(&tables)).flatten();
         Ok(Self {
             name: data.name,
             tables,
             shared,
             zero,
+            stacks,
         })
     }
 
@@ -320,6 +385,12 @@ impl TableSet {
     /// (Mach, α) gives the same bits as the increment table at (Mach, α, 0).
     pub fn zero_slices(&self) -> Option<&ZeroSlices> {
         self.zero.as_ref()
+    }
+
+    /// The stacked tables of a shared-grid database.
+    #[inline]
+    pub(crate) fn stacks(&self) -> Option<&Stacks> {
+        self.stacks.as_ref()
     }
 
     /// The table of one term.

@@ -4,12 +4,16 @@
 //! query once, and the zero-deflection source).
 
 use crate::buildup::{build, slopes, AeroPoint, AtPoint, TermSource, BASIC_TERMS};
+use crate::database::lane;
 use crate::{
     table, winged_cone, AeroError, Coefficients, DatabaseError, Deflections, FlightCondition,
     Geometry, TableSet, Term, Want, ZeroSlices, WINGED_CONE_COMPACT,
 };
 
 /// Where the term values come from.
+// One per plant and never in a collection: the tables' size does not matter, and a box would
+// add an indirection to every look-up.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum AeroData {
     /// Interpolated tables (the default, loaded from a database file).
@@ -73,7 +77,7 @@ impl AeroData {
     ) -> Result<Coefficients, AeroError> {
         fc.check()?;
         if let AeroData::Tables(t) = self {
-            if let Some(mut grid) = GridTerms::new(t, fc, d) {
+            if let Some(mut grid) = GridTerms::new(t, fc, d, Groups::of(want)) {
                 return build(&mut grid, geometry, fc, d, want);
             }
         }
@@ -103,10 +107,15 @@ impl AeroData {
                 }
                 false
             }
-            AeroData::Tables(t) => match basic_cells(t, fc).filter(|_| t.shared_grids()) {
-                Some((cells, outside)) => {
+            AeroData::Tables(t) => match t.stacks().zip(basic_cells(t, fc)) {
+                Some((stacks, (cells, outside))) => {
+                    let forces = stacks.basic_forces.interpolate2(&cells);
+                    let moments = stacks.basic_moments.interpolate2(&cells);
                     for (term, v) in terms {
-                        *v = t.table(*term).interpolate2(&cells);
+                        *v = match lane(*term) {
+                            (false, k) => forces[k],
+                            (true, k) => moments[k],
+                        };
                     }
                     outside
                 }
@@ -146,7 +155,7 @@ impl AeroData {
             if let Some(mut zero) = ZeroTerms::at_rest(t, at, d) {
                 return build(&mut zero, geometry, fc, d, want);
             }
-            if let Some(grid) = GridTerms::at_point(t, at, d) {
+            if let Some(grid) = GridTerms::at_point(t, at, d, Groups::of(want)) {
                 return build(&mut AtPoint { at, inner: grid }, geometry, fc, d, want);
             }
         }
@@ -173,7 +182,7 @@ impl AeroData {
     ) -> Result<[[f64; 3]; 3], AeroError> {
         let fc = &at.fc;
         if let AeroData::Tables(t) = self {
-            if let Some(mut grid) = GridTerms::at_point(t, at, d) {
+            if let Some(mut grid) = GridTerms::at_point(t, at, d, Groups::NONE) {
                 return slopes(&mut grid, d).map_err(Into::into);
             }
         }
@@ -226,11 +235,43 @@ impl TermSource for Generic<'_> {
     }
 }
 
-/// Shared-grid evaluation: Mach and α located once on each grid, each deflection once.
+/// Which groups of terms a shared-grid source interpolates when it is made: those of the
+/// forces, of the moments, both, or none (for the slopes, which read the tables themselves).
+#[derive(Debug, Clone, Copy)]
+struct Groups {
+    forces: bool,
+    moments: bool,
+}
+
+impl Groups {
+    const NONE: Groups = Groups {
+        forces: false,
+        moments: false,
+    };
+
+    /// What the build-up reads for `want`.
+    #[inline(always)]
+    fn of(want: Want) -> Self {
+        Groups {
+            forces: want != Want::Moments,
+            moments: matches!(want, Want::Moments | Want::All),
+        }
+    }
+}
+
+/// Shared-grid evaluation: Mach and α located once on each grid, each deflection once, and
+/// every term of a group interpolated at once from its stack ([`crate::table::Stack`]; the same
+/// bits as table by table). Terms of a group not asked for read 0.
 struct GridTerms<'a> {
     set: &'a TableSet,
-    basic: [table::Located; 2],
     inc: [[table::Located; 3]; 3],
+    basic_forces: [f64; 3],
+    basic_moments: [f64; 8],
+    /// Right and left elevon.
+    elevon_forces: [[f64; 3]; 2],
+    elevon_moments: [[f64; 3]; 2],
+    rudder_forces: [f64; 2],
+    rudder_moments: [f64; 2],
     oor: bool,
 }
 
@@ -238,48 +279,76 @@ impl<'a> GridTerms<'a> {
     /// None when the grids are not shared, or a query is off-grid under an `Error` policy
     /// (the generic path then reports it).
     #[inline(always)]
-    fn new(set: &'a TableSet, fc: &FlightCondition, d: &Deflections) -> Option<Self> {
-        if !set.shared_grids() {
-            return None;
+    fn new(set: &'a TableSet, fc: &FlightCondition, d: &Deflections, g: Groups) -> Option<Self> {
+        let stacks = set.stacks()?;
+        let (basic, oor_b) = basic_cells(set, fc)?;
+        let mut s = Self::with_cells(set, increment_cells(set, fc), d, g)?;
+        if g.forces {
+            s.basic_forces = stacks.basic_forces.interpolate2(&basic);
         }
-        Self::with_cells(set, basic_cells(set, fc)?, increment_cells(set, fc), d)
+        if g.moments {
+            s.basic_moments = stacks.basic_moments.interpolate2(&basic);
+        }
+        s.oor |= oor_b;
+        Some(s)
     }
 
     /// A source at a point whose basic terms are known: the basic cells are not located, and
     /// `basic` must not be called ([`AtPoint`] answers it).
     #[inline(always)]
-    fn at_point(set: &'a TableSet, at: &AeroPoint, d: &Deflections) -> Option<Self> {
-        if !set.shared_grids() {
-            return None;
-        }
-        Self::with_cells(set, (UNLOCATED, false), increment_cells(set, &at.fc), d)
+    fn at_point(set: &'a TableSet, at: &AeroPoint, d: &Deflections, g: Groups) -> Option<Self> {
+        Self::with_cells(set, increment_cells(set, &at.fc), d, g)
     }
 
     #[inline(always)]
     fn with_cells(
         set: &'a TableSet,
-        (basic, oor_b): ([table::Located; 2], bool),
         [m, a]: [table::Located; 2],
         d: &Deflections,
+        g: Groups,
     ) -> Option<Self> {
+        let stacks = set.stacks()?;
         let pi = set.table(Term::ClElevon).policy();
         let d_axis = &set.table(Term::ClElevon).axes()[2];
+        let (re, le) = (d.flap + d.aileron, d.flap - d.aileron);
         let inc = [
-            [m, a, d_axis.locate_point(d.flap + d.aileron, pi)],
-            [m, a, d_axis.locate_point(d.flap - d.aileron, pi)],
+            [m, a, d_axis.locate_point(re, pi)],
+            [m, a, d_axis.locate_point(le, pi)],
             [m, a, d_axis.locate_point(d.tail, pi)],
         ];
         let oor_i = inc.iter().any(|l| l.iter().any(|l| l.outside));
         if oor_i && pi == table::OutOfRange::Error {
             return None;
         }
-        Some(Self {
+        let mut s = Self {
             set,
-            basic,
             inc,
-            oor: oor_b || oor_i,
-        })
+            basic_forces: [0.0; 3],
+            basic_moments: [0.0; 8],
+            elevon_forces: [[0.0; 3]; 2],
+            elevon_moments: [[0.0; 3]; 2],
+            rudder_forces: [0.0; 2],
+            rudder_moments: [0.0; 2],
+            oor: oor_i,
+        };
+        if g.forces {
+            s.elevon_forces = elevons(&stacks.elevon_forces, &inc, re == le);
+            s.rudder_forces = stacks.rudder_forces.interpolate3(&inc[2]);
+        }
+        if g.moments {
+            s.elevon_moments = elevons(&stacks.elevon_moments, &inc, re == le);
+            s.rudder_moments = stacks.rudder_moments.interpolate3(&inc[2]);
+        }
+        Some(s)
     }
+}
+
+/// An elevon stack at the right and left elevons' cells. With no aileron both elevons sit at
+/// one deflection (`same`): one look-up serves both (the same cell, so the same bits).
+#[inline(always)]
+fn elevons(stack: &table::Stack<3>, inc: &[[table::Located; 3]; 3], same: bool) -> [[f64; 3]; 2] {
+    let r = stack.interpolate3(&inc[0]);
+    [r, if same { r } else { stack.interpolate3(&inc[1]) }]
 }
 
 /// Mach and α located on the increment tables' shared grid (off-grid flags inside).
@@ -292,13 +361,6 @@ fn increment_cells(set: &TableSet, fc: &FlightCondition) -> [table::Located; 2] 
         i.axes()[1].locate_point(fc.alpha, pi),
     ]
 }
-
-/// Placeholder cells for a [`GridTerms`] whose basic terms come from elsewhere.
-const UNLOCATED: [table::Located; 2] = [table::Located {
-    index: 0,
-    frac: 0.0,
-    outside: false,
-}; 2];
 
 /// Mach and α located on the basic tables' shared grid, and whether either is off-grid; None
 /// when off-grid under an `Error` policy (the generic path then reports it).
@@ -321,11 +383,19 @@ impl TermSource for GridTerms<'_> {
     type Error = core::convert::Infallible;
     #[inline(always)]
     fn basic(&mut self, term: Term) -> Result<f64, Self::Error> {
-        Ok(self.set.table(term).interpolate2(&self.basic))
+        Ok(match lane(term) {
+            (false, k) => self.basic_forces[k],
+            (true, k) => self.basic_moments[k],
+        })
     }
     #[inline(always)]
     fn increment(&mut self, term: Term, surface: usize, _delta: f64) -> Result<f64, Self::Error> {
-        Ok(self.set.table(term).interpolate3(&self.inc[surface]))
+        Ok(match (surface, lane(term)) {
+            (0 | 1, (false, k)) => self.elevon_forces[surface][k],
+            (0 | 1, (true, k)) => self.elevon_moments[surface][k],
+            (_, (false, k)) => self.rudder_forces[k],
+            (_, (true, k)) => self.rudder_moments[k],
+        })
     }
     #[inline]
     fn increment_slope(

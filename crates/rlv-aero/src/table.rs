@@ -463,6 +463,89 @@ impl Table {
     }
 }
 
+/// `K` tables on one grid (two or three axes) with their values interleaved node by node, so
+/// that one located cell, one flat index and one range check per corner serve all `K`.
+/// [`Stack::interpolate2`] and [`Stack::interpolate3`] make, for each table, the same
+/// operations in the same order as [`Table::interpolate2`] and [`Table::interpolate3`]: the
+/// same bits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stack<const K: usize> {
+    strides: [usize; 2],
+    axes: usize,
+    values: Vec<[f64; K]>,
+}
+
+/// lo + f·(hi − lo), lane by lane.
+#[inline(always)]
+fn lerp<const K: usize>(lo: &[f64; K], hi: &[f64; K], f: f64) -> [f64; K] {
+    let mut out = [0.0; K];
+    for ((o, l), h) in out.iter_mut().zip(lo).zip(hi) {
+        *o = l + f * (h - l);
+    }
+    out
+}
+
+impl<const K: usize> Stack<K> {
+    /// The stack of `tables`, in this order; None unless they all have the grid (breakpoints
+    /// and policy) of the first, with two or three axes.
+    pub fn of(tables: [&Table; K]) -> Option<Self> {
+        let first = tables.first()?;
+        let axes = first.axes.len();
+        if !(2..=3).contains(&axes) || tables.iter().any(|t| !t.same_grid(first)) {
+            return None;
+        }
+        let values = (0..first.values.len())
+            .map(|n| core::array::from_fn(|k| tables[k].values[n]))
+            .collect();
+        Some(Self {
+            strides: [first.strides[0], first.strides[1]],
+            axes,
+            values,
+        })
+    }
+
+    /// The number of axes (2 or 3).
+    pub fn axes(&self) -> usize {
+        self.axes
+    }
+
+    /// Bilinear interpolation of every table of a two-axis stack (see [`Table::interpolate2`]).
+    #[inline(always)]
+    pub fn interpolate2(&self, [a, b]: &[Located; 2]) -> [f64; K] {
+        let s0 = self.strides[0];
+        let i = a.index * s0 + b.index;
+        let lo = self.line(i, b.frac);
+        let hi = self.line(i + s0, b.frac);
+        lerp(&lo, &hi, a.frac)
+    }
+
+    /// Trilinear interpolation of every table of a three-axis stack (see
+    /// [`Table::interpolate3`]).
+    #[inline(always)]
+    pub fn interpolate3(&self, [a, b, c]: &[Located; 3]) -> [f64; K] {
+        let (s0, s1) = (self.strides[0], self.strides[1]);
+        let i = a.index * s0 + b.index * s1 + c.index;
+        let lo = self.plane(i, s1, b.frac, c.frac);
+        let hi = self.plane(i + s0, s1, b.frac, c.frac);
+        lerp(&lo, &hi, a.frac)
+    }
+
+    /// Along the last axis from node `j`.
+    #[inline(always)]
+    fn line(&self, j: usize, f: f64) -> [f64; K] {
+        let p = &self.values[j..j + 2];
+        lerp(&p[0], &p[1], f)
+    }
+
+    /// Along the last two axes from node `j`.
+    #[inline(always)]
+    fn plane(&self, j: usize, s1: usize, fb: f64, fc: f64) -> [f64; K] {
+        let lo = self.line(j, fc);
+        let hi = self.line(j + s1, fc);
+        lerp(&lo, &hi, fb)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -506,6 +589,37 @@ mod tests {
             prop_assert!(!l.out_of_range);
         }
 
+        /// A stack of tables gives, lane by lane, the bits of each table's own interpolation,
+        /// inside, beyond and at the edges of the grid, on three axes and on two.
+        #[test]
+        fn a_stack_gives_each_tables_own_bits(
+            x in -1.0..5.0f64,
+            y in -1.5..1.5f64,
+            z in -0.5..2.5f64,
+            scales in proptest::array::uniform3(-3.0..3.0f64),
+        ) {
+            let base = table3(OutOfRange::Extrapolate);
+            let scaled = |k: f64| {
+                let values = base.values.iter().enumerate().map(|(n, v)| v * k + n as f64 * 0.1).collect();
+                Table::new("t", base.axes.clone(), values, OutOfRange::Extrapolate).unwrap()
+            };
+            let tables = scales.map(scaled);
+            let stack = Stack::of([&tables[0], &tables[1], &tables[2]]).unwrap();
+            let at = |k: usize, v: f64| base.axes[k].locate_point(v, OutOfRange::Extrapolate);
+            let cell = [at(0, x), at(1, y), at(2, z)];
+            let got = stack.interpolate3(&cell);
+            for (t, g) in tables.iter().zip(got) {
+                prop_assert_eq!(t.interpolate3(&cell).to_bits(), g.to_bits());
+            }
+            let (slices, _): (Vec<Table>, Vec<bool>) =
+                tables.iter().map(|t| t.slice_last_axis(z).unwrap()).unzip();
+            let flat = Stack::of([&slices[0], &slices[1], &slices[2]]).unwrap();
+            let got = flat.interpolate2(&[cell[0], cell[1]]);
+            for (t, g) in slices.iter().zip(got) {
+                prop_assert_eq!(t.interpolate2(&[cell[0], cell[1]]).to_bits(), g.to_bits());
+            }
+        }
+
         #[test]
         fn extrapolation_continues_the_edge_cell(x in 4.0..6.0f64) {
             let t = table3(OutOfRange::Extrapolate);
@@ -513,6 +627,24 @@ mod tests {
             prop_assert!((l.value - bilinear(x, 0.3, 1.0)).abs() < 1e-9);
             prop_assert_eq!(l.out_of_range, x > 4.0);
         }
+    }
+
+    /// Only tables of one grid with two or three axes stack.
+    #[test]
+    fn stacks_need_one_grid() {
+        let t = table3(OutOfRange::Clamp);
+        assert!(Stack::of([&t, &t]).is_some());
+        assert!(Stack::of([&t, &table3(OutOfRange::Error)]).is_none());
+        let (slice, _) = t.slice_last_axis(1.0).unwrap();
+        assert!(Stack::of([&t, &slice]).is_none());
+        assert_eq!(Stack::of([&slice]).map(|s| s.axes()), Some(2));
+        let one = Table::new(
+            "t",
+            vec![axis("x", &[0.0, 1.0])],
+            vec![1.0, 2.0],
+            OutOfRange::Clamp,
+        );
+        assert!(Stack::of([&one.unwrap()]).is_none());
     }
 
     #[test]

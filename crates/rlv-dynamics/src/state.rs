@@ -74,6 +74,26 @@ pub const SINGULARITY_MARGIN: f64 = 1.0 * core::f64::consts::PI / 180.0;
 /// The model's equations divide by cos β (Eqs. (12), (14), (23)), cos γ (Eq. (7)), cos(lat)
 /// (Eq. (4)) and v (Eqs. (7), (8), (12)–(14)); each has to stay away from zero.
 pub fn check(x: &State) -> Result<(), DynamicsError> {
+    // The common case in one pass of plain arithmetic: v·0 is ±0 for every finite v and NaN
+    // otherwise, so the sum is zero exactly when every value is finite. Anything else goes to
+    // the checks below, which name what is wrong.
+    let lim = core::f64::consts::FRAC_PI_2 - SINGULARITY_MARGIN;
+    let zero: f64 = x.iter().fold(0.0, |s, v| s + v * 0.0);
+    if zero == 0.0
+        && x[idx::BETA].abs() < lim
+        && x[idx::GAMMA].abs() < lim
+        && x[idx::LAT].abs() < lim
+        && x[idx::ALPHA].abs() < core::f64::consts::FRAC_PI_2
+        && x[idx::V] > 1.0
+    {
+        return Ok(());
+    }
+    named(x)
+}
+
+/// [`check`]'s slow path: the first thing wrong with `x`, by name.
+#[cold]
+fn named(x: &State) -> Result<(), DynamicsError> {
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
         return Err(DynamicsError::NonFinite {
             quantity: NAMES[i],

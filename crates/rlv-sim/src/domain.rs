@@ -123,6 +123,9 @@ impl TableGrid {
 #[derive(Debug, Clone, PartialEq)]
 pub struct AeroGrid {
     tables: Vec<TableGrid>,
+    /// The intersection of every table's range on each axis (Mach, α, an elevon's deflection,
+    /// the rudder's): a sample inside all four is on every grid.
+    common: [(f64, f64); 4],
 }
 
 /// A value, or an interval of values, off a table's grid: which table, which axis, and both
@@ -183,7 +186,52 @@ impl AeroGrid {
                 }
             })
             .collect();
-        Some(Self { tables })
+        Some(Self::of_tables(tables))
+    }
+
+    /// The grid of these tables, with their intersection.
+    fn of_tables(tables: Vec<TableGrid>) -> Self {
+        let mut common = [(f64::NEG_INFINITY, f64::INFINITY); 4];
+        for t in &tables {
+            if t.surface == Surface::None && off(t.range(GridAxis::Delta), 0.0) {
+                // A basic table with a deflection axis that does not hold 0 (looked up there):
+                // off its grid at every sample, which only the table-by-table count reports.
+                common[0] = (f64::INFINITY, f64::NEG_INFINITY);
+                continue;
+            }
+            // The deflection slot: an elevon's, the rudder's, or none for a basic table
+            // (looked up at 0, inside its range if it has one: above).
+            let delta_slot = match t.surface {
+                Surface::Elevons => Some(2),
+                Surface::Rudder => Some(3),
+                Surface::None => None,
+            };
+            let axes = [
+                (Some(0), GridAxis::Mach),
+                (Some(1), GridAxis::Alpha),
+                (delta_slot, GridAxis::Delta),
+            ];
+            for (slot, axis) in axes {
+                if let (Some(slot), Some((lo, hi))) = (slot, t.range(axis)) {
+                    let c = &mut common[slot];
+                    *c = (c.0.max(lo), c.1.min(hi));
+                }
+            }
+        }
+        Self { tables, common }
+    }
+
+    /// Whether a sample at `mach`, `alpha` (rad) and deflections `d` is on every table's grid
+    /// (false for a NaN).
+    #[inline]
+    fn on_every_grid(&self, mach: f64, alpha: f64, d: &Deflections) -> bool {
+        let within = |(lo, hi): (f64, f64), v: f64| v >= lo && v <= hi;
+        let [m, a, e, r] = self.common;
+        within(m, mach)
+            && within(a, alpha)
+            && within(e, d.flap + d.aileron)
+            && within(e, d.flap - d.aileron)
+            && within(r, d.tail)
     }
 
     /// The first table whose grid on `axis` does not hold all of [lo, hi].
@@ -294,6 +342,9 @@ impl Probe<State, RlvInput> for GridProbe<'_> {
             return Ok(Flow::Continue);
         };
         let alpha = r.x[idx::ALPHA];
+        if grid.on_every_grid(air.mach, alpha, &r.input.deflections) {
+            return Ok(Flow::Continue);
+        }
         for (t, tallies) in grid.tables.iter().zip(self.tallies.iter_mut()) {
             let [d0, d1] = t.surface.deflections(&r.input.deflections);
             let outside = [
@@ -409,5 +460,56 @@ mod tests {
         let e = grid.first_outside_deflection(21f64.to_radians()).unwrap();
         assert_eq!((e.table, e.axis), ("CL_de", GridAxis::Delta));
         assert!(AeroGrid::of(&AeroData::Polynomials).is_none());
+    }
+
+    /// Whether any table of `grid` is off its grid at the sample, table by table (what the
+    /// probe's slow path counts).
+    fn off_some_table(grid: &AeroGrid, mach: f64, alpha: f64, d: &Deflections) -> bool {
+        grid.tables.iter().any(|t| {
+            let [d0, d1] = t.surface.deflections(d);
+            off(t.range(GridAxis::Mach), mach)
+                || off(t.range(GridAxis::Alpha), alpha)
+                || off(t.range(GridAxis::Delta), d0)
+                || off(t.range(GridAxis::Delta), d1)
+        })
+    }
+
+    proptest::proptest! {
+        /// The probe's fast path (every grid's intersection) says "on every grid" exactly when
+        /// no table is off its grid, for grids whose tables differ in range (a basic table
+        /// with a deflection axis among them) and the default database.
+        #[test]
+        fn the_fast_path_agrees_with_the_table_by_table_count(
+            ranges in proptest::collection::vec((-2.0f64..2.0, 0.0f64..3.0), 12),
+            mach in -1.0f64..4.0,
+            alpha in -2.5f64..2.5,
+            (flap, aileron, tail) in (-2.0f64..2.0, -2.0f64..2.0, -2.0f64..2.0),
+        ) {
+            let range = |k: usize| Some((ranges[k].0, ranges[k].0 + ranges[k].1));
+            let table = |k: usize, surface: Surface, delta: bool| TableGrid {
+                name: "t",
+                ranges: [range(k), range(k + 1), delta.then(|| range(k + 2)).flatten()],
+                surface,
+            };
+            let tables = [
+                table(0, Surface::None, false),
+                table(3, Surface::Elevons, true),
+                table(6, Surface::Rudder, true),
+                table(9, Surface::None, true),
+            ];
+            let d = Deflections { aileron, flap, tail };
+            let default = AeroGrid::of(&AeroData::winged_cone().unwrap()).unwrap();
+            for n in 1..=tables.len() {
+                let grid = AeroGrid::of_tables(tables[..n].to_vec());
+                proptest::prop_assert_eq!(
+                    grid.on_every_grid(mach, alpha, &d),
+                    !off_some_table(&grid, mach, alpha, &d)
+                );
+            }
+            proptest::prop_assert_eq!(
+                default.on_every_grid(mach, alpha, &d),
+                !off_some_table(&default, mach, alpha, &d)
+            );
+        }
     }
 }

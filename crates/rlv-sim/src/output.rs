@@ -213,27 +213,26 @@ impl TrajectoryRow {
     }
 }
 
-fn csv_error(e: csv::Error) -> ProbeError {
-    match e.into_kind() {
-        csv::ErrorKind::Io(error) => ProbeError::Io {
-            what: "the trajectory",
-            error,
-        },
-        // Rows are flat structs of numbers: only a writer's IO can fail; anything else is named.
-        kind => ProbeError::Other {
-            what: "writing the trajectory",
-            error: format!("{kind:?}").into(),
-        },
-    }
-}
+/// Bytes the CSV recorder gathers before it hands them to its writer.
+const CSV_BUFFER: usize = 1 << 16;
 
 /// Writes the trajectory as CSV: the header, then one row per sample it is shown (decimate it
 /// with [`cascade_sim::Every`]). Numbers are written in the shortest form that reads back to
-/// the same bits.
+/// the same bits (`ryu`; `NaN`, `inf` and `-inf` as such), separated by commas, each row ended by
+/// a line feed: the bytes the `csv` crate writes for these rows, without its per-field quoting
+/// checks (no number needs quotes).
 pub struct CsvRecorder<'a, W: Write> {
     plant: &'a RlvPlant,
-    out: csv::Writer<W>,
+    out: W,
+    buf: Vec<u8>,
     rows: u64,
+}
+
+fn csv_io(error: std::io::Error) -> ProbeError {
+    ProbeError::Io {
+        what: "the trajectory",
+        error,
+    }
 }
 
 impl<'a, W: Write> CsvRecorder<'a, W> {
@@ -241,7 +240,8 @@ impl<'a, W: Write> CsvRecorder<'a, W> {
     pub fn new(plant: &'a RlvPlant, out: W) -> Self {
         Self {
             plant,
-            out: csv::WriterBuilder::new().has_headers(true).from_writer(out),
+            out,
+            buf: Vec::with_capacity(CSV_BUFFER + 4096),
             rows: 0,
         }
     }
@@ -249,24 +249,44 @@ impl<'a, W: Write> CsvRecorder<'a, W> {
     /// Writes the header if no row was written, flushes, and returns the writer.
     pub fn finish(mut self) -> Result<W, ProbeError> {
         if self.rows == 0 {
-            self.out.write_record(COLUMNS).map_err(csv_error)?;
+            self.header();
         }
-        self.out.flush().map_err(|error| ProbeError::Io {
-            what: "the trajectory",
-            error,
-        })?;
-        self.out.into_inner().map_err(|e| ProbeError::Io {
-            what: "the trajectory",
-            error: std::io::Error::new(e.error().kind(), e.error().to_string()),
-        })
+        self.out.write_all(&self.buf).map_err(csv_io)?;
+        self.buf.clear();
+        self.out.flush().map_err(csv_io)?;
+        Ok(self.out)
+    }
+
+    fn header(&mut self) {
+        for (i, c) in COLUMNS.iter().enumerate() {
+            if i > 0 {
+                self.buf.push(b',');
+            }
+            self.buf.extend_from_slice(c.as_bytes());
+        }
+        self.buf.push(b'\n');
     }
 }
 
 impl<W: Write> CsvRecorder<'_, W> {
     /// Writes one row (what [`Probe::observe`] does with the row of a sample).
     pub fn write_row(&mut self, row: &TrajectoryRow) -> Result<(), ProbeError> {
-        self.out.serialize(row).map_err(csv_error)?;
+        if self.rows == 0 {
+            self.header();
+        }
+        let mut number = ryu::Buffer::new();
+        for (i, v) in row.values().iter().enumerate() {
+            if i > 0 {
+                self.buf.push(b',');
+            }
+            self.buf.extend_from_slice(number.format(*v).as_bytes());
+        }
+        self.buf.push(b'\n');
         self.rows += 1;
+        if self.buf.len() >= CSV_BUFFER {
+            self.out.write_all(&self.buf).map_err(csv_io)?;
+            self.buf.clear();
+        }
         Ok(())
     }
 }

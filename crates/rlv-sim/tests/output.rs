@@ -143,6 +143,39 @@ fn every_csv_value_reads_back_to_the_same_bits() {
     }
 }
 
+/// The recorder writes the bytes that the `csv` crate's serializer writes for the same rows
+/// (header, shortest round-trip numbers, `NaN` and `inf`, line feeds), across its internal
+/// buffer's hand-overs, and a header alone for a run without rows.
+#[test]
+fn csv_bytes_are_those_of_the_csv_crate() {
+    let (s, b) = short_paper(3.0);
+    let mut memory = MemoryRecorder::new(&b.plant);
+    let report = run_scenario(&s, &b, &mut memory);
+    assert!(report.stop.is_none());
+    let mut rows = memory.rows;
+    assert!(
+        rows.len() * 52 * 20 > 1 << 16,
+        "rows span several buffer hand-overs"
+    );
+    rows[3].h_m = f64::NAN;
+    rows[4].v_mps = f64::INFINITY;
+    rows[5].gamma_rad = f64::NEG_INFINITY;
+    rows[6].chi_rad = -0.0;
+    rows[7].lat_rad = 5e-324;
+    rows[8].lon_rad = f64::MAX;
+    let mut ours = CsvRecorder::new(&b.plant, Vec::new());
+    let mut theirs = csv::Writer::from_writer(Vec::new());
+    for r in &rows {
+        ours.write_row(r).unwrap();
+        theirs.serialize(r).unwrap();
+    }
+    let (ours, theirs) = (ours.finish().unwrap(), theirs.into_inner().unwrap());
+    assert_eq!(ours.len(), theirs.len());
+    assert!(ours == theirs, "the CSV bytes differ from the csv crate's");
+    let header = CsvRecorder::new(&b.plant, Vec::new()).finish().unwrap();
+    assert_eq!(String::from_utf8(header).unwrap(), COLUMNS.join(",") + "\n");
+}
+
 #[test]
 fn parquet_has_the_csv_columns_typed_with_units_and_the_same_bits() {
     let (s, b) = short_paper(0.3);
