@@ -162,8 +162,8 @@ fn field_prefix(field: &Option<String>) -> String {
 pub struct TableSet {
     name: String,
     tables: Vec<Table>,
-    shared: bool,
     zero: Option<ZeroSlices>,
+    /// Some exactly when the grids are shared.
     stacks: Option<Stacks>,
 }
 
@@ -362,7 +362,6 @@ impl TableSet {
         Ok(Self {
             name: data.name,
             tables,
-            shared,
             zero,
             stacks,
         })
@@ -376,7 +375,7 @@ impl TableSet {
     /// Whether all basic tables share one grid and all increment tables another (then each
     /// coefficient evaluation locates Mach and α once).
     pub fn shared_grids(&self) -> bool {
-        self.shared
+        self.stacks.is_some()
     }
 
     /// The increment tables at zero deflection, for the model terms of Eqs. (23)–(25), which are

@@ -117,6 +117,17 @@ impl TableGrid {
     fn range(&self, axis: GridAxis) -> Option<(f64, f64)> {
         self.ranges[axis as usize]
     }
+
+    /// Whether a sample at `mach`, `alpha` (rad) and deflections `d` is off this table's grid
+    /// on each axis (Mach, α, the deflection it is looked up at).
+    fn outside(&self, mach: f64, alpha: f64, d: &Deflections) -> [bool; 3] {
+        let [d0, d1] = self.surface.deflections(d);
+        [
+            off(self.range(GridAxis::Mach), mach),
+            off(self.range(GridAxis::Alpha), alpha),
+            off(self.range(GridAxis::Delta), d0) || off(self.range(GridAxis::Delta), d1),
+        ]
+    }
 }
 
 /// The grids of every aerodynamic table, in SI (Mach, rad).
@@ -346,12 +357,7 @@ impl Probe<State, RlvInput> for GridProbe<'_> {
             return Ok(Flow::Continue);
         }
         for (t, tallies) in grid.tables.iter().zip(self.tallies.iter_mut()) {
-            let [d0, d1] = t.surface.deflections(&r.input.deflections);
-            let outside = [
-                off(t.range(GridAxis::Mach), air.mach),
-                off(t.range(GridAxis::Alpha), alpha),
-                off(t.range(GridAxis::Delta), d0) || off(t.range(GridAxis::Delta), d1),
-            ];
+            let outside = t.outside(air.mach, alpha, &r.input.deflections);
             for (c, out) in tallies.iter_mut().zip(outside) {
                 if out {
                     if c.samples == 0 {
@@ -465,13 +471,9 @@ mod tests {
     /// Whether any table of `grid` is off its grid at the sample, table by table (what the
     /// probe's slow path counts).
     fn off_some_table(grid: &AeroGrid, mach: f64, alpha: f64, d: &Deflections) -> bool {
-        grid.tables.iter().any(|t| {
-            let [d0, d1] = t.surface.deflections(d);
-            off(t.range(GridAxis::Mach), mach)
-                || off(t.range(GridAxis::Alpha), alpha)
-                || off(t.range(GridAxis::Delta), d0)
-                || off(t.range(GridAxis::Delta), d1)
-        })
+        grid.tables
+            .iter()
+            .any(|t| t.outside(mach, alpha, d).contains(&true))
     }
 
     proptest::proptest! {
