@@ -13,7 +13,8 @@ use rlv_dynamics::{idx, RlvInput, RlvPlant, State};
 mod parquet_recorder;
 
 pub use parquet_recorder::{
-    trajectory_schema, ParquetRecorder, ROW_GROUP_ROWS, SCENARIO_KEY, UNIT_KEY, VERSION_KEY,
+    trajectory_schema, writer_properties, ParquetRecorder, ROW_GROUP_ROWS, SCENARIO_KEY, UNIT_KEY,
+    VERSION_KEY,
 };
 
 /// Declares the row struct, the column names and the values in field order, from one list.

@@ -5,7 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use arrow_array::{Array, Float64Array, StringArray, UInt64Array};
+use arrow_array::{Array, Float32Array, Float64Array, StringArray, UInt64Array};
+use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 fn root() -> PathBuf {
@@ -238,7 +239,89 @@ fn a_campaign_is_the_same_bytes_on_one_or_two_threads_and_a_prefix_is_the_same_r
         kept.len(),
         "only the kept trajectories are in the folder"
     );
+
+    // The coarse series of a kept run are its full-rate trajectory every 0.1 s, the nine
+    // channels rounded to the nearest Float32 (the time axis in full).
+    let series = read_batches(&d.join("one/series.parquet"));
+    let k = &kept[0];
+    let (run, design) = (k["run"].as_u64().unwrap(), k["design"].as_str().unwrap());
+    let trajectory = read_batches(&d.join("one").join(k["file"].as_str().unwrap()));
+    let full = |name: &str| -> Vec<f64> {
+        trajectory
+            .iter()
+            .flat_map(|b| {
+                let c = b.column_by_name(name).unwrap();
+                let c: &Float64Array = c.as_any().downcast_ref().unwrap();
+                c.values().to_vec()
+            })
+            .collect()
+    };
+    let t_full = full("t_s");
+    let deg = |a: &str, c: &str| -> Vec<f64> {
+        full(a)
+            .iter()
+            .zip(full(c))
+            .map(|(x, r)| (x - r).to_degrees())
+            .collect()
+    };
+    let expected: [(&str, Vec<f64>); 9] = [
+        ("error_alpha_deg", deg("alpha_rad", "alpha_cmd_rad")),
+        ("error_beta_deg", deg("beta_rad", "beta_cmd_rad")),
+        ("error_mu_deg", deg("mu_rad", "mu_cmd_rad")),
+        ("moment_roll_nm", full("roll_moment_cmd_nm")),
+        ("moment_pitch_nm", full("pitch_moment_cmd_nm")),
+        ("moment_yaw_nm", full("yaw_moment_cmd_nm")),
+        ("eta1", full("eta1")),
+        ("eta2", full("eta2")),
+        ("eta3", full("eta3")),
+    ];
+    let mut compared = 0;
+    for b in &series {
+        assert_eq!(
+            b.schema().field_with_name("t_s").unwrap().data_type(),
+            &DataType::Float64
+        );
+        let runs: &UInt64Array = b.column(0).as_any().downcast_ref().unwrap();
+        let designs: &StringArray = b.column(1).as_any().downcast_ref().unwrap();
+        let t: &Float64Array = b.column(2).as_any().downcast_ref().unwrap();
+        for i in 0..b.num_rows() {
+            if runs.value(i) != run || designs.value(i) != design {
+                continue;
+            }
+            let j = t_full.iter().position(|x| *x == t.value(i)).unwrap();
+            assert_eq!(j, compared * 100, "every 100th sample");
+            for (name, values) in &expected {
+                let c = b.column_by_name(name).unwrap();
+                let c: &Float32Array = c
+                    .as_any()
+                    .downcast_ref()
+                    .unwrap_or_else(|| panic!("{name} is {}, not Float32", c.data_type()));
+                assert_eq!(
+                    c.value(i).to_bits(),
+                    (values[j] as f32).to_bits(),
+                    "{name} at t = {}",
+                    t.value(i)
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert_eq!(
+        compared,
+        (t_full.len() - 1) / 100 + 1,
+        "series rows of run {run}"
+    );
     let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Every record batch of a Parquet file.
+fn read_batches(path: &Path) -> Vec<arrow_array::RecordBatch> {
+    ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(path).unwrap())
+        .unwrap()
+        .build()
+        .unwrap()
+        .collect::<Result<Vec<_>, _>>()
+        .unwrap()
 }
 
 #[test]

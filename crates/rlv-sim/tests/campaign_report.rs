@@ -4,14 +4,11 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
-use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::ArrowWriter;
 use rlv_sim::campaign::report::{
     nearest_rank, spearman, wilson, write_report, ReportError, ReportFiles, Z95,
 };
+use rlv_sim::campaign::table::{SeriesRow, SeriesWriter};
 
 const RUNS: u64 = 10;
 
@@ -110,64 +107,34 @@ fn runs_csv() -> String {
     s
 }
 
-/// 11 samples over 1 s per run (6 for the stopped run): |error| = (r + 1) · t · scale.
-fn write_series(path: &Path) {
-    let (mut run, mut design, mut t) = (Vec::new(), Vec::new(), Vec::new());
-    let mut e: [Vec<f64>; 6] = Default::default();
+/// 11 samples over 1 s per run (6 for the stopped run): |error| = (r + 1) · t · scale, written
+/// by the campaign's own series writer.
+fn write_series(dir: &Path) {
+    let designs = ["a".to_owned(), "b".to_owned()];
+    let mut w = SeriesWriter::create(dir, "synthetic", &designs).unwrap();
     for r in 0..RUNS {
-        for (d, name) in ["a", "b"].iter().enumerate() {
+        for d in 0..designs.len() {
             let samples = if d == 1 && r == 9 { 6 } else { 11 };
-            for k in 0..samples {
-                let time = k as f64 * 0.1;
-                run.push(r);
-                design.push(*name);
-                t.push(time);
-                let v = (r + 1) as f64 * time * (1.0 + d as f64);
-                for (i, col) in e.iter_mut().enumerate() {
-                    col.push(if i == 1 { -v } else { v });
-                }
-            }
+            let rows: Vec<SeriesRow> = (0..samples)
+                .map(|k| {
+                    let time = k as f64 * 0.1;
+                    let v = (r + 1) as f64 * time * (1.0 + d as f64);
+                    let mut values = [v; 9];
+                    values[1] = -v;
+                    (time, values)
+                })
+                .collect();
+            w.write(&[(r, d, &rows)]).unwrap();
         }
     }
-    let mut fields = vec![
-        Field::new("run", DataType::UInt64, false),
-        Field::new("design", DataType::Utf8, false),
-        Field::new("t_s", DataType::Float64, false),
-    ];
-    let names = [
-        "error_alpha_deg",
-        "error_beta_deg",
-        "error_mu_deg",
-        "moment_roll_nm",
-        "moment_pitch_nm",
-        "moment_yaw_nm",
-    ];
-    fields.extend(
-        names
-            .iter()
-            .map(|n| Field::new(*n, DataType::Float64, false)),
-    );
-    let mut columns: Vec<ArrayRef> = vec![
-        Arc::new(UInt64Array::from(run)),
-        Arc::new(StringArray::from(design)),
-        Arc::new(Float64Array::from(t)),
-    ];
-    columns.extend(
-        e.into_iter()
-            .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef),
-    );
-    let schema = Arc::new(Schema::new(fields));
-    let batch = RecordBatch::try_new(schema.clone(), columns).unwrap();
-    let mut w = ArrowWriter::try_new(std::fs::File::create(path).unwrap(), schema, None).unwrap();
-    w.write(&batch).unwrap();
-    w.close().unwrap();
+    w.finish().unwrap();
 }
 
 fn synthetic(tag: &str) -> TempDir {
     let dir = TempDir::new(tag);
     std::fs::write(dir.0.join("manifest.json"), MANIFEST).unwrap();
     std::fs::write(dir.0.join("runs.csv"), runs_csv()).unwrap();
-    write_series(&dir.0.join("series.parquet"));
+    write_series(&dir.0);
     dir
 }
 

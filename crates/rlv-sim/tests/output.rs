@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use arrow_array::{Array, Float64Array, RecordBatch};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::basic::{Compression, Encoding};
 use rlv_sim::output::{
     CsvRecorder, MemoryRecorder, ParquetRecorder, TrajectoryRecorders, TrajectoryRow, COLUMNS,
     ROW_GROUP_ROWS, SCENARIO_KEY, UNITS, UNIT_KEY, VERSION_KEY,
@@ -70,6 +71,19 @@ fn read_parquet(bytes: &[u8], name: &str) -> ReadBack {
         .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
         .collect();
     let row_groups = meta.row_groups().iter().map(|g| g.num_rows()).collect();
+    // Every column chunk LZ4-compressed, its values byte-stream split (lossless: the values
+    // are compared bit for bit below).
+    for group in meta.row_groups() {
+        for c in group.columns() {
+            assert_eq!(c.compression(), Compression::LZ4_RAW, "{}", c.column_path());
+            let encodings: Vec<Encoding> = c.encodings().collect();
+            assert!(
+                encodings.contains(&Encoding::BYTE_STREAM_SPLIT),
+                "{}: {encodings:?}",
+                c.column_path()
+            );
+        }
+    }
     let schema = builder.schema().clone();
     // The schema: the CSV's columns, in order, non-null Float64 with their units.
     let names: Vec<&str> = schema.fields().iter().map(|f| f.name().as_str()).collect();

@@ -20,7 +20,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_array::{Array, Float32Array, Float64Array, RecordBatch, StringArray, UInt64Array};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde::Deserialize;
 use svg_figures::{render, Figure, Panel, Series, Trace};
@@ -441,7 +441,7 @@ struct SeriesBatch<'a> {
     run: &'a UInt64Array,
     design: &'a StringArray,
     t: &'a Float64Array,
-    errors: [&'a Float64Array; 3],
+    errors: [&'a Float32Array; 3],
 }
 
 fn column<'a, T: 'static>(
@@ -466,11 +466,11 @@ fn column<'a, T: 'static>(
 
 impl<'a> SeriesBatch<'a> {
     fn of(path: &Path, b: &'a RecordBatch) -> Result<Self, ReportError> {
-        let f = |name| column::<Float64Array>(path, b, name, "Float64");
+        let f = |name| column::<Float32Array>(path, b, name, "Float32");
         Ok(Self {
             run: column(path, b, "run", "UInt64")?,
             design: column(path, b, "design", "Utf8")?,
-            t: f("t_s")?,
+            t: column(path, b, "t_s", "Float64")?,
             errors: [f(ERRORS[0].1)?, f(ERRORS[1].1)?, f(ERRORS[2].1)?],
         })
     }
@@ -515,7 +515,7 @@ fn read_series(path: &Path, designs: &[String]) -> Result<Vec<DesignSeries>, Rep
                 times.push(cols.t.value(i));
                 values.push(Vec::new());
             }
-            let e = cols.errors.map(|c| c.value(i).abs());
+            let e = cols.errors.map(|c| f64::from(c.value(i)).abs());
             values[k].push(e);
             k += 1;
         }

@@ -594,20 +594,19 @@ impl SeriesReader {
             let Some(b) = self.batch.as_ref() else {
                 return Ok(out);
             };
-            let col = |i: usize| b.column(i).as_any();
-            let (Some(runs), Some(names)) = (
-                col(0).downcast_ref::<UInt64Array>(),
-                col(1).downcast_ref::<StringArray>(),
+            let col = |i: usize| b.columns().get(i).map(|c| c.as_any());
+            let (Some(runs), Some(names), Some(times)) = (
+                col(0).and_then(|c| c.downcast_ref::<UInt64Array>()),
+                col(1).and_then(|c| c.downcast_ref::<StringArray>()),
+                col(2).and_then(|c| c.downcast_ref::<arrow_array::Float64Array>()),
             ) else {
                 return Err(self.bad("not a series table of this version".into()));
             };
-            let mut values = Vec::with_capacity(10);
-            for i in 2..12 {
-                match b
-                    .columns()
-                    .get(i)
-                    .and_then(|c| c.as_any().downcast_ref::<arrow_array::Float64Array>())
-                {
+            // The stored Float32 values come back as f64 exactly, and are rounded to the same
+            // Float32 when the merge writes them again.
+            let mut values = Vec::with_capacity(9);
+            for i in 3..12 {
+                match col(i).and_then(|c| c.downcast_ref::<arrow_array::Float32Array>()) {
                     Some(c) => values.push(c),
                     None => return Err(self.bad("not a series table of this version".into())),
                 }
@@ -617,10 +616,10 @@ impl SeriesReader {
                 && names.value(self.at) == self.designs[design]
             {
                 let mut v = [0.0; 9];
-                for (x, c) in v.iter_mut().zip(&values[1..]) {
-                    *x = c.value(self.at);
+                for (x, c) in v.iter_mut().zip(&values) {
+                    *x = f64::from(c.value(self.at));
                 }
-                out.push((values[0].value(self.at), v));
+                out.push((times.value(self.at), v));
                 self.at += 1;
             }
             if self.at < b.num_rows() {

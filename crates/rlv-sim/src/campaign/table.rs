@@ -5,10 +5,11 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::Arc;
 
-use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_array::{
+    ArrayRef, BooleanArray, Float32Array, Float64Array, RecordBatch, StringArray, UInt64Array,
+};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::ArrowWriter;
-use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 
@@ -293,21 +294,21 @@ fn table_error(path: &Path, e: impl std::fmt::Display) -> CampaignError {
     }
 }
 
-/// Writer properties shared by the tables: uncompressed, plain encoding, the campaign and
+/// Writer properties shared by the tables ([`crate::output::writer_properties`]: LZ4 pages,
+/// floats byte-stream split, the `dictionary` columns dictionary-encoded), the campaign and
 /// version in the file metadata (no time, no host: the same rows give the same bytes).
-fn properties(campaign: &str) -> WriterProperties {
-    WriterProperties::builder()
-        .set_compression(Compression::UNCOMPRESSED)
-        .set_dictionary_enabled(false)
-        .set_max_row_group_row_count(Some(crate::output::ROW_GROUP_ROWS))
-        .set_key_value_metadata(Some(vec![
+fn properties(campaign: &str, schema: &Schema, dictionary: &[&str]) -> WriterProperties {
+    crate::output::writer_properties(
+        schema,
+        dictionary,
+        vec![
             KeyValue::new("campaign".to_owned(), campaign.to_owned()),
             KeyValue::new(
                 crate::output::VERSION_KEY.to_owned(),
                 env!("CARGO_PKG_VERSION").to_owned(),
             ),
-        ]))
-        .build()
+        ],
+    )
 }
 
 fn field(name: &str, data: DataType, nullable: bool, path: Option<&str>) -> Field {
@@ -374,7 +375,8 @@ impl RunsWriter {
         fields.push(field("pass", DataType::Boolean, false, None));
         let schema = Arc::new(Schema::new(fields));
         let file = AtomicFile::create(&pq_path).map_err(io(&pq_path, "creating the runs table"))?;
-        let parquet = ArrowWriter::try_new(file, schema.clone(), Some(properties(campaign)))
+        let props = properties(campaign, &schema, &["design", "stop_kind"]);
+        let parquet = ArrowWriter::try_new(file, schema.clone(), Some(props))
             .map_err(|e| table_error(&pq_path, e))?;
         Ok(Self {
             csv,
@@ -476,6 +478,10 @@ pub const SERIES_COLUMNS: [(&str, &str); 9] = [
 ];
 
 /// One row of the coarse series: t and the [`SERIES_COLUMNS`].
+///
+/// The file stores the [`SERIES_COLUMNS`] as `Float32` (rounded to nearest, about seven
+/// significant digits: what envelopes and histograms need, at half the size); the time axis
+/// stays `Float64`. The run's own metrics are computed from the full-precision samples.
 pub type SeriesRow = (f64, [f64; 9]);
 
 /// Writes `series.parquet`: every run's coarse series.
@@ -496,7 +502,7 @@ impl SeriesWriter {
             field("t_s", DataType::Float64, false, None),
         ];
         for (n, u) in SERIES_COLUMNS {
-            fields.push(Field::new(n, DataType::Float64, false).with_metadata(
+            fields.push(Field::new(n, DataType::Float32, false).with_metadata(
                 std::collections::HashMap::from([(
                     crate::output::UNIT_KEY.to_owned(),
                     u.to_owned(),
@@ -505,7 +511,8 @@ impl SeriesWriter {
         }
         let schema = Arc::new(Schema::new(fields));
         let file = AtomicFile::create(&path).map_err(io(&path, "creating the series table"))?;
-        let writer = ArrowWriter::try_new(file, schema.clone(), Some(properties(campaign)))
+        let props = properties(campaign, &schema, &["run", "design", "t_s"]);
+        let writer = ArrowWriter::try_new(file, schema.clone(), Some(props))
             .map_err(|e| table_error(&path, e))?;
         Ok(Self {
             writer,
@@ -523,24 +530,28 @@ impl SeriesWriter {
         }
         let mut run = Vec::with_capacity(n);
         let mut design = Vec::with_capacity(n);
-        let mut cols: Vec<Vec<f64>> = (0..10).map(|_| Vec::with_capacity(n)).collect();
+        let mut time = Vec::with_capacity(n);
+        let mut cols: Vec<Vec<f32>> = (0..SERIES_COLUMNS.len())
+            .map(|_| Vec::with_capacity(n))
+            .collect();
         for (r, d, rows) in series {
             for (t, v) in rows.iter() {
                 run.push(*r);
                 design.push(self.designs[*d].as_str());
-                cols[0].push(*t);
-                for (c, x) in cols[1..].iter_mut().zip(v) {
-                    c.push(*x);
+                time.push(*t);
+                for (c, x) in cols.iter_mut().zip(v) {
+                    c.push(*x as f32);
                 }
             }
         }
         let mut arrays: Vec<ArrayRef> = vec![
             Arc::new(UInt64Array::from(run)),
             Arc::new(StringArray::from(design)),
+            Arc::new(Float64Array::from(time)),
         ];
         arrays.extend(
             cols.into_iter()
-                .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef),
+                .map(|c| Arc::new(Float32Array::from(c)) as ArrayRef),
         );
         let batch = RecordBatch::try_new(self.schema.clone(), arrays)
             .map_err(|e| table_error(&self.path, e))?;

@@ -9,10 +9,11 @@ use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use parquet::arrow::ArrowWriter;
-use parquet::basic::Compression;
+use parquet::basic::{Compression, Encoding};
 use parquet::errors::ParquetError;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
 use rlv_dynamics::{RlvInput, RlvPlant, State};
 
 use super::{TrajectoryRow, COLUMNS, UNITS};
@@ -47,6 +48,35 @@ pub fn trajectory_schema() -> Schema {
     Schema::new(fields)
 }
 
+/// The writer properties of every Parquet file the project writes (trajectories, campaign
+/// tables and series): LZ4 (raw block) pages, floating-point columns byte-stream split (the
+/// bytes of equal significance of consecutive values side by side, so that the slowly varying
+/// sign and exponent bytes compress; about a quarter smaller than plain pages here), the
+/// columns named in `dictionary` dictionary-encoded (run indices, design names, the time axis
+/// of the coarse series: a few distinct values repeated), the others plain. Values are stored
+/// as they are: the encodings are lossless. Row groups of at most [`ROW_GROUP_ROWS`] rows;
+/// `metadata` is the file's key-value metadata.
+pub fn writer_properties(
+    schema: &Schema,
+    dictionary: &[&str],
+    metadata: Vec<KeyValue>,
+) -> WriterProperties {
+    let mut props = WriterProperties::builder()
+        .set_compression(Compression::LZ4_RAW)
+        .set_dictionary_enabled(false)
+        .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
+        .set_key_value_metadata(Some(metadata));
+    for f in schema.fields() {
+        let column = ColumnPath::from(f.name().as_str());
+        if dictionary.contains(&f.name().as_str()) {
+            props = props.set_column_dictionary_enabled(column, true);
+        } else if matches!(f.data_type(), DataType::Float32 | DataType::Float64) {
+            props = props.set_column_encoding(column, Encoding::BYTE_STREAM_SPLIT);
+        }
+    }
+    props.build()
+}
+
 /// A Parquet error as a probe error: the writer's IO error where there is one.
 fn parquet_error(e: ParquetError) -> ProbeError {
     match e {
@@ -72,8 +102,8 @@ fn parquet_error(e: ParquetError) -> ProbeError {
 ///
 /// Memory is bounded whatever the length of the run: rows are gathered in batches of 8192 and
 /// encoded into row groups of at most [`ROW_GROUP_ROWS`] rows, each written out when full.
-/// Columns are stored uncompressed with plain encoding (no compression codec is built in),
-/// which pandas, polars and pyarrow all read. The file's key-value metadata names the scenario
+/// Columns are byte-stream split and LZ4 compressed ([`writer_properties`]), which pandas,
+/// polars and pyarrow all read. The file's key-value metadata names the scenario
 /// ([`SCENARIO_KEY`]) and the writer's version ([`VERSION_KEY`]).
 pub struct ParquetRecorder<'a, W: Write + Send> {
     plant: &'a RlvPlant,
@@ -90,12 +120,7 @@ impl<'a, W: Write + Send> ParquetRecorder<'a, W> {
             KeyValue::new(SCENARIO_KEY.to_owned(), scenario.to_owned()),
             KeyValue::new(VERSION_KEY.to_owned(), env!("CARGO_PKG_VERSION").to_owned()),
         ];
-        let props = WriterProperties::builder()
-            .set_compression(Compression::UNCOMPRESSED)
-            .set_dictionary_enabled(false)
-            .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
-            .set_key_value_metadata(Some(metadata))
-            .build();
+        let props = writer_properties(&schema, &[], metadata);
         let writer =
             ArrowWriter::try_new(out, schema.clone(), Some(props)).map_err(parquet_error)?;
         Ok(Self {
