@@ -5,7 +5,7 @@
 //! The comparison holds under a 1e-12 change of the disturbance inputs and fails under a 1 %
 //! one. And the paper's claims, checked against the runs.
 
-use rlv_sim::claims::{evaluate, Verdict};
+use rlv_sim::claims::{evaluate, more_accurate_than, Verdict};
 use rlv_sim::regression::scale_disturbances;
 use rlv_sim::Scenario;
 use workspace_tests::{results, run, scenario, snapshot_differences, snapshot_text};
@@ -28,12 +28,13 @@ const TRAJECTORY: [&str; 11] = [
 const EVERY_S: f64 = 2.0;
 
 /// The scenarios with a snapshot: file under `scenarios/` (without `.ron`) and snapshot name.
-const SNAPSHOTS: [(&str, &str); 5] = [
+const SNAPSHOTS: [(&str, &str); 6] = [
     ("paper", "paper"),
     ("paper-smc", "paper-smc"),
     ("paper-surfaces", "paper-surfaces"),
     ("paper-literal", "paper-literal"),
     ("realistic/proposed", "realistic-proposed"),
+    ("realistic/surfaces-ndi", "realistic-surfaces-ndi"),
 ];
 
 fn results_of(s: &Scenario) -> rlv_sim::regression::Results {
@@ -74,6 +75,13 @@ fn paper_literal() {
 #[test]
 fn realistic_proposed() {
     check("realistic-proposed");
+}
+
+/// The surface-mode case the rate-limited surfaces hold: NDI-PI at a quarter of
+/// `realistic-ndi`'s bandwidths, with the same devices.
+#[test]
+fn realistic_surfaces_ndi() {
+    check("realistic-surfaces-ndi");
 }
 
 #[test]
@@ -141,5 +149,26 @@ fn claims_of_the_paper_on_the_reproduction() {
             ("Fig. 8", Verdict::Holds),
             ("Figs. 7, 8 (cause)", Verdict::Holds),
         ]
+    );
+}
+
+/// Fig. 2 against the SMC designed by its reaching condition ([28]) in the paper's loop
+/// (`realistic/smc-designed.ron` without its devices): still more accurate on every channel;
+/// with the devices, the designed SMC tracks better on every channel.
+#[test]
+fn fig2_against_the_designed_smc_holds_in_the_papers_loop_only() {
+    let paper = run(&scenario("paper")).summary;
+    let realistic = scenario("realistic/smc-designed");
+    let mut ideal = realistic.clone();
+    ideal.devices = rlv_sim::scenario::DevicesSpec::default();
+    let claim = |baseline: &Scenario| {
+        more_accurate_than(&paper, &run(baseline).summary, "designed SMC", "its").verdict
+    };
+    assert_eq!(claim(&ideal), Verdict::Holds);
+    let proposed = run(&scenario("realistic/proposed")).summary;
+    let designed = run(&realistic).summary;
+    assert_eq!(
+        more_accurate_than(&proposed, &designed, "designed SMC", "its").verdict,
+        Verdict::DoesNotHold
     );
 }

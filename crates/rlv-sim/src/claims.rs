@@ -49,6 +49,38 @@ fn verdict(n_ok: usize, n: usize) -> Verdict {
 /// Settling deadline for "converge quickly within finite time", s.
 pub const SETTLE_DEADLINE_S: f64 = 5.0;
 
+/// Fig. 2's claim against one baseline: the proposed design's RMS tracking error (after
+/// settling, or over the last quarter) is lower than `baseline`'s on every channel. `name`
+/// labels the baseline's numbers ("SMC"), `whose` names it in the criterion ("the SMC's").
+pub fn more_accurate_than(paper: &Summary, baseline: &Summary, name: &str, whose: &str) -> Claim {
+    let better = paper
+        .channels
+        .iter()
+        .zip(&baseline.channels)
+        .filter(|(p, s)| p.rms_error_deg < s.rms_error_deg)
+        .count();
+    Claim {
+        figures: "Fig. 2",
+        claim: "The proposed design tracks with higher accuracy than the traditional SMC.",
+        criterion: format!(
+            "RMS tracking error after settling (or over the last quarter) lower than {whose} on every channel"
+        ),
+        measured: paper
+            .channels
+            .iter()
+            .zip(&baseline.channels)
+            .map(|(p, s)| {
+                format!(
+                    "{}: {:.4}° vs {name} {:.4}°",
+                    p.name, p.rms_error_deg, s.rms_error_deg
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+        verdict: verdict(better, 3),
+    }
+}
+
 /// Checks the claims on the proposed design (`paper`) and the conventional SMC (`smc`).
 pub fn evaluate(paper: &Summary, smc: &Summary) -> Vec<Claim> {
     let mut out = Vec::new();
@@ -76,25 +108,7 @@ pub fn evaluate(paper: &Summary, smc: &Summary) -> Vec<Claim> {
             .join("; "),
         verdict: if paper.completed { verdict(ok, 3) } else { Verdict::DoesNotHold },
     });
-    let better = paper
-        .channels
-        .iter()
-        .zip(&smc.channels)
-        .filter(|(p, s)| p.rms_error_deg < s.rms_error_deg)
-        .count();
-    out.push(Claim {
-        figures: "Fig. 2",
-        claim: "The proposed design tracks with higher accuracy than the traditional SMC.",
-        criterion: "RMS tracking error after settling (or over the last quarter) lower than the SMC's on every channel".into(),
-        measured: paper
-            .channels
-            .iter()
-            .zip(&smc.channels)
-            .map(|(p, s)| format!("{}: {:.4}° vs SMC {:.4}°", p.name, p.rms_error_deg, s.rms_error_deg))
-            .collect::<Vec<_>>()
-            .join("; "),
-        verdict: verdict(better, 3),
-    });
+    out.push(more_accurate_than(paper, smc, "SMC", "the SMC's"));
     let calm_moments = (0..3)
         .filter(|&i| {
             exceeds_twice(

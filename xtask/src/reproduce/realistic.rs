@@ -15,7 +15,7 @@ use rlv_sim::scenario::{Count, DevicesSpec, Seconds};
 use rlv_sim::{run_scenario, Scenario};
 
 use super::report::{ms, plain};
-use super::runs::Runs;
+use super::runs::{Run, Runs};
 
 /// The sample times of the study, s.
 pub const SAMPLE_TIMES_S: [f64; 8] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2];
@@ -34,13 +34,162 @@ pub const STUDY_DESIGNS: [(&str, &str); 4] = [
 /// The realistic scenarios and the ideal run each is compared with (itself: the same scenario
 /// run again without its devices; none for `realistic-surfaces`, whose ideal loop is chaotic:
 /// a last-bit change decides whether it holds, so no single run stands for it).
-pub const REALISTIC: [(&str, Option<&str>); 5] = [
+pub const REALISTIC: [(&str, Option<&str>); 7] = [
     ("realistic-proposed", Some("paper")),
     ("realistic-smc", Some("paper-smc")),
     ("realistic-smc-designed", Some("realistic-smc-designed")),
     ("realistic-ndi", Some("realistic-ndi")),
     ("realistic-surfaces", None),
+    (
+        "realistic-surfaces-smc-designed",
+        Some("realistic-surfaces-smc-designed"),
+    ),
+    ("realistic-surfaces-ndi", Some("realistic-surfaces-ndi")),
 ];
+
+/// The surface-mode scenarios, one per design: label and scenario. Each is run again with its
+/// one speed knob ([`with_speed_scaled`]) scaled by each of [`surface_scales`].
+pub const SURFACE_DESIGNS: [(&str, &str); 3] = [
+    ("proposed", "realistic-surfaces"),
+    ("SMC, designed", "realistic-surfaces-smc-designed"),
+    ("NDI-PI", "realistic-surfaces-ndi"),
+];
+
+/// The scales of the surface-mode study: 2^(i/2) for i from −4 to 2 (¼ to 2).
+pub fn surface_scales() -> impl Iterator<Item = f64> {
+    (-4..=2).map(|i| 2f64.powf(f64::from(i) / 2.0))
+}
+
+/// One run of the surface-mode study: the scale and the run's summary (or why the design
+/// could not be built at that scale).
+pub struct ScaledPoint {
+    /// The scale of the design's speed knob.
+    pub k: f64,
+    /// The run's summary, or why the design could not be built.
+    pub outcome: std::result::Result<Summary, String>,
+}
+
+/// Whether a run holds the case: it completes and every channel settles in its band.
+pub fn holds(s: &Summary) -> bool {
+    s.completed && s.channels.iter().all(|c| c.settle_time_s.value().is_some())
+}
+
+/// `scenario` with its design's one speed knob scaled by `k`: both loops' bandwidths of a
+/// baseline ([`with_bandwidths_scaled`]), or the reaching-law gains λ₁…λ₄ of both loops of the
+/// proposed design ((38) and (61)).
+pub fn with_speed_scaled(scenario: &Scenario, k: f64) -> Result<Scenario> {
+    use rlv_sim::scenario::{ControllerSpec, Positive};
+    let mut s = scenario.clone();
+    let ControllerSpec::SuperTwisting {
+        outer_reaching,
+        inner_reaching,
+        ..
+    } = &mut s.controller
+    else {
+        return with_bandwidths_scaled(scenario, k);
+    };
+    for r in [outer_reaching, inner_reaching] {
+        for g in [
+            &mut r.lambda1,
+            &mut r.lambda2,
+            &mut r.lambda3,
+            &mut r.lambda4,
+        ] {
+            *g = Positive::new(g.get() * k)?;
+        }
+    }
+    Ok(s)
+}
+
+/// The surface-mode study: each of [`SURFACE_DESIGNS`] at each of [`surface_scales`].
+pub fn surface_study(runs: &Runs) -> Result<Vec<(&'static str, &'static str, Vec<ScaledPoint>)>> {
+    SURFACE_DESIGNS
+        .iter()
+        .map(|&(label, name)| {
+            let run = runs.get(name)?;
+            let points = surface_scales()
+                .map(|k| {
+                    let outcome = run_variant(run, &with_speed_scaled(&run.scenario, k)?)?;
+                    Ok(ScaledPoint { k, outcome })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            println!("  surface-mode study of {name}: {} points", points.len());
+            Ok((label, name, points))
+        })
+        .collect()
+}
+
+/// `s`, a variant of `run`'s scenario, built from `run`'s file and folder and run: its summary,
+/// or why it could not be built.
+fn run_variant(run: &Run, s: &Scenario) -> Result<std::result::Result<Summary, String>> {
+    let base = run.path.parent().context("a scenario file has a folder")?;
+    Ok(match s.build(&run.file, base) {
+        Ok(built) => Ok(run_scenario(s, &built, &mut ()).summary),
+        Err(e) => Err(error_chain(&e)),
+    })
+}
+
+/// An error and its sources, joined by ": ".
+fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    std::iter::successors(Some(e), |e| e.source())
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(": ")
+}
+
+/// A surface-mode point in words: "holds" with the worst RMS error, the worst RMS error of a
+/// run that completes without settling, or when it stopped.
+fn scaled_text(p: &ScaledPoint) -> String {
+    match &p.outcome {
+        Err(e) => format!("not designable ({})", first_clause(e)),
+        Ok(s) => match (worst_rms_deg(s), &s.stop) {
+            (Some(e), _) if holds(s) => format!("holds, {e:.3}°"),
+            (Some(e), _) => format!("unsettled, {e:.3}°"),
+            (None, Some(stop)) => format!("left at {} s", plain(stop.t_s, 2)),
+            (None, None) => "no metrics".to_owned(),
+        },
+    }
+}
+
+/// The surface-mode study as a Markdown table: one row per scale, one column per design.
+fn surface_table(study: &[(&str, &str, Vec<ScaledPoint>)]) -> String {
+    let mut out = String::from("| scale k |");
+    for (label, name, _) in study {
+        out.push_str(&format!(" {label} (`{name}`) |"));
+    }
+    out.push_str("\n|---|");
+    out.push_str(&"---|".repeat(study.len()));
+    for (i, k) in surface_scales().enumerate() {
+        out.push_str(&format!("\n| × {} |", plain(k, 3)));
+        for (_, _, points) in study {
+            out.push_str(&format!(" {} |", scaled_text(&points[i])));
+        }
+    }
+    out
+}
+
+/// Which scales of the study hold the case, per design, in words.
+fn surface_holding(study: &[(&str, &str, Vec<ScaledPoint>)]) -> String {
+    let per: Vec<String> = study
+        .iter()
+        .map(|(label, _, points)| {
+            let held: Vec<String> = points
+                .iter()
+                .filter(|p| p.outcome.as_ref().is_ok_and(holds))
+                .map(|p| format!("× {}", plain(p.k, 3)))
+                .collect();
+            if held.is_empty() {
+                format!("{label} at none of the scales tried")
+            } else {
+                format!("{label} at {}", held.join(", "))
+            }
+        })
+        .collect();
+    format!(
+        "The scales at which each design holds the case: {}.",
+        per.join("; ")
+    )
+}
 
 /// One point of the study.
 pub struct Point {
@@ -76,21 +225,10 @@ pub fn sample_time_study(runs: &Runs) -> Result<Vec<Study>> {
         .iter()
         .map(|&(label, name)| {
             let run = runs.get(name)?;
-            let base = run.path.parent().context("a scenario file has a folder")?;
             let points = SAMPLE_TIMES_S
                 .iter()
                 .map(|&h| {
-                    let s = at_sample_time(&run.scenario, h)?;
-                    let outcome = match s.build(&run.file, base) {
-                        Ok(built) => Ok(run_scenario(&s, &built, &mut ()).summary),
-                        Err(e) => Err(std::iter::successors(
-                            Some(&e as &dyn std::error::Error),
-                            |e| e.source(),
-                        )
-                        .map(ToString::to_string)
-                        .collect::<Vec<_>>()
-                        .join(": ")),
-                    };
+                    let outcome = run_variant(run, &at_sample_time(&run.scenario, h)?)?;
                     Ok(Point { h, outcome })
                 })
                 .collect::<Result<Vec<_>>>()?;
@@ -230,6 +368,8 @@ pub struct Section {
     pub efforts: Vec<EqualEffort>,
     /// The realistic scenarios compared with themselves without devices, run so.
     pub ideal: Vec<(&'static str, Summary)>,
+    /// The surface-mode study: per design of [`SURFACE_DESIGNS`], label, scenario and points.
+    pub surfaces: Vec<(&'static str, &'static str, Vec<ScaledPoint>)>,
 }
 
 /// Runs the study and the tuning.
@@ -248,15 +388,16 @@ pub fn run(runs: &Runs) -> Result<Section> {
             let run = runs.get(name)?;
             let mut s = run.scenario.clone();
             s.devices = DevicesSpec::default();
-            let base = run.path.parent().context("a scenario file has a folder")?;
-            let built = s.build(&run.file, base)?;
-            Ok((name, run_scenario(&s, &built, &mut ()).summary))
+            let summary = run_variant(run, &s)?.map_err(anyhow::Error::msg)?;
+            Ok((name, summary))
         })
         .collect::<Result<Vec<_>>>()?;
+    let surfaces = surface_study(runs)?;
     Ok(Section {
         studies,
         efforts,
         ideal,
+        surfaces,
     })
 }
 
@@ -324,6 +465,9 @@ pub struct Values {
     effort_rows: String,
     effort_scales: String,
     effort_binding: String,
+    surface_rows: String,
+    surface_holding: String,
+    surface_scales: String,
 }
 
 /// The values for these runs and this study.
@@ -374,6 +518,12 @@ pub fn values(runs: &Runs, section: &Section) -> Result<Values> {
         effort_rows: effort_table(runs, section)?,
         effort_binding: effort_binding(runs, section)?,
         effort_scales: effort_scales()
+            .map(|k| plain(k, 3))
+            .collect::<Vec<_>>()
+            .join(", "),
+        surface_rows: surface_table(&section.surfaces),
+        surface_holding: surface_holding(&section.surfaces),
+        surface_scales: surface_scales()
             .map(|k| plain(k, 3))
             .collect::<Vec<_>>()
             .join(", "),
@@ -450,14 +600,12 @@ pub fn equal_effort(runs: &Runs, target: f64) -> Result<Vec<EqualEffort>> {
         .iter()
         .map(|&(name, label)| {
             let run = runs.get(name)?;
-            let base = run.path.parent().context("a scenario file has a folder")?;
             let mut best: Option<(f64, f64, Summary)> = None;
             for k in effort_scales() {
-                let s = with_bandwidths_scaled(&run.scenario, k)?;
-                let Ok(built) = s.build(&run.file, base) else {
+                let Ok(summary) = run_variant(run, &with_bandwidths_scaled(&run.scenario, k)?)?
+                else {
                     continue;
                 };
-                let summary = run_scenario(&s, &built, &mut ()).summary;
                 let Some(err) = worst_rms_deg(&summary) else {
                     continue;
                 };

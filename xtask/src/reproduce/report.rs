@@ -64,7 +64,7 @@ pub fn render(
 ) -> Result<String> {
     let values = ReportValues {
         header: header(runs)?,
-        verdicts: verdicts(runs)?,
+        verdicts: verdicts(runs, realistic)?,
         notes: notes(runs)?,
         metrics: metrics(runs)?,
         ablation: ablation_values(runs, ablation)?,
@@ -264,6 +264,9 @@ fn sine_command(symbol: &str, mean_deg: f64, amplitude_deg: f64, half_period_s: 
 
 // ----- Verdicts -----
 
+/// The baseline designed by its own rule that Fig. 2's claim is also checked against.
+const DESIGNED_SMC: &str = "realistic-smc-designed";
+
 #[derive(Debug, Default, Serialize)]
 struct Verdicts {
     claim_rows: String,
@@ -273,13 +276,34 @@ struct Verdicts {
     literal_verdict: String,
 }
 
-fn verdicts(runs: &Runs) -> Result<Verdicts> {
+fn verdicts(runs: &Runs, realistic: &super::realistic::Section) -> Result<Verdicts> {
     let (paper, smc, literal) = (
         runs.get("paper")?,
         runs.get("paper-smc")?,
         runs.get("paper-literal")?,
     );
-    let rows: Vec<String> = claims::evaluate(&paper.summary, &smc.summary)
+    // Fig. 2 again against the SMC designed by its own reaching condition, in the paper's loop.
+    let designed = realistic
+        .ideal
+        .iter()
+        .find(|(n, _)| *n == DESIGNED_SMC)
+        .map(|(_, s)| s)
+        .with_context(|| format!("no ideal run of `{DESIGNED_SMC}`"))?;
+    let mut claims = claims::evaluate(&paper.summary, &smc.summary);
+    let at = claims
+        .iter()
+        .position(|c| c.figures == "Fig. 2")
+        .map_or(claims.len(), |i| i + 1);
+    claims.insert(
+        at,
+        claims::more_accurate_than(
+            &paper.summary,
+            designed,
+            "designed SMC",
+            "the SMC's designed by the reaching condition of [28] (`realistic-smc-designed` without its devices, i.e. in the paper's loop)",
+        ),
+    );
+    let rows: Vec<String> = claims
         .into_iter()
         .map(|c| {
             format!(
