@@ -499,3 +499,23 @@ fn building_xtask_and_then_the_tests_compiles_each_dependency_once() {
     );
     assert!(xtask.len() > 50, "{xtask:?}");
 }
+
+#[test]
+fn the_wheel_build_reuses_what_the_xtask_build_compiled() {
+    // `cargo xtask python` builds the Python package's extension (dev profile) after xtask: a
+    // shared dependency with other features would be compiled again, with rlv-sim and all that
+    // depends on it. python/Cargo.toml turns those features on too.
+    let xtask = dependency_features(&["-p", "xtask", "-e", "normal,build"]);
+    let wheel = dependency_features(&["-p", "rlvsim-python", "-e", "normal,build"]);
+    let differ: Vec<String> = wheel
+        .iter()
+        .filter(|(p, f)| xtask.get(*p).is_some_and(|g| g != *f))
+        .map(|(p, f)| format!("{p}: [{f}] for the wheel, [{}] for xtask", xtask[p]))
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "add these features to the list in python/Cargo.toml:\n{}",
+        differ.join("\n")
+    );
+    assert!(wheel.keys().any(|p| p.starts_with("pyo3 ")), "{wheel:?}");
+}

@@ -11,8 +11,12 @@
 //! - `cargo xtask ci`: every check the project keeps, in one command (what CI runs): formatting,
 //!   clippy with warnings denied, the documentation with warnings denied, the block crates
 //!   without their default features, the test suite, `fuzz` with 10⁵ inputs, a Parquet
-//!   trajectory read by pyarrow (where it is installed), the three generators in `--check` mode,
-//!   and `package`.
+//!   trajectory read by pyarrow (where it is installed), the Python package (`python`), the three
+//!   generators in `--check` mode, the campaign rows, the one-node Slurm test, `package` and the
+//!   MSRV build.
+//! - `cargo xtask python`: build the Python package with maturin into a fresh virtual
+//!   environment (`pip install ./python`), run its pytest suite and its examples (see
+//!   `python.rs`).
 //! - `cargo xtask fuzz [--inputs N] [--seed S] [--failures DIR]`: mutate scenario, vehicle and
 //!   aero files and check that every parse either accepts or refuses with a located message,
 //!   never panics (see `fuzz.rs`); failing inputs are written to DIR.
@@ -39,6 +43,7 @@ mod bench;
 mod campaigns;
 mod fuzz;
 mod png;
+mod python;
 mod reproduce;
 
 /// The project's automation.
@@ -85,6 +90,9 @@ enum Task {
     /// Measure a campaign of the paper scenario at 1,000 and 10,000 runs with the release
     /// rlv-sim on both cores: wall and CPU time, peak RSS, output size.
     BenchCampaign(BenchCampaignMode),
+    /// Build the Python package into a fresh virtual environment (pip install ./python, dev
+    /// profile), run its pytest suite against the tested rlv-sim, and run its examples.
+    Python,
 }
 
 /// Print the campaign measurements, or also write them.
@@ -164,6 +172,7 @@ fn main() -> Result<()> {
         Task::Package(m) => package(m.update_lock),
         Task::Bench(m) => bench::run(&root(), &target_dir()?, m.write, m.binary.as_deref()),
         Task::BenchCampaign(m) => campaigns::bench(&root(), &target_dir()?, m.write, m.runs),
+        Task::Python => python::run(&root(), &target_dir()?, &tested_rlv_sim()?),
     }
 }
 
@@ -215,6 +224,7 @@ fn ci() -> Result<()> {
         failures: None,
     })?;
     parquet_with_pyarrow()?;
+    python::run(&root(), &target_dir()?, &tested_rlv_sim()?)?;
     println!("== generated aerodynamic database");
     gen_aero(true)?;
     println!("== reproduction");
@@ -385,7 +395,7 @@ fn msrv() -> Result<()> {
 }
 
 /// The workspace packages that are not published.
-const UNPUBLISHED: [&str; 2] = ["xtask", "workspace-tests"];
+const UNPUBLISHED: [&str; 3] = ["xtask", "workspace-tests", "rlvsim-python"];
 
 /// The crates the outside example depends on, as a user from crates.io would.
 const OUTSIDE_DEPENDENCIES: [&str; 6] = [

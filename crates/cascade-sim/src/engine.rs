@@ -469,6 +469,12 @@ where
         &self.plant
     }
 
+    /// The commands Ω_d(t) (for a caller that gives the input itself and needs the
+    /// reference at [`Simulation::time`]).
+    pub fn commands(&self) -> &R {
+        &self.commands
+    }
+
     /// The devices between the plant and the blocks.
     pub fn devices(&self) -> &Devices {
         &self.devices

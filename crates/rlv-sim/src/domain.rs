@@ -281,28 +281,50 @@ struct Tally {
     first_t: f64,
 }
 
-/// The probe that counts the samples off each table's grid (see the module's documentation).
-/// Its buffers are sized before the run; a sample allocates nothing.
+/// The probe that counts the samples off each table's grid (see the module's documentation):
+/// a [`GridCount`] shown every sample with the plant it borrows.
 pub struct GridProbe<'a> {
     plant: &'a RlvPlant,
-    grid: Option<AeroGrid>,
-    tallies: Vec<[Tally; 3]>,
+    count: GridCount,
 }
 
 impl<'a> GridProbe<'a> {
     /// A probe for the tables of `plant`'s aerodynamic data (one that counts nothing for the
     /// polynomials).
     pub fn new(plant: &'a RlvPlant) -> Self {
+        Self {
+            plant,
+            count: GridCount::new(plant),
+        }
+    }
+
+    /// What the run saw, for the summary.
+    pub fn report(&self, policy: DomainPolicy) -> DomainReport {
+        self.count.report(policy)
+    }
+}
+
+/// The counts of samples off each table's grid, kept apart from the plant they are counted
+/// against (for a caller that owns the plant elsewhere, as a simulation stepped from outside
+/// does). Its buffers are sized before the run; a sample allocates nothing.
+#[derive(Debug, Clone)]
+pub struct GridCount {
+    grid: Option<AeroGrid>,
+    tallies: Vec<[Tally; 3]>,
+}
+
+impl GridCount {
+    /// Counts for the tables of `plant`'s aerodynamic data (nothing for the polynomials).
+    pub fn new(plant: &RlvPlant) -> Self {
         let grid = AeroGrid::of(plant.aero());
         let n = grid.as_ref().map_or(0, |g| g.tables.len());
         Self {
-            plant,
             grid,
             tallies: vec![[Tally::default(); 3]; n],
         }
     }
 
-    /// What the run saw, for the summary.
+    /// What the samples counted so far saw, for the summary.
     pub fn report(&self, policy: DomainPolicy) -> DomainReport {
         let Some(grid) = &self.grid else {
             return DomainReport {
@@ -345,16 +367,25 @@ fn off(range: Option<(f64, f64)>, v: f64) -> bool {
 impl Probe<State, RlvInput> for GridProbe<'_> {
     #[inline]
     fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
+        self.count.count(self.plant, r);
+        Ok(Flow::Continue)
+    }
+}
+
+impl GridCount {
+    /// Counts the sample `r` of a run of `plant` (the plant whose data gave these counts).
+    #[inline]
+    pub fn count(&mut self, plant: &RlvPlant, r: &Record<State, RlvInput>) {
         let Some(grid) = &self.grid else {
-            return Ok(Flow::Continue);
+            return;
         };
         // An altitude the atmosphere cannot evaluate stops the run at this sample anyway.
-        let Ok(air) = self.plant.air_data(r.x[idx::H], r.x[idx::V]) else {
-            return Ok(Flow::Continue);
+        let Ok(air) = plant.air_data(r.x[idx::H], r.x[idx::V]) else {
+            return;
         };
         let alpha = r.x[idx::ALPHA];
         if grid.on_every_grid(air.mach, alpha, &r.input.deflections) {
-            return Ok(Flow::Continue);
+            return;
         }
         for (t, tallies) in grid.tables.iter().zip(self.tallies.iter_mut()) {
             let outside = t.outside(air.mach, alpha, &r.input.deflections);
@@ -367,7 +398,6 @@ impl Probe<State, RlvInput> for GridProbe<'_> {
                 }
             }
         }
-        Ok(Flow::Continue)
     }
 }
 

@@ -78,7 +78,9 @@ pub mod regression;
 pub mod run;
 pub mod scenario;
 
-pub use run::{metrics_for, run_scenario, run_scenario_watched, RunReport, ScenarioSimulation};
+pub use run::{
+    metrics_for, run_scenario, run_scenario_watched, OwnedSimulation, RunReport, ScenarioSimulation,
+};
 pub use scenario::{Built, Scenario, ScenarioError};
 
 // The README's examples run as doctests too (without being part of the rendered docs).

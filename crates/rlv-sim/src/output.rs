@@ -309,6 +309,9 @@ pub enum Format {
     Parquet,
     /// Both files, with the same rows.
     Both,
+    /// No trajectory file: `summary.json` only (the summary is measured at the full rate
+    /// whatever the format).
+    None,
 }
 
 impl Format {

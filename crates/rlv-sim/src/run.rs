@@ -28,12 +28,32 @@ pub type ScenarioSimulation<'a> = Simulation<
     crate::scenario::SineCommands,
 >;
 
+/// The simulation of a built scenario that owns its plant, for a caller that keeps it beyond
+/// the [`Built`] (the Python package's `Simulation`, for one).
+pub type OwnedSimulation = Simulation<
+    rlv_dynamics::RlvPlant,
+    crate::blocks::AnyObserver,
+    crate::blocks::AnyController,
+    crate::scenario::SineCommands,
+>;
+
 impl Built {
     /// The simulation of this scenario at t = 0, ready to step (`step`, `run_until`,
     /// `step_with_input`); fails where the run would stop at its first sample.
     pub fn simulation(&self) -> Result<ScenarioSimulation<'_>, Stop<DynamicsError>> {
         let parts = ClosedLoop {
             plant: &self.plant,
+            observer: self.observer,
+            controller: self.controller,
+            commands: self.commands,
+        };
+        Simulation::with_devices(parts, self.timing, self.x0, self.devices)
+    }
+
+    /// [`Built::simulation`], the plant moved into the simulation: the same run, bit for bit.
+    pub fn into_simulation(self) -> Result<OwnedSimulation, Stop<DynamicsError>> {
+        let parts = ClosedLoop {
+            plant: self.plant,
             observer: self.observer,
             controller: self.controller,
             commands: self.commands,

@@ -286,11 +286,12 @@ fn the_command_writes_the_formats_asked_for() {
         .replace("duration_s: 40.0", "duration_s: 0.5");
     let scenario = dir.join("short.ron");
     std::fs::write(&scenario, text).unwrap();
-    let cases: [(&[&str], bool, bool); 4] = [
+    let cases: [(&[&str], bool, bool); 5] = [
         (&[], true, false),
         (&["--format", "csv"], true, false),
         (&["--format", "parquet"], false, true),
         (&["--format", "both"], true, true),
+        (&["--format", "none"], false, false),
     ];
     for (k, (flags, csv, parquet)) in cases.into_iter().enumerate() {
         let out = dir.join(format!("out{k}"));
@@ -303,6 +304,11 @@ fn the_command_writes_the_formats_asked_for() {
             .output()
             .unwrap();
         assert!(status.status.success(), "{flags:?}: {status:?}");
+        let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        assert!(
+            summary.contains("\"completed\": true"),
+            "{flags:?}: {summary}"
+        );
         assert_eq!(out.join("trajectory.csv").exists(), csv, "{flags:?}");
         assert_eq!(
             out.join("trajectory.parquet").exists(),

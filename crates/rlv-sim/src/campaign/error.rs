@@ -103,8 +103,9 @@ pub enum CampaignError {
     },
 }
 
-/// An error and its causes on one line, `: `-separated.
-pub(crate) fn chain(e: &dyn std::error::Error) -> String {
+/// An error and its causes on one line, `: `-separated (as `anyhow`'s `{:#}` prints them, and as
+/// the `rlv-sim` command reports an error).
+pub fn chain(e: &dyn std::error::Error) -> String {
     let mut text = e.to_string();
     let mut source = e.source();
     while let Some(s) = source {

@@ -27,7 +27,7 @@ pub mod shard;
 pub mod spec;
 pub mod table;
 
-pub use error::CampaignError;
+pub use error::{chain, CampaignError};
 pub use run::{
     read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, ShardEntry,
     Tally, CHUNK_RUNS,

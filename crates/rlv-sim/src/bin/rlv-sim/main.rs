@@ -1,9 +1,9 @@
 //! `rlv-sim`: run or check a scenario.
 //!
 //! ```text
-//! rlv-sim run SCENARIO --out DIR [--format csv|parquet|both] [--allow-large]
-//!                                    write DIR/trajectory.csv (or .parquet, or both) and
-//!                                    DIR/summary.json
+//! rlv-sim run SCENARIO --out DIR [--format csv|parquet|both|none] [--allow-large]
+//!                                    write DIR/trajectory.csv (or .parquet, both, or
+//!                                    none) and DIR/summary.json
 //! rlv-sim check SCENARIO [--allow-large]   validate, estimate the cost, print the audit
 //! rlv-sim check CAMPAIGN               validate every design, path and pattern; the cost
 //! rlv-sim campaign CAMPAIGN --out DIR [--jobs K] [--runs N] [--shard i/N|slurm]
@@ -67,7 +67,8 @@ enum Command {
         /// The output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Which trajectory files to write (trajectory.csv, trajectory.parquet, or both).
+        /// Which trajectory files to write (trajectory.csv, trajectory.parquet, both, or none:
+        /// summary.json only).
         #[arg(long, value_enum, default_value_t = Format::Csv)]
         format: Format,
         /// Run even above the size limits (samples, RK4 steps, output bytes).
@@ -351,10 +352,14 @@ impl Outputs {
         paths
     }
 
-    /// The trajectory files' names, for messages (`trajectory.csv and trajectory.parquet`).
+    /// The trajectory files' names, for messages (`trajectory.csv and trajectory.parquet`;
+    /// `summary.json` when no trajectory is written).
     fn names(&self) -> String {
-        let names: Vec<String> = self
-            .trajectories()
+        let mut paths = self.trajectories();
+        if paths.is_empty() {
+            paths.push(self.summary.as_path());
+        }
+        let names: Vec<String> = paths
             .iter()
             .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
             .collect();

@@ -1,0 +1,531 @@
+//! `rlvsim._native`: the extension module of the `rlvsim` Python package.
+//!
+//! One job: hand `rlv-sim`'s scenario check, run, lock-step simulation and campaign to Python,
+//! with the checks and messages of the command-line tool. The Python layer (`python/rlvsim/`)
+//! wraps these functions in documented classes and turns a stopped run into its exception.
+//!
+//! - Bad input (a malformed file, an unknown override path, a value out of its range) raises
+//!   `ValueError` with the CLI's message (`file:line:column: field …`); a missing file raises
+//!   `FileNotFoundError`. Nothing here panics on what a user passes.
+//! - Long calls (a run, a number of steps, a campaign) release the GIL: simulations in several
+//!   Python threads run in parallel.
+//! - Trajectories are handed over as one NumPy array per column, built from a Rust vector
+//!   without a Python object per element.
+//! - A stop is not an error here: its description is returned (or read with `stop()`) and the
+//!   Python layer raises it with what was computed up to it.
+
+use std::error::Error;
+use std::path::Path;
+use std::time::Instant;
+
+use cascade_core::Vec3;
+use cascade_sim::{Commands, Status};
+use numpy::PyArray1;
+use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rlv_dynamics::state::NAMES;
+use rlv_sim::campaign::{self, chain, Prepared};
+use rlv_sim::domain::{DomainPolicy, GridCount};
+use rlv_sim::metrics::{RlvMetrics, StopSummary};
+use rlv_sim::output::{MemoryRecorder, TrajectoryRow, COLUMNS, UNITS};
+use rlv_sim::scenario::FieldPath;
+use rlv_sim::{audit, budget, metrics_for, run_scenario, Built, OwnedSimulation, Scenario};
+use serde::Serialize;
+
+/// The Python exception for an input error: `FileNotFoundError` when a file named is missing,
+/// `ValueError` otherwise, with the whole message.
+fn input_error(e: &(dyn Error + 'static)) -> PyErr {
+    let mut cause: Option<&(dyn Error + 'static)> = Some(e);
+    while let Some(c) = cause {
+        if let Some(io) = c.downcast_ref::<std::io::Error>() {
+            if io.kind() == std::io::ErrorKind::NotFound {
+                return PyFileNotFoundError::new_err(chain(e));
+            }
+        }
+        cause = c.source();
+    }
+    PyValueError::new_err(chain(e))
+}
+
+/// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do.
+fn load(
+    path: &Path,
+    overrides: &[(String, f64)],
+    allow_large: bool,
+) -> PyResult<(Scenario, Built)> {
+    let file = path.display().to_string();
+    let mut scenario = Scenario::load(path).map_err(|e| input_error(&e))?;
+    if !overrides.is_empty() {
+        let mut parsed = Vec::with_capacity(overrides.len());
+        for (text, value) in overrides {
+            let field: FieldPath = text
+                .parse()
+                .map_err(|e| PyValueError::new_err(format!("{file}: override: {e}")))?;
+            parsed.push((field, *value));
+        }
+        scenario = scenario
+            .with_overrides(&parsed)
+            .map_err(|e| PyValueError::new_err(format!("{file}: override: {}", chain(&e))))?;
+    }
+    let built = scenario
+        .build(&file, path.parent().unwrap_or(Path::new(".")))
+        .map_err(|e| input_error(&e))?;
+    budget::estimate(&scenario, &built)
+        .check(&scenario, &file, allow_large)
+        .map_err(|e| input_error(&e))?;
+    Ok((scenario, built))
+}
+
+/// The rows as one NumPy array per column, by name.
+fn columns<'py>(py: Python<'py>, rows: &[TrajectoryRow]) -> PyResult<Bound<'py, PyDict>> {
+    let mut cols: Vec<Vec<f64>> = (0..COLUMNS.len())
+        .map(|_| Vec::with_capacity(rows.len()))
+        .collect();
+    for row in rows {
+        for (col, v) in cols.iter_mut().zip(row.values()) {
+            col.push(v);
+        }
+    }
+    let out = PyDict::new(py);
+    for (name, col) in COLUMNS.iter().zip(cols) {
+        out.set_item(*name, PyArray1::from_vec(py, col))?;
+    }
+    Ok(out)
+}
+
+/// One row as a dict of floats, by column name.
+fn row_dict<'py>(py: Python<'py>, row: &TrajectoryRow) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (name, v) in COLUMNS.iter().zip(row.values()) {
+        out.set_item(*name, v)?;
+    }
+    Ok(out)
+}
+
+/// JSON text of a serializable value (the summary, a manifest): the bytes `rlv-sim` writes.
+fn json(value: &impl Serialize) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// Runs a scenario file: `{"summary": JSON text, "trajectory": {column: array} or None}`.
+///
+/// The summary is the one `rlv-sim run` writes, the wall time of the run measured the same way;
+/// the trajectory holds every `log_every`-th sample, as the CLI's trajectory file does.
+#[pyfunction]
+#[pyo3(signature = (path, overrides = Vec::new(), trajectory = true, allow_large = false))]
+fn run<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    overrides: Vec<(String, f64)>,
+    trajectory: bool,
+    allow_large: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (scenario, built) = load(&path, &overrides, allow_large)?;
+    let (mut report, rows, wall) = py.detach(|| {
+        let t0 = Instant::now();
+        let mut recorder = MemoryRecorder::new(&built.plant);
+        let report = if trajectory {
+            let rows = built
+                .timing
+                .samples()
+                .div_ceil(u64::from(built.log_every.max(1)));
+            recorder.rows.reserve_exact(rows as usize);
+            run_scenario(&scenario, &built, &mut recorder)
+        } else {
+            run_scenario(&scenario, &built, &mut ())
+        };
+        (report, recorder.rows, t0.elapsed().as_secs_f64())
+    });
+    let performance = &mut report.summary.performance;
+    performance.wall_time_s = wall;
+    performance.real_time_factor = report.summary.simulated_time_s / wall.max(1e-9);
+    let out = PyDict::new(py);
+    out.set_item("summary", json(&report.summary)?)?;
+    match trajectory {
+        true => out.set_item("trajectory", columns(py, &rows)?)?,
+        false => out.set_item("trajectory", py.None())?,
+    }
+    Ok(out)
+}
+
+/// Validates a scenario (with overrides) or a campaign file, as `rlv-sim check` does: a dict
+/// with `kind` (`"scenario"` or `"campaign"`) and what the check found (for a scenario, the
+/// gain audit of Theorems 1–4: every condition with both sides and its verdict).
+#[pyfunction]
+#[pyo3(signature = (path, overrides = Vec::new(), allow_large = false))]
+fn check<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    overrides: Vec<(String, f64)>,
+    allow_large: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let text = rlv_sim::files::read_text(&path).map_err(|e| input_error(&e))?;
+    if campaign::is_campaign_text(&text) {
+        if !overrides.is_empty() {
+            return Err(PyValueError::new_err(format!(
+                "{}: overrides apply to a scenario; a campaign's values are its dispersions",
+                path.display()
+            )));
+        }
+        return check_campaign(py, &path);
+    }
+    let (s, b) = load(&path, &overrides, allow_large)?;
+    let out = PyDict::new(py);
+    out.set_item("kind", "scenario")?;
+    out.set_item("file", path.display().to_string())?;
+    out.set_item("name", &s.name)?;
+    out.set_item("duration_s", s.duration_s.get())?;
+    out.set_item("sample_time_s", s.sample_time_s.get())?;
+    out.set_item("samples", b.timing.samples())?;
+    out.set_item("cost", budget::estimate(&s, &b).to_string())?;
+    out.set_item("notes", PyList::new(py, &b.notes)?)?;
+    let audits = PyList::empty(py);
+    for a in audit::audit(&s) {
+        let d = PyDict::new(py);
+        d.set_item("theorem", &a.theorem)?;
+        let bounds = PyDict::new(py);
+        for (name, v) in &a.bounds {
+            bounds.set_item(name, v)?;
+        }
+        d.set_item("bounds", bounds)?;
+        d.set_item("holds", a.holds())?;
+        let conditions = PyList::empty(py);
+        for c in &a.conditions {
+            let cd = PyDict::new(py);
+            cd.set_item("lhs_name", &c.lhs_name)?;
+            cd.set_item("lhs", c.lhs)?;
+            cd.set_item("relation", c.relation.to_string())?;
+            cd.set_item("rhs_name", &c.rhs_name)?;
+            cd.set_item("rhs", c.rhs)?;
+            cd.set_item("holds", c.holds())?;
+            conditions.append(cd)?;
+        }
+        d.set_item("conditions", conditions)?;
+        audits.append(d)?;
+    }
+    out.set_item("audits", audits)?;
+    Ok(out)
+}
+
+/// The campaign half of [`check`]: every design, dispersion path and metric pattern checked by
+/// loading it ([`Prepared::load`]).
+fn check_campaign<'py>(py: Python<'py>, path: &Path) -> PyResult<Bound<'py, PyDict>> {
+    let p = Prepared::load(path).map_err(|e| input_error(&e))?;
+    let c = &p.campaign;
+    let out = PyDict::new(py);
+    out.set_item("kind", "campaign")?;
+    out.set_item("file", path.display().to_string())?;
+    out.set_item("name", &c.name)?;
+    out.set_item("runs", c.runs.get())?;
+    out.set_item("seed", c.seed)?;
+    out.set_item("sampling", format!("{:?}", c.sampling))?;
+    let designs = PyList::empty(py);
+    for d in &p.designs {
+        let dd = PyDict::new(py);
+        dd.set_item("name", &d.name)?;
+        dd.set_item("file", d.file.display().to_string())?;
+        dd.set_item("duration_s", d.scenario.duration_s.get())?;
+        dd.set_item("sample_time_s", d.scenario.sample_time_s.get())?;
+        designs.append(dd)?;
+    }
+    out.set_item("designs", designs)?;
+    let dispersions = PyList::empty(py);
+    for d in &c.dispersions {
+        let dd = PyDict::new(py);
+        dd.set_item("name", &d.name)?;
+        dd.set_item("path", d.path.to_string())?;
+        dd.set_item("distribution", d.distribution.to_string())?;
+        dd.set_item("only", PyList::new(py, &d.only)?)?;
+        dispersions.append(dd)?;
+    }
+    out.set_item("dispersions", dispersions)?;
+    let requirements = PyList::empty(py);
+    for r in &c.requirements {
+        let rd = PyDict::new(py);
+        rd.set_item("name", r.name())?;
+        rd.set_item("description", r.describe())?;
+        requirements.append(rd)?;
+    }
+    out.set_item("requirements", requirements)?;
+    out.set_item("metrics", PyList::new(py, &p.metrics)?)?;
+    Ok(out)
+}
+
+/// Runs a campaign file (its first `runs` runs, or all) into `out` on `jobs` threads (0: one
+/// per core), as `rlv-sim campaign` does; returns the results folder. The GIL is released while
+/// it runs.
+#[pyfunction]
+#[pyo3(signature = (path, out, jobs = 0, runs = None))]
+fn run_campaign(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    out: std::path::PathBuf,
+    jobs: usize,
+    runs: Option<u64>,
+) -> PyResult<String> {
+    let p = Prepared::load(&path).map_err(|e| input_error(&e))?;
+    let file = path.display().to_string();
+    let outcome = py
+        .detach(|| {
+            campaign::run_campaign(
+                &p,
+                &file,
+                &out,
+                campaign::Options {
+                    runs,
+                    jobs,
+                    shard: None,
+                },
+                &mut |_| {},
+                &|| false,
+            )
+        })
+        .map_err(|e| input_error(&e))?;
+    Ok(outcome.dir.display().to_string())
+}
+
+/// The status's name.
+fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::Running => "running",
+        Status::Finished => "finished",
+        Status::Stopped => "stopped",
+    }
+}
+
+/// A scenario's closed loop, advanced sample by sample from Python (the engine's lock-step
+/// API): with the built-in controller or with the caller's input. Its summary and recorded
+/// rows are those of `run` for the same samples.
+#[pyclass(module = "rlvsim._native")]
+struct NativeSimulation {
+    sim: OwnedSimulation,
+    metrics: RlvMetrics,
+    grid: GridCount,
+    name: String,
+    domain: DomainPolicy,
+    log_every: u64,
+    record: bool,
+    rows: Vec<TrajectoryRow>,
+}
+
+impl NativeSimulation {
+    /// One sample, with the built-in controller or the input `u`; measured, counted and
+    /// recorded as `run` does.
+    fn advance(&mut self, u: Option<&Vec3>) -> Status {
+        let before = self.sim.sample_index();
+        let status = match u {
+            None => self.sim.step_observed(&mut self.metrics),
+            Some(u) => self.sim.step_with_input(u, &mut self.metrics),
+        };
+        // The probes saw the sample exactly when it completed (the sample index moved on).
+        if self.sim.sample_index() > before {
+            if let Some(r) = self.sim.last() {
+                self.grid.count(self.sim.plant(), r);
+                if self.record && r.k.is_multiple_of(self.log_every) {
+                    self.rows.push(TrajectoryRow::of(self.sim.plant(), r));
+                }
+            }
+        }
+        status
+    }
+
+    /// Up to `n` samples, fewer at the run's end or a stop; the status after them.
+    fn advance_n(&mut self, n: u64, u: Option<&Vec3>) -> Status {
+        let mut status = self.sim.status();
+        for _ in 0..n {
+            if status != Status::Running {
+                break;
+            }
+            status = self.advance(u);
+        }
+        status
+    }
+}
+
+#[pymethods]
+impl NativeSimulation {
+    /// Steps `n` samples with the built-in controller (fewer at the run's end or a stop);
+    /// returns the status (`running`, `finished` or `stopped`). Releases the GIL.
+    #[pyo3(signature = (n = 1))]
+    fn step(&mut self, py: Python<'_>, n: u64) -> &'static str {
+        status_name(py.detach(|| self.advance_n(n, None)))
+    }
+
+    /// Steps `n` samples with the moment command `u` = (L, M, N), N·m, held, instead of the
+    /// controller's; returns the status. Releases the GIL.
+    #[pyo3(signature = (u, n = 1))]
+    fn step_with_input(&mut self, py: Python<'_>, u: [f64; 3], n: u64) -> PyResult<&'static str> {
+        if let Some(bad) = u.iter().find(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "u: the moment command must be three finite numbers (L, M, N in N·m); got {bad}"
+            )));
+        }
+        let u = Vec3::from(u);
+        Ok(status_name(py.detach(|| self.advance_n(n, Some(&u)))))
+    }
+
+    /// Steps with the built-in controller until the time reaches `t` (the first sample k with
+    /// k h ≥ t, within half a sample), the run's end or a stop; returns the status.
+    fn run_until(&mut self, py: Python<'_>, t: f64) -> PyResult<&'static str> {
+        if !t.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "t: the time to run until must be a finite number of seconds; got {t}"
+            )));
+        }
+        let h = self.sim.timing().sample_time;
+        let k = ((t / h).round().max(0.0) as u64).min(self.sim.timing().samples());
+        let todo = k.saturating_sub(self.sim.sample_index());
+        Ok(status_name(py.detach(|| self.advance_n(todo, None))))
+    }
+
+    /// The status: `running`, `finished` or `stopped`.
+    #[getter]
+    fn status(&self) -> &'static str {
+        status_name(self.sim.status())
+    }
+
+    /// The time of the current state, s (k h).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// The number of samples done.
+    #[getter]
+    fn sample_index(&self) -> u64 {
+        self.sim.sample_index()
+    }
+
+    /// The sample time h, s.
+    #[getter]
+    fn sample_time(&self) -> f64 {
+        self.sim.timing().sample_time
+    }
+
+    /// The number of samples of the whole run.
+    #[getter]
+    fn samples(&self) -> u64 {
+        self.sim.timing().samples()
+    }
+
+    /// The plant state at the current time, by name (SI, radians).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for (name, v) in NAMES.iter().zip(self.sim.state().iter()) {
+            out.set_item(*name, *v)?;
+        }
+        Ok(out)
+    }
+
+    /// The last sample computed, as a trajectory row (state at the sample, commands, estimates,
+    /// moment command, deflections, air data); `None` before the first step.
+    fn last<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        match self.sim.last() {
+            Some(r) => Ok(Some(row_dict(py, &TrajectoryRow::of(self.sim.plant(), r))?)),
+            None => Ok(None),
+        }
+    }
+
+    /// What the observer and the controller read of the last sample (Ω and w through the
+    /// scenario's sensors), by name; `None` before the first step.
+    fn measured<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(r) = self.sim.last() else {
+            return Ok(None);
+        };
+        let out = PyDict::new(py);
+        let names = ["alpha_rad", "beta_rad", "mu_rad"].into_iter();
+        for (name, v) in names.zip(r.measured.omega.iter()) {
+            out.set_item(name, *v)?;
+        }
+        for (name, v) in ["p_radps", "q_radps", "r_radps"]
+            .into_iter()
+            .zip(r.measured.w.iter())
+        {
+            out.set_item(name, *v)?;
+        }
+        Ok(Some(out))
+    }
+
+    /// The command Ω_d and its derivative Ω̇_d at the current time (the sample the next step
+    /// computes), by name.
+    fn reference<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = self.sim.commands().reference(self.sim.time());
+        let out = PyDict::new(py);
+        for (i, x) in ["alpha", "beta", "mu"].iter().enumerate() {
+            out.set_item(format!("{x}_cmd_rad"), r.omega_d[i])?;
+            out.set_item(format!("{x}_cmd_dot_radps"), r.omega_d_dot[i])?;
+        }
+        Ok(out)
+    }
+
+    /// Why the simulation stopped, as the summary's `stop` (JSON text), or `None`.
+    fn stop(&self) -> PyResult<Option<String>> {
+        self.sim
+            .stop()
+            .map(|s| json(&StopSummary::of(s)))
+            .transpose()
+    }
+
+    /// The summary of the samples done so far (JSON text): the one `run` gives when every
+    /// sample is done with the built-in controller.
+    fn summary(&self) -> PyResult<String> {
+        let mut summary = self.metrics.finish(&self.name, self.sim.stop());
+        summary.domain = self.grid.report(self.domain);
+        json(&summary)
+    }
+
+    /// The rows recorded so far (every `log_every`-th sample, when made with `record=True`),
+    /// one array per column.
+    fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        columns(py, &self.rows)
+    }
+}
+
+/// The simulation of a scenario file (with overrides) at t = 0: `(simulation, None)`, or
+/// `(None, stop)` with the stop (JSON text, the summary's `stop`) when the closed loop cannot
+/// start at its first sample (the Python layer raises it as the stopped-run exception).
+#[pyfunction]
+#[pyo3(signature = (path, overrides = Vec::new(), record = false, allow_large = false))]
+fn start_simulation(
+    path: std::path::PathBuf,
+    overrides: Vec<(String, f64)>,
+    record: bool,
+    allow_large: bool,
+) -> PyResult<(Option<NativeSimulation>, Option<String>)> {
+    let (scenario, built) = load(&path, &overrides, allow_large)?;
+    let metrics = metrics_for(&scenario, &built);
+    let grid = GridCount::new(&built.plant);
+    let log_every = u64::from(built.log_every.max(1));
+    match built.into_simulation() {
+        Ok(sim) => Ok((
+            Some(NativeSimulation {
+                sim,
+                metrics,
+                grid,
+                name: scenario.name.clone(),
+                domain: scenario.domain,
+                log_every,
+                record,
+                rows: Vec::new(),
+            }),
+            None,
+        )),
+        Err(stop) => Ok((None, Some(json(&StopSummary::of(&stop))?))),
+    }
+}
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("COLUMNS", COLUMNS.to_vec())?;
+    m.add("UNITS", UNITS.to_vec())?;
+    m.add("STATE", NAMES.to_vec())?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(run_campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(start_simulation, m)?)?;
+    m.add_class::<NativeSimulation>()?;
+    Ok(())
+}
