@@ -91,12 +91,16 @@ impl SmcLoopGains {
             rho,
             phi: rho * spec.sample_time / (spec.layer_margin - kh),
         };
-        // φ rounded up, by a few ulps at most, until h(K + ρ/φ) ≤ c holds in floating point.
+        // φ rounded up until h(K + ρ/φ) ≤ c holds in floating point, by steps that double from
+        // two ulps: when Kh is close to c, ρ/φ is a small part of the sum and one ulp of φ moves
+        // it by far less than one ulp of c/h.
+        let mut step = 2.0 * f64::EPSILON;
         for _ in 0..64 {
             if spec.sample_time * (gains.k + gains.rho / gains.phi) <= spec.layer_margin {
                 break;
             }
-            gains.phi *= 1.0 + 2.0 * f64::EPSILON;
+            gains.phi *= 1.0 + step;
+            step *= 2.0;
         }
         gains.validate("designed")?;
         Ok(gains)

@@ -68,6 +68,29 @@ proptest! {
     }
 }
 
+/// Kh close to c: ρ/φ is a small part of K + ρ/φ, and rounding φ up by single ulps did not
+/// bring h(K + ρ/φ) down to c (a case the property test above found).
+#[test]
+fn the_layer_condition_holds_in_floating_point_when_kh_is_close_to_c() {
+    let (h, margin, kh_fraction) = (0.06387122167001365, 0.7606081562118507, 0.9988642985691952);
+    let bandwidth = kh_fraction * margin / h;
+    let s = SmcDesignSpec {
+        bound: 0.0,
+        eta: 1e-4,
+        bandwidth,
+        sample_time: h,
+        layer_margin: margin,
+    };
+    let g = SmcLoopGains::designed(&s).unwrap();
+    let layer = h * (g.k + g.rho / g.phi);
+    assert!(layer <= margin, "h(K + ρ/φ) = {layer} > {margin}");
+    assert!(
+        layer >= margin * (1.0 - 1e-9),
+        "h(K + ρ/φ) = {layer} < {margin}"
+    );
+    assert!(g.audit(0.0, h).holds());
+}
+
 /// Each invalid field gives an error that names it.
 #[test]
 fn invalid_specifications_are_errors_that_name_the_field() {
