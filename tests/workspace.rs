@@ -480,6 +480,17 @@ fn dependency_features(args: &[&str]) -> std::collections::BTreeMap<String, Stri
         .collect()
 }
 
+/// The packages of build `a` that build `b` compiles with other features, one line each.
+fn feature_differences(
+    (a, a_name): (&std::collections::BTreeMap<String, String>, &str),
+    (b, b_name): (&std::collections::BTreeMap<String, String>, &str),
+) -> Vec<String> {
+    a.iter()
+        .filter(|(p, f)| b.get(*p).is_some_and(|g| g != *f))
+        .map(|(p, f)| format!("{p}: [{f}] for {a_name}, [{}] for {b_name}", b[p]))
+        .collect()
+}
+
 #[test]
 fn building_xtask_and_then_the_tests_compiles_each_dependency_once() {
     // `cargo xtask ci` builds xtask, then `cargo test --workspace`: a dependency whose features
@@ -487,11 +498,7 @@ fn building_xtask_and_then_the_tests_compiles_each_dependency_once() {
     // everything that depends on it. xtask/Cargo.toml turns those features on too.
     let xtask = dependency_features(&["-p", "xtask", "-e", "normal,build"]);
     let tests = dependency_features(&["--workspace", "-e", "normal,build,dev"]);
-    let differ: Vec<String> = xtask
-        .iter()
-        .filter(|(p, f)| tests.get(*p).is_some_and(|g| g != *f))
-        .map(|(p, f)| format!("{p}: [{f}] for xtask, [{}] for the tests", tests[p]))
-        .collect();
+    let differ = feature_differences((&xtask, "xtask"), (&tests, "the tests"));
     assert!(
         differ.is_empty(),
         "add these features to the list in xtask/Cargo.toml:\n{}",
@@ -507,11 +514,7 @@ fn the_wheel_build_reuses_what_the_xtask_build_compiled() {
     // depends on it. python/Cargo.toml turns those features on too.
     let xtask = dependency_features(&["-p", "xtask", "-e", "normal,build"]);
     let wheel = dependency_features(&["-p", "rlvsim-python", "-e", "normal,build"]);
-    let differ: Vec<String> = wheel
-        .iter()
-        .filter(|(p, f)| xtask.get(*p).is_some_and(|g| g != *f))
-        .map(|(p, f)| format!("{p}: [{f}] for the wheel, [{}] for xtask", xtask[p]))
-        .collect();
+    let differ = feature_differences((&wheel, "the wheel"), (&xtask, "xtask"));
     assert!(
         differ.is_empty(),
         "add these features to the list in python/Cargo.toml:\n{}",

@@ -102,7 +102,7 @@ pub fn with_speed_scaled(scenario: &Scenario, k: f64) -> Result<Scenario> {
 }
 
 /// The surface-mode study: each of [`SURFACE_DESIGNS`] at each of [`surface_scales`].
-pub fn surface_study(runs: &Runs) -> Result<Vec<(&'static str, &'static str, Vec<ScaledPoint>)>> {
+pub fn surface_study(runs: &Runs) -> Result<Vec<Study<ScaledPoint>>> {
     SURFACE_DESIGNS
         .iter()
         .map(|&(label, name)| {
@@ -114,7 +114,11 @@ pub fn surface_study(runs: &Runs) -> Result<Vec<(&'static str, &'static str, Vec
                 })
                 .collect::<Result<Vec<_>>>()?;
             println!("  surface-mode study of {name}: {} points", points.len());
-            Ok((label, name, points))
+            Ok(Study {
+                label,
+                scenario: name,
+                points,
+            })
         })
         .collect()
 }
@@ -140,39 +144,37 @@ fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
 /// A surface-mode point in words: "holds" with the worst RMS error, the worst RMS error of a
 /// run that completes without settling, or when it stopped.
 fn scaled_text(p: &ScaledPoint) -> String {
-    match &p.outcome {
-        Err(e) => format!("not designable ({})", first_clause(e)),
-        Ok(s) => match (worst_rms_deg(s), &s.stop) {
-            (Some(e), _) if holds(s) => format!("holds, {e:.3}°"),
-            (Some(e), _) => format!("unsettled, {e:.3}°"),
-            (None, Some(stop)) => format!("left at {} s", plain(stop.t_s, 2)),
-            (None, None) => "no metrics".to_owned(),
-        },
-    }
+    outcome_words(&p.outcome, |s, e| {
+        if holds(s) {
+            format!("holds, {e:.3}°")
+        } else {
+            format!("unsettled, {e:.3}°")
+        }
+    })
 }
 
 /// The surface-mode study as a Markdown table: one row per scale, one column per design.
-fn surface_table(study: &[(&str, &str, Vec<ScaledPoint>)]) -> String {
+fn surface_table(study: &[Study<ScaledPoint>]) -> String {
     let mut out = String::from("| scale k |");
-    for (label, name, _) in study {
-        out.push_str(&format!(" {label} (`{name}`) |"));
+    for s in study {
+        out.push_str(&format!(" {} (`{}`) |", s.label, s.scenario));
     }
     out.push_str("\n|---|");
     out.push_str(&"---|".repeat(study.len()));
     for (i, k) in surface_scales().enumerate() {
         out.push_str(&format!("\n| × {} |", plain(k, 3)));
-        for (_, _, points) in study {
-            out.push_str(&format!(" {} |", scaled_text(&points[i])));
+        for s in study {
+            out.push_str(&format!(" {} |", scaled_text(&s.points[i])));
         }
     }
     out
 }
 
 /// Which scales of the study hold the case, per design, in words.
-fn surface_holding(study: &[(&str, &str, Vec<ScaledPoint>)]) -> String {
+fn surface_holding(study: &[Study<ScaledPoint>]) -> String {
     let per: Vec<String> = study
         .iter()
-        .map(|(label, _, points)| {
+        .map(|Study { label, points, .. }| {
             let held: Vec<String> = points
                 .iter()
                 .filter(|p| p.outcome.as_ref().is_ok_and(holds))
@@ -199,14 +201,15 @@ pub struct Point {
     pub outcome: std::result::Result<Summary, String>,
 }
 
-/// The study of one design.
-pub struct Study {
+/// The study of one design: one point per sample time ([`Point`]) or per scale
+/// ([`ScaledPoint`]).
+pub struct Study<P = Point> {
     /// Its label.
     pub label: &'static str,
     /// Its scenario.
     pub scenario: &'static str,
-    /// One point per sample time.
-    pub points: Vec<Point>,
+    /// One point per sample time or scale.
+    pub points: Vec<P>,
 }
 
 /// `scenario` with the ideal loop, sampled every `h` s.
@@ -255,10 +258,19 @@ pub fn worst_rms_deg(s: &Summary) -> Option<f64> {
 
 /// A point's outcome in words: the worst RMS error, or when and why it stopped.
 pub fn outcome_text(p: &Point) -> String {
-    match &p.outcome {
+    outcome_words(&p.outcome, |_, e| format!("{e:.3}°"))
+}
+
+/// An outcome in words: why the design could not be built, `completed(summary, worst RMS
+/// error)` for a completed run, or when the run stopped.
+fn outcome_words(
+    outcome: &std::result::Result<Summary, String>,
+    completed: impl Fn(&Summary, f64) -> String,
+) -> String {
+    match outcome {
         Err(e) => format!("not designable ({})", first_clause(e)),
         Ok(s) => match (worst_rms_deg(s), &s.stop) {
-            (Some(e), _) => format!("{e:.3}°"),
+            (Some(e), _) => completed(s, e),
             (None, Some(stop)) => format!("left at {} s", plain(stop.t_s, 2)),
             (None, None) => "no metrics".to_owned(),
         },
@@ -368,8 +380,8 @@ pub struct Section {
     pub efforts: Vec<EqualEffort>,
     /// The realistic scenarios compared with themselves without devices, run so.
     pub ideal: Vec<(&'static str, Summary)>,
-    /// The surface-mode study: per design of [`SURFACE_DESIGNS`], label, scenario and points.
-    pub surfaces: Vec<(&'static str, &'static str, Vec<ScaledPoint>)>,
+    /// The surface-mode study: one per design of [`SURFACE_DESIGNS`].
+    pub surfaces: Vec<Study<ScaledPoint>>,
 }
 
 /// Runs the study and the tuning.
