@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 import os
 import tempfile
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
@@ -125,13 +126,18 @@ class CheckResult:
     ``kind`` is ``"scenario"`` or ``"campaign"``. A scenario's has ``name``, ``duration_s``,
     ``sample_time_s``, ``samples``, ``cost`` (the estimate, as text), ``notes`` (what the build
     changed) and ``audits``; a campaign's has ``name``, ``runs``, ``seed``, ``sampling``,
-    ``designs``, ``dispersions``, ``requirements`` and ``metrics``. ``info`` holds all of it.
+    ``designs``, ``dispersions``, ``requirements`` and ``metrics``, and its ``audits`` are those
+    of every design's scenario, in the order of ``designs`` (each design's own are in its entry
+    of ``info["designs"]``). ``info`` holds all of it.
     """
 
     def __init__(self, info: Dict[str, Any]) -> None:
         self.info: Dict[str, Any] = info
         self.kind: str = info["kind"]
-        self.audits: List[Audit] = [Audit(a) for a in info.get("audits", [])]
+        found = info.get("audits")
+        if found is None:
+            found = [a for d in info.get("designs", []) for a in d.get("audits", [])]
+        self.audits: List[Audit] = [Audit(a) for a in found]
 
     def __getattr__(self, name: str) -> Any:
         try:
@@ -229,7 +235,8 @@ def run(
     "disturbances.aero_scale[2]": 1.1}``): the paths of campaign dispersions, checked the same
     way. A run that stops early raises the :class:`RunStopped` subclass of its reason, whose
     ``result`` holds the run up to the stop; with ``raise_on_stop=False`` it is returned
-    instead (``completed`` false). The GIL is released while the run goes.
+    instead (``completed`` false). A trajectory too large for memory raises ``MemoryError``
+    before the run starts. The GIL is released while the run goes.
     """
     raw = _native.run(os.fspath(path), _overrides(overrides), bool(trajectory), bool(allow_large))
     result = RunResult(json.loads(raw["summary"]), raw["trajectory"])
@@ -239,13 +246,16 @@ def run(
 
 
 def _moment(u: Any) -> Tuple[float, float, float]:
-    try:
-        values = [float(v) for v in u]
-    except TypeError:
-        raise TypeError(f"u: expected three numbers (L, M, N in N·m), got {u!r}") from None
-    if len(values) != 3:
-        raise ValueError(f"u: expected three numbers (L, M, N in N·m), got {len(values)}")
-    return (values[0], values[1], values[2])
+    """``u`` as three floats: a sequence or array of three real numbers (not text)."""
+    if isinstance(u, (str, bytes, bytearray)) or not hasattr(u, "__len__"):
+        raise TypeError(f"u: expected three numbers (L, M, N in N·m), got {u!r}")
+    if len(u) != 3:
+        raise ValueError(f"u: expected three numbers (L, M, N in N·m), got {len(u)}")
+    values = list(u)
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, numbers.Real):
+            raise TypeError(f"u: expected three numbers (L, M, N in N·m), got {v!r} in {u!r}")
+    return (float(values[0]), float(values[1]), float(values[2]))
 
 
 class Simulation:
@@ -278,7 +288,8 @@ class Simulation:
             raise ValueError(
                 f"controller: expected 'builtin' or 'external', got {controller!r}"
             )
-        self.controller = controller
+        self._controller = controller
+        self._record = bool(record)
         native, stop = _native.start_simulation(
             os.fspath(path), _overrides(overrides), bool(record), bool(allow_large)
         )
@@ -318,10 +329,17 @@ class Simulation:
             raise ValueError(
                 "run_until: an external controller gives each sample's command: use step(u=...)"
             )
+        if isinstance(t, bool) or not isinstance(t, numbers.Real):
+            raise TypeError(f"t: the time to run until is a number of seconds, got {t!r}")
         t = float(t)
         if not math.isfinite(t):
             raise ValueError(f"t: the time to run until is a finite number of seconds, got {t}")
         return self._after(self._native.run_until(t))
+
+    @property
+    def controller(self) -> str:
+        """``"builtin"`` or ``"external"``, as made (it cannot change while the loop runs)."""
+        return self._controller
 
     @property
     def status(self) -> str:
@@ -380,12 +398,19 @@ class Simulation:
         return None if text is None else json.loads(text)
 
     def summary(self) -> Dict[str, Any]:
-        """The summary of the samples done so far; after the last sample with the built-in
-        controller, the one :func:`run` gives (without its wall time)."""
+        """The summary of the samples done so far. ``completed`` is true once the last sample
+        is done (with the built-in controller, the summary :func:`run` gives, without its wall
+        time); before that it is false, ``stop`` is ``None`` while the run goes, and the
+        metrics are those of a run stopped at :attr:`time` (no settle times)."""
         return json.loads(self._native.summary())
 
     def trajectory(self) -> Dict[str, np.ndarray]:
-        """The rows recorded so far (made with ``record=True``), one array per column."""
+        """The rows recorded so far, one array per column; needs ``record=True``."""
+        if not self._record:
+            raise ValueError(
+                "this simulation keeps no trajectory: make it with record=True "
+                "(or read each sample with last while stepping)"
+            )
         return dict(self._native.trajectory())
 
     def __repr__(self) -> str:

@@ -24,6 +24,7 @@ class RunStopped(RuntimeError):
         t_s: the time of the sample, s.
         sample: the index of the sample.
         message: the whole message (when, where and why), as the CLI's summary gives it.
+        stop: all of the above as the summary's ``stop`` (a dict).
         result: for :func:`rlvsim.run`, the :class:`rlvsim.RunResult` up to the stop (its summary
             and trajectory); ``None`` otherwise.
         simulation: for :class:`rlvsim.Simulation`, the simulation, stopped (its ``summary()``,
@@ -36,6 +37,7 @@ class RunStopped(RuntimeError):
     t_s: float
     sample: int
     message: str
+    stop: Dict[str, Any]
     result: Optional[Any]
     simulation: Optional[Any]
 
@@ -51,8 +53,14 @@ class RunStopped(RuntimeError):
         self.t_s = float(stop.get("t_s", float("nan")))
         self.sample = int(stop.get("sample", 0))
         self.message = str(stop.get("message", ""))
+        self.stop = dict(stop)
         self.result = result
         self.simulation = simulation
+
+    def __reduce__(self) -> Any:
+        # Pickled (to cross a process pool, say) with its reason; the run it carries stays in
+        # the process that ran it.
+        return (type(self), (self.stop,))
 
 
 class PlantStopped(RunStopped):

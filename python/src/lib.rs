@@ -6,7 +6,9 @@
 //!
 //! - Bad input (a malformed file, an unknown override path, a value out of its range) raises
 //!   `ValueError` with the CLI's message (`file:line:column: field …`); a missing file raises
-//!   `FileNotFoundError`. Nothing here panics on what a user passes.
+//!   `FileNotFoundError`, another file error the `OSError` of its kind. A trajectory that does
+//!   not fit in memory raises `MemoryError` before the run starts. Nothing here panics on what
+//!   a user passes.
 //! - Long calls (a run, a number of steps, a campaign) release the GIL: simulations in several
 //!   Python threads run in parallel.
 //! - Trajectories are handed over as one NumPy array per column, built from a Rust vector
@@ -21,7 +23,9 @@ use std::time::Instant;
 use cascade_core::Vec3;
 use cascade_sim::{Commands, Status};
 use numpy::PyArray1;
-use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyMemoryError, PyOSError, PyPermissionError, PyValueError,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rlv_dynamics::state::NAMES;
@@ -33,19 +37,50 @@ use rlv_sim::scenario::FieldPath;
 use rlv_sim::{audit, budget, metrics_for, run_scenario, Built, OwnedSimulation, Scenario};
 use serde::Serialize;
 
-/// The Python exception for an input error: `FileNotFoundError` when a file named is missing,
-/// `ValueError` otherwise, with the whole message.
+/// The Python exception for an input error, with the whole message: for a file that cannot be
+/// read or written, `FileNotFoundError`, `PermissionError` or else `OSError`; `ValueError` for
+/// the rest.
 fn input_error(e: &(dyn Error + 'static)) -> PyErr {
     let mut cause: Option<&(dyn Error + 'static)> = Some(e);
     while let Some(c) = cause {
         if let Some(io) = c.downcast_ref::<std::io::Error>() {
-            if io.kind() == std::io::ErrorKind::NotFound {
-                return PyFileNotFoundError::new_err(chain(e));
-            }
+            return match io.kind() {
+                std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(chain(e)),
+                std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(chain(e)),
+                _ => PyOSError::new_err(chain(e)),
+            };
         }
         cause = c.source();
     }
     PyValueError::new_err(chain(e))
+}
+
+/// Room for `rows` trajectory rows and for their copy as columns, taken before a run starts
+/// so that a trajectory too large for memory raises `MemoryError` (naming the fix) instead of
+/// aborting the interpreter, and nothing computed is lost to it.
+fn trajectory_room(
+    file: &str,
+    rows: u64,
+    what: &str,
+) -> PyResult<(Vec<TrajectoryRow>, Vec<Vec<f64>>)> {
+    let too_large = || {
+        let bytes = rows as f64 * (std::mem::size_of::<TrajectoryRow>() + 8 * COLUMNS.len()) as f64;
+        PyMemoryError::new_err(format!(
+            "{file}: the trajectory of {rows} rows ({:.1} GB with its copy as arrays) does not fit \
+             in memory: raise log_every or shorten duration_s in the scenario, or {what}",
+            bytes / 1e9
+        ))
+    };
+    let n = usize::try_from(rows).map_err(|_| too_large())?;
+    let mut kept = Vec::new();
+    kept.try_reserve_exact(n).map_err(|_| too_large())?;
+    let mut cols = Vec::with_capacity(COLUMNS.len());
+    for _ in COLUMNS {
+        let mut col: Vec<f64> = Vec::new();
+        col.try_reserve_exact(n).map_err(|_| too_large())?;
+        cols.push(col);
+    }
+    Ok((kept, cols))
 }
 
 /// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do.
@@ -77,11 +112,13 @@ fn load(
     Ok((scenario, built))
 }
 
-/// The rows as one NumPy array per column, by name.
-fn columns<'py>(py: Python<'py>, rows: &[TrajectoryRow]) -> PyResult<Bound<'py, PyDict>> {
-    let mut cols: Vec<Vec<f64>> = (0..COLUMNS.len())
-        .map(|_| Vec::with_capacity(rows.len()))
-        .collect();
+/// The rows as one NumPy array per column, by name, written into `cols` (one vector per
+/// column, with room for the rows: [`trajectory_room`]).
+fn columns<'py>(
+    py: Python<'py>,
+    rows: &[TrajectoryRow],
+    mut cols: Vec<Vec<f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
     for row in rows {
         for (col, v) in cols.iter_mut().zip(row.values()) {
             col.push(v);
@@ -122,15 +159,22 @@ fn run<'py>(
     allow_large: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (scenario, built) = load(&path, &overrides, allow_large)?;
+    let (room, cols) = match trajectory {
+        true => trajectory_room(
+            &path.display().to_string(),
+            built
+                .timing
+                .samples()
+                .div_ceil(u64::from(built.log_every.max(1))),
+            "run it with trajectory=False",
+        )?,
+        false => (Vec::new(), Vec::new()),
+    };
     let (mut report, rows, wall) = py.detach(|| {
         let t0 = Instant::now();
         let mut recorder = MemoryRecorder::new(&built.plant);
+        recorder.rows = room;
         let report = if trajectory {
-            let rows = built
-                .timing
-                .samples()
-                .div_ceil(u64::from(built.log_every.max(1)));
-            recorder.rows.reserve_exact(rows as usize);
             run_scenario(&scenario, &built, &mut recorder)
         } else {
             run_scenario(&scenario, &built, &mut ())
@@ -143,7 +187,7 @@ fn run<'py>(
     let out = PyDict::new(py);
     out.set_item("summary", json(&report.summary)?)?;
     match trajectory {
-        true => out.set_item("trajectory", columns(py, &rows)?)?,
+        true => out.set_item("trajectory", columns(py, &rows, cols)?)?,
         false => out.set_item("trajectory", py.None())?,
     }
     Ok(out)
@@ -180,8 +224,14 @@ fn check<'py>(
     out.set_item("samples", b.timing.samples())?;
     out.set_item("cost", budget::estimate(&s, &b).to_string())?;
     out.set_item("notes", PyList::new(py, &b.notes)?)?;
+    out.set_item("audits", audits(py, &s)?)?;
+    Ok(out)
+}
+
+/// The gain audit of a scenario (Theorems 1–4): every condition with both sides and its verdict.
+fn audits<'py>(py: Python<'py>, s: &Scenario) -> PyResult<Bound<'py, PyList>> {
     let audits = PyList::empty(py);
-    for a in audit::audit(&s) {
+    for a in audit::audit(s) {
         let d = PyDict::new(py);
         d.set_item("theorem", &a.theorem)?;
         let bounds = PyDict::new(py);
@@ -204,8 +254,7 @@ fn check<'py>(
         d.set_item("conditions", conditions)?;
         audits.append(d)?;
     }
-    out.set_item("audits", audits)?;
-    Ok(out)
+    Ok(audits)
 }
 
 /// The campaign half of [`check`]: every design, dispersion path and metric pattern checked by
@@ -227,6 +276,7 @@ fn check_campaign<'py>(py: Python<'py>, path: &Path) -> PyResult<Bound<'py, PyDi
         dd.set_item("file", d.file.display().to_string())?;
         dd.set_item("duration_s", d.scenario.duration_s.get())?;
         dd.set_item("sample_time_s", d.scenario.sample_time_s.get())?;
+        dd.set_item("audits", audits(py, &d.scenario)?)?;
         designs.append(dd)?;
     }
     out.set_item("designs", designs)?;
@@ -467,10 +517,13 @@ impl NativeSimulation {
             .transpose()
     }
 
-    /// The summary of the samples done so far (JSON text): the one `run` gives when every
-    /// sample is done with the built-in controller.
+    /// The summary of the samples done so far (JSON text): `completed` once the last sample is
+    /// done, when it is the one `run` gives for the built-in controller.
     fn summary(&self) -> PyResult<String> {
-        let mut summary = self.metrics.finish(&self.name, self.sim.stop());
+        let completed = self.sim.status() == Status::Finished;
+        let mut summary = self
+            .metrics
+            .finish_so_far(&self.name, self.sim.stop(), completed);
         summary.domain = self.grid.report(self.domain);
         json(&summary)
     }
@@ -478,7 +531,12 @@ impl NativeSimulation {
     /// The rows recorded so far (every `log_every`-th sample, when made with `record=True`),
     /// one array per column.
     fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        columns(py, &self.rows)
+        let (_, cols) = trajectory_room(
+            &self.name,
+            self.rows.len() as u64,
+            "read the rows with last() while stepping",
+        )?;
+        columns(py, &self.rows, cols)
     }
 }
 
@@ -497,6 +555,18 @@ fn start_simulation(
     let metrics = metrics_for(&scenario, &built);
     let grid = GridCount::new(&built.plant);
     let log_every = u64::from(built.log_every.max(1));
+    // The whole run's rows, reserved now: recording then never grows the vector.
+    let rows = match record {
+        true => {
+            trajectory_room(
+                &path.display().to_string(),
+                built.timing.samples().div_ceil(log_every),
+                "make the simulation with record=False",
+            )?
+            .0
+        }
+        false => Vec::new(),
+    };
     match built.into_simulation() {
         Ok(sim) => Ok((
             Some(NativeSimulation {
@@ -507,7 +577,7 @@ fn start_simulation(
                 domain: scenario.domain,
                 log_every,
                 record,
-                rows: Vec::new(),
+                rows,
             }),
             None,
         )),

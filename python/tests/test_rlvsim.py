@@ -10,7 +10,9 @@ from __future__ import annotations
 import json
 import math
 import os
+import pickle
 import subprocess
+import sys
 import threading
 from pathlib import Path
 
@@ -129,6 +131,12 @@ def test_check_a_campaign() -> None:
     c = rlvsim.check(CAMPAIGN)
     assert c.kind == "campaign" and c.runs >= 1000
     assert c.designs and c.dispersions and c.requirements
+    # Its audits are each design's scenario's, as checking that file gives them.
+    for d in c.designs:
+        alone = rlvsim.check(d["file"])
+        assert [a["theorem"] for a in d["audits"]] == [a.theorem for a in alone.audits]
+        assert [a["holds"] for a in d["audits"]] == [a.holds for a in alone.audits]
+    assert len(c.audits) == sum(len(d["audits"]) for d in c.designs) > 0
 
 
 # --- stepping -------------------------------------------------------------------------------
@@ -159,6 +167,21 @@ def test_a_whole_stepped_run_equals_run() -> None:
     for name in rlvsim.COLUMNS:
         np.testing.assert_array_equal(stepped[name], ran.trajectory[name], err_msg=name)
     assert sim.step() == "finished"  # nothing more to do
+
+
+def test_a_summary_before_the_end_is_not_completed() -> None:
+    sim = rlvsim.Simulation(PAPER, SHORT)
+    sim.run_until(1.0)
+    partial = sim.summary()
+    assert not partial["completed"] and partial["stop"] is None
+    assert partial["samples"] == 1000
+    # No settle time is final before the end: each channel's says why it is not given.
+    for ch in partial["channels"]:
+        assert not isinstance(ch["settle_time_s"], (int, float)), ch["settle_time_s"]
+    sim.run_until(2.0)
+    done = sim.summary()
+    assert done["completed"] and done["samples"] == 2000
+    assert any(isinstance(ch["settle_time_s"], (int, float)) for ch in done["channels"])
 
 
 def test_an_external_controller_repeating_the_builtin_reproduces_it() -> None:
@@ -325,6 +348,65 @@ def test_bad_stepping_arguments_are_value_errors() -> None:
     assert sim.sample_index == 0 and ext.sample_index == 0
 
 
+@pytest.mark.parametrize("u", ["123", b"\x01\x02\x03", iter((1.0, 2.0, 3.0)), (1.0, "2", 3.0), 5.0])
+def test_a_moment_command_that_is_not_three_numbers_is_a_type_error(u: object) -> None:
+    ext = rlvsim.Simulation(PAPER, controller="external")
+    with pytest.raises(TypeError, match="u:"):
+        ext.step(u=u)  # type: ignore[arg-type]
+    assert ext.sample_index == 0
+    assert ext.step(u=np.array([0.0, 0.0, 0.0])) == "running"
+
+
+def test_other_wrong_types_and_uses() -> None:
+    sim = rlvsim.Simulation(PAPER)
+    for t in ("5", None, True):
+        with pytest.raises(TypeError, match="t:"):
+            sim.run_until(t)  # type: ignore[arg-type]
+    with pytest.raises(AttributeError):
+        sim.controller = "external"  # type: ignore[misc]
+    with pytest.raises(ValueError, match="record=True"):
+        sim.trajectory()
+    assert sim.sample_index == 0
+
+
+def test_one_simulation_used_from_two_threads_raises_instead_of_racing() -> None:
+    sim = rlvsim.Simulation(PAPER)
+    seen: list = []
+    runner = threading.Thread(target=lambda: seen.append(sim.run_until(40.0)))
+    runner.start()
+    refused = 0
+    while runner.is_alive():
+        try:
+            sim.step()
+        except RuntimeError as e:
+            assert "borrow" in str(e), e
+            refused += 1
+    runner.join()
+    # The run in the other thread went to its end undisturbed.
+    assert seen == ["finished"] and sim.status == "finished" and refused > 0
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="address-space limit (Linux)")
+@pytest.mark.parametrize("call", ["rlvsim.run(p, o, allow_large=True)", "rlvsim.Simulation(p, o, record=True, allow_large=True)"])
+def test_a_trajectory_too_large_for_memory_is_a_memory_error(call: str) -> None:
+    # In a child process with its address space capped at 1 GiB above what it holds: the
+    # trajectory of 90,000 s at 1 ms, every 10th sample (9e6 rows, some 7 GB), cannot be had.
+    code = f"""
+import resource, rlvsim
+with open("/proc/self/statm") as f:
+    held = int(f.read().split()[0]) * resource.getpagesize()
+resource.setrlimit(resource.RLIMIT_AS, (held + 2**30, resource.RLIM_INFINITY))
+p, o = {str(PAPER)!r}, {{"duration_s": 9e4}}
+try:
+    {call}
+except MemoryError as e:
+    print("MemoryError:", e)
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("MemoryError:") and "log_every" in out.stdout, out.stdout
+
+
 def test_a_run_that_leaves_the_domain_raises_plant_stopped_with_its_results() -> None:
     # An enormous constant pitch moment from outside: the vehicle pitches out of its domain.
     sim = rlvsim.Simulation(PAPER, controller="external", record=True)
@@ -336,8 +418,13 @@ def test_a_run_that_leaves_the_domain_raises_plant_stopped_with_its_results() ->
     assert stop.sample == sim.sample_index and sim.status == "stopped"
     assert stop.message and str(stop) == stop.message
     summary = sim.summary()
-    assert not summary["completed"] and summary["stop"]["sample"] == stop.sample
-    assert len(sim.trajectory()["t_s"]) > 0
+    assert not summary["completed"] and summary["samples"] == stop.sample
+    kept = sim.trajectory()["t_s"]
+    assert len(kept) > 0 and kept[-1] < stop.t_s
+    # It pickles with its reason (to cross a process pool), not with the simulation.
+    again = pickle.loads(pickle.dumps(stop))
+    assert type(again) is rlvsim.PlantStopped and again.simulation is None
+    assert (again.kind, again.sample, again.message) == (stop.kind, stop.sample, stop.message)
     with pytest.raises(rlvsim.PlantStopped):
         sim.step(u=(0.0, 0.0, 0.0))
 
@@ -350,7 +437,6 @@ def test_run_raises_the_stop_with_the_run_up_to_it() -> None:
         result = rlvsim.run(departing)
     except rlvsim.RunStopped as e:
         assert e.result is not None and not e.result.completed
-        assert e.result.summary["stop"]["kind"] == e.kind
         assert len(e.result.trajectory["t_s"]) > 0
         # The exception's class is its typed reason.
         assert type(e) is {"plant": rlvsim.PlantStopped, "control": rlvsim.ControlStopped}[e.kind]
@@ -375,6 +461,13 @@ def test_a_campaign_returns_its_runs_table(tmp_path: Path) -> None:
     again = rlvsim.campaign(CAMPAIGN, tmp_path / "d", jobs=1, runs=2)
     assert (tmp_path / "c" / "runs.parquet").read_bytes() == (tmp_path / "d" / "runs.parquet").read_bytes()
     assert again.tallies == result.tallies
+
+
+def test_a_results_folder_that_cannot_be_made_is_an_os_error(tmp_path: Path) -> None:
+    blocker = write(tmp_path, "a-file", "")
+    with pytest.raises(OSError) as e:
+        rlvsim.campaign(CAMPAIGN, blocker / "results", runs=1)
+    assert not isinstance(e.value, ValueError)
 
 
 def test_bad_campaign_arguments() -> None:

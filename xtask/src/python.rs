@@ -9,7 +9,8 @@
 //!
 //! pytest's exit codes are told apart: 1 (tests failed), 2 (interrupted), 3 (internal error),
 //! 4 (usage error) and 5 (no tests collected: the suite was not found) each fail the step with
-//! their meaning. Where `python3` is missing, the step says it is skipped.
+//! their meaning. Where `python3` is missing, the step fails (CI must not pass without the
+//! suite); `RLV_SIM_SKIP_PYTHON=1` leaves it out on purpose, and says so.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -49,9 +50,15 @@ fn venv_python(venv: &Path) -> PathBuf {
 /// CLI binary the suite compares with.
 pub fn run(root: &Path, target: &Path, rlv_sim: &Path) -> Result<()> {
     println!("== Python package (python/): build, install, pytest, examples");
-    if Command::new("python3").arg("--version").output().is_err() {
-        println!("skipped: python3 is not installed, so the Python package cannot be built");
+    if std::env::var_os("RLV_SIM_SKIP_PYTHON").is_some() {
+        println!("skipped: RLV_SIM_SKIP_PYTHON is set");
         return Ok(());
+    }
+    if Command::new("python3").arg("--version").output().is_err() {
+        bail!(
+            "python3 is not installed: the Python package's tests need it (with pip and venv); \
+             install it, or set RLV_SIM_SKIP_PYTHON=1 to leave this step out"
+        );
     }
     let venv = target.join("python-venv");
     if venv.exists() {

@@ -1062,7 +1062,20 @@ impl RlvMetrics {
         scenario: &str,
         stop: Option<&Stop<E>>,
     ) -> Summary {
-        let completed = stop.is_none();
+        self.finish_so_far(scenario, stop, stop.is_none())
+    }
+
+    /// The summary of the samples measured so far, for a run that may still be going:
+    /// `completed` says whether it reached its last sample. A run not completed (still going,
+    /// or stopped by `stop`) is summarised as a stopped one is: no settle times, the residuals
+    /// over the part of the planned run's last quarter it has reached, and the messages of the
+    /// unavailable metrics speak of it as stopped at the time it has reached.
+    pub fn finish_so_far<E: std::error::Error + 'static>(
+        &self,
+        scenario: &str,
+        stop: Option<&Stop<E>>,
+        completed: bool,
+    ) -> Summary {
         let n = self.n.max(1) as f64;
         let mut summary = Summary {
             scenario: scenario.to_owned(),
