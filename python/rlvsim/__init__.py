@@ -14,6 +14,9 @@ Units: SI and radians throughout; every trajectory column carries its unit in it
 (``alpha_rad``, ``qbar_pa``) and :data:`UNITS` gives it in full. Bad input raises
 ``ValueError`` (``FileNotFoundError`` for a missing file) with the CLI's message; a run that stops
 early raises a :class:`RunStopped` subclass carrying what was computed up to the stop.
+Long calls release the GIL and stay interruptible: Ctrl-C stops them at a whole sample (or run)
+and raises a ``KeyboardInterrupt`` (:class:`RunInterrupted`, :class:`CampaignInterrupted`)
+carrying what was computed.
 """
 
 from __future__ import annotations
@@ -28,7 +31,15 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _native
-from ._errors import ControlStopped, PlantStopped, RecordingStopped, RunStopped, stopped
+from ._errors import (
+    CampaignInterrupted,
+    ControlStopped,
+    PlantStopped,
+    RecordingStopped,
+    RunInterrupted,
+    RunStopped,
+    stopped,
+)
 
 __all__ = [
     "__version__",
@@ -48,6 +59,8 @@ __all__ = [
     "PlantStopped",
     "ControlStopped",
     "RecordingStopped",
+    "RunInterrupted",
+    "CampaignInterrupted",
 ]
 
 __version__: str = _native.__version__
@@ -236,12 +249,16 @@ def run(
     way. A run that stops early raises the :class:`RunStopped` subclass of its reason, whose
     ``result`` holds the run up to the stop; with ``raise_on_stop=False`` it is returned
     instead (``completed`` false). A trajectory too large for memory raises ``MemoryError``
-    before the run starts. The GIL is released while the run goes.
+    before the run starts. The GIL is released while the run goes; Ctrl-C stops it at a whole
+    sample and raises :class:`RunInterrupted` (a ``KeyboardInterrupt``, whatever
+    ``raise_on_stop``) with the run up to there.
     """
     raw = _native.run(os.fspath(path), _overrides(overrides), bool(trajectory), bool(allow_large))
     result = RunResult(json.loads(raw["summary"]), raw["trajectory"])
-    if raise_on_stop and not result.completed and result.stop is not None:
-        raise stopped(result.stop, result=result)
+    stop = result.stop
+    if stop is not None and not result.completed:
+        if raise_on_stop or stop.get("kind") == "interrupted":
+            raise stopped(stop, result=result)
     return result
 
 
@@ -267,12 +284,16 @@ class Simulation:
     scenario's, so a controller written in Python runs on this plant at the same sample time.
     Before each step it can read :attr:`state` (the plant state at :attr:`time`, the sample the
     step computes) and :attr:`reference` (the command there); :attr:`measured` is what the
-    scenario's sensors gave at the last sample. With ``record=True`` every ``log_every``-th sample is kept for :meth:`trajectory`.
+    scenario's sensors gave at the last sample. With ``record=True`` every ``log_every``-th
+    sample is kept for :meth:`trajectory`.
 
     Several simulations live in one process independently; stepping releases the GIL, so
-    simulations in several threads run in parallel. A simulation that stops early (the plant
-    left its domain) raises the :class:`RunStopped` subclass of its reason from the call that
-    stopped it, and from every later step.
+    simulations in several threads run in parallel (one simulation used from two threads at
+    once raises ``RuntimeError`` in the second). A simulation that stops early (the plant left
+    its domain) raises the :class:`RunStopped` subclass of its reason from the call that
+    stopped it, and from every later step. Ctrl-C during :meth:`step` or :meth:`run_until`
+    raises ``KeyboardInterrupt`` within a thousand samples, the simulation at the whole sample
+    it reached, from which it can go on.
     """
 
     def __init__(
@@ -469,7 +490,9 @@ def campaign(
     """Run a Monte Carlo campaign file, as ``rlv-sim campaign``: its first ``runs`` runs (all by
     default) on ``jobs`` threads (0: one per core) into ``out`` (a temporary folder, removed with
     the result, when omitted). Returns the :class:`CampaignResult`; its ``runs`` is the runs
-    table. The GIL is released while it runs."""
+    table. The GIL is released while it runs; Ctrl-C stops it between two chunks of runs and
+    raises :class:`CampaignInterrupted` (a ``KeyboardInterrupt``) whose ``result`` holds the
+    runs done (``rlv-sim campaign resume`` runs the rest)."""
     for name, value, least in (("jobs", jobs, 0), ("runs", runs, 1)):
         if value is None and name == "runs":
             continue
@@ -479,8 +502,14 @@ def campaign(
     if out is None:
         keep = tempfile.TemporaryDirectory(prefix="rlvsim-campaign-")
         out = keep.name
-    directory = _native.run_campaign(
+    directory, interrupted = _native.run_campaign(
         os.fspath(path), os.fspath(out), int(jobs), None if runs is None else int(runs)
     )
-    return CampaignResult(directory, keep)
+    result = CampaignResult(directory, keep)
+    if interrupted:
+        done = result.manifest["runs_done"]
+        raise CampaignInterrupted(
+            f"campaign interrupted: the {done} runs done are written in {directory}", result
+        )
+    return result
 

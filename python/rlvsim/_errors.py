@@ -8,12 +8,53 @@ the typed reason and everything computed up to the stop.
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Union
 
-__all__ = ["RunStopped", "PlantStopped", "ControlStopped", "RecordingStopped"]
+__all__ = [
+    "RunStopped",
+    "PlantStopped",
+    "ControlStopped",
+    "RecordingStopped",
+    "RunInterrupted",
+    "CampaignInterrupted",
+]
 
 
-class RunStopped(RuntimeError):
+class _Stop:
+    """What a stopped run's exception carries (see :class:`RunStopped`)."""
+
+    kind: str
+    stage: str
+    t_s: float
+    sample: int
+    message: str
+    stop: Dict[str, Any]
+    result: Optional[Any]
+    simulation: Optional[Any]
+
+    def __init__(
+        self,
+        stop: Dict[str, Any],
+        result: Optional[Any] = None,
+        simulation: Optional[Any] = None,
+    ) -> None:
+        super().__init__(stop.get("message", "the run stopped"))  # type: ignore[call-arg]
+        self.kind = str(stop.get("kind", "other"))
+        self.stage = str(stop.get("stage", ""))
+        self.t_s = float(stop.get("t_s", float("nan")))
+        self.sample = int(stop.get("sample", 0))
+        self.message = str(stop.get("message", ""))
+        self.stop = dict(stop)
+        self.result = result
+        self.simulation = simulation
+
+    def __reduce__(self) -> Any:
+        # Pickled (to cross a process pool, say) with its reason; the run it carries stays in
+        # the process that ran it.
+        return (type(self), (self.stop,))
+
+
+class RunStopped(_Stop, RuntimeError):
     """A run stopped before its end.
 
     Attributes:
@@ -32,35 +73,6 @@ class RunStopped(RuntimeError):
             otherwise.
     """
 
-    kind: str
-    stage: str
-    t_s: float
-    sample: int
-    message: str
-    stop: Dict[str, Any]
-    result: Optional[Any]
-    simulation: Optional[Any]
-
-    def __init__(
-        self,
-        stop: Dict[str, Any],
-        result: Optional[Any] = None,
-        simulation: Optional[Any] = None,
-    ) -> None:
-        super().__init__(stop.get("message", "the run stopped"))
-        self.kind = str(stop.get("kind", "other"))
-        self.stage = str(stop.get("stage", ""))
-        self.t_s = float(stop.get("t_s", float("nan")))
-        self.sample = int(stop.get("sample", 0))
-        self.message = str(stop.get("message", ""))
-        self.stop = dict(stop)
-        self.result = result
-        self.simulation = simulation
-
-    def __reduce__(self) -> Any:
-        # Pickled (to cross a process pool, say) with its reason; the run it carries stays in
-        # the process that ran it.
-        return (type(self), (self.stop,))
 
 
 class PlantStopped(RunStopped):
@@ -74,7 +86,29 @@ class ControlStopped(RunStopped):
 
 
 class RecordingStopped(RunStopped):
-    """A probe failed or ended the run (recording, a request, an interrupt)."""
+    """A probe failed or ended the run (recording, a request)."""
+
+
+class RunInterrupted(_Stop, KeyboardInterrupt):
+    """:func:`rlvsim.run` stopped by Ctrl-C (``kind == "interrupted"``) at a whole sample, with
+    the attributes of :class:`RunStopped` (``result`` holds the run up to there). It is a
+    ``KeyboardInterrupt``, not an ``Exception``, so ``except Exception`` does not swallow it."""
+
+
+class CampaignInterrupted(KeyboardInterrupt):
+    """:func:`rlvsim.campaign` stopped by Ctrl-C between two chunks of runs.
+
+    Attributes:
+        result: the :class:`rlvsim.CampaignResult` of the runs done (written; its manifest says
+            ``complete: false``, and ``rlv-sim campaign resume`` runs the rest).
+    """
+
+    def __init__(self, message: str, result: Optional[Any] = None) -> None:
+        super().__init__(message)
+        self.result = result
+
+    def __reduce__(self) -> Any:
+        return (type(self), (str(self),))
 
 
 _BY_KIND = {
@@ -82,7 +116,7 @@ _BY_KIND = {
     "control": ControlStopped,
     "probe": RecordingStopped,
     "requested": RecordingStopped,
-    "interrupted": RecordingStopped,
+    "interrupted": RunInterrupted,
 }
 
 
@@ -90,7 +124,7 @@ def stopped(
     stop: Dict[str, Any],
     result: Optional[Any] = None,
     simulation: Optional[Any] = None,
-) -> RunStopped:
+) -> Union[RunStopped, RunInterrupted]:
     """The exception for the summary's ``stop``: the subclass of its kind."""
     cls = _BY_KIND.get(str(stop.get("kind")), RunStopped)
     return cls(stop, result=result, simulation=simulation)

@@ -28,8 +28,10 @@ def check(
 ) -> Dict[str, Any]:
     """The check of a scenario (``kind == "scenario"``, with ``audits``) or a campaign."""
 
-def run_campaign(path: str, out: str, jobs: int = ..., runs: Optional[int] = ...) -> str:
-    """Runs a campaign into ``out``; returns the results folder."""
+def run_campaign(
+    path: str, out: str, jobs: int = ..., runs: Optional[int] = ...
+) -> Tuple[str, bool]:
+    """Runs a campaign into ``out``; returns the results folder and whether Ctrl-C stopped it."""
 
 def start_simulation(
     path: str,

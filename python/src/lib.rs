@@ -10,7 +10,9 @@
 //!   not fit in memory raises `MemoryError` before the run starts. Nothing here panics on what
 //!   a user passes.
 //! - Long calls (a run, a number of steps, a campaign) release the GIL: simulations in several
-//!   Python threads run in parallel.
+//!   Python threads run in parallel. They stay interruptible: Python's signal handlers run
+//!   every 50 ms (a run or a campaign) or every 1,000 samples (stepping), and a Ctrl-C stops
+//!   the call at a whole sample (or run), keeping what was computed.
 //! - Trajectories are handed over as one NumPy array per column, built from a Rust vector
 //!   without a Python object per element.
 //! - A stop is not an error here: its description is returned (or read with `stop()`) and the
@@ -18,23 +20,25 @@
 
 use std::error::Error;
 use std::path::Path;
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 use cascade_core::Vec3;
-use cascade_sim::{Commands, Status};
+use cascade_sim::{Commands, Flow, Probe, ProbeError, Record, Status};
 use numpy::PyArray1;
 use pyo3::exceptions::{
-    PyFileNotFoundError, PyMemoryError, PyOSError, PyPermissionError, PyValueError,
+    PyFileNotFoundError, PyMemoryError, PyOSError, PyPermissionError, PyRuntimeError, PyValueError,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rlv_dynamics::state::NAMES;
+use rlv_dynamics::{RlvInput, State};
 use rlv_sim::campaign::{self, chain, Prepared};
 use rlv_sim::domain::{DomainPolicy, GridCount};
 use rlv_sim::metrics::{RlvMetrics, StopSummary};
 use rlv_sim::output::{MemoryRecorder, TrajectoryRow, COLUMNS, UNITS};
 use rlv_sim::scenario::FieldPath;
-use rlv_sim::{audit, budget, metrics_for, run_scenario, Built, OwnedSimulation, Scenario};
+use rlv_sim::{audit, budget, metrics_for, run_scenario_watched, Built, OwnedSimulation, Scenario};
 use serde::Serialize;
 
 /// The Python exception for an input error, with the whole message: for a file that cannot be
@@ -81,6 +85,60 @@ fn trajectory_room(
         cols.push(col);
     }
     Ok((kept, cols))
+}
+
+/// How often a run or a campaign lets Python's signal handlers run (a Ctrl-C is seen within it).
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// The samples stepped between two looks for a Ctrl-C (a few milliseconds of computing).
+const STEP_CHUNK: u64 = 1000;
+
+/// Runs `work` on a thread of its own while the calling thread waits for it without the GIL
+/// and, every [`SIGNAL_POLL`], lets Python's signal handlers run: a Ctrl-C (or another handler
+/// that raises) sets `interrupt`, which `work` watches to stop at its next whole sample or run.
+/// Returns what `work` returned and whether it was interrupted.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    interrupt: &AtomicBool,
+    work: impl FnOnce() -> T + Send,
+) -> PyResult<(T, bool)> {
+    let waiting = std::thread::current();
+    std::thread::scope(|s| {
+        let worker = s.spawn(move || {
+            let out = work();
+            waiting.unpark();
+            out
+        });
+        let mut interrupted = false;
+        while !worker.is_finished() {
+            py.detach(|| std::thread::park_timeout(SIGNAL_POLL));
+            if !interrupted && !worker.is_finished() && py.check_signals().is_err() {
+                interrupt.store(true, Ordering::Relaxed);
+                interrupted = true;
+            }
+        }
+        let out = worker.join().map_err(|_| {
+            PyRuntimeError::new_err(
+                "rlvsim: internal error: the run's thread panicked; please report it with the \
+                 scenario file",
+            )
+        })?;
+        Ok((out, interrupted))
+    })
+}
+
+/// Ends a run at the sample where `interrupt` is first seen set ([`Flow::Interrupt`]), after
+/// the sample is measured and recorded.
+struct Watch<'a>(&'a AtomicBool);
+
+impl Probe<State, RlvInput> for Watch<'_> {
+    #[inline]
+    fn observe(&mut self, _: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
+        Ok(match self.0.load(Ordering::Relaxed) {
+            true => Flow::Interrupt,
+            false => Flow::Continue,
+        })
+    }
 }
 
 /// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do.
@@ -170,17 +228,19 @@ fn run<'py>(
         )?,
         false => (Vec::new(), Vec::new()),
     };
-    let (mut report, rows, wall) = py.detach(|| {
+    let interrupt = AtomicBool::new(false);
+    let ((mut report, rows, wall), _) = interruptible(py, &interrupt, || {
         let t0 = Instant::now();
         let mut recorder = MemoryRecorder::new(&built.plant);
         recorder.rows = room;
+        let mut watch = Watch(&interrupt);
         let report = if trajectory {
-            run_scenario(&scenario, &built, &mut recorder)
+            run_scenario_watched(&scenario, &built, &mut recorder, &mut watch)
         } else {
-            run_scenario(&scenario, &built, &mut ())
+            run_scenario_watched(&scenario, &built, &mut (), &mut watch)
         };
         (report, recorder.rows, t0.elapsed().as_secs_f64())
-    });
+    })?;
     let performance = &mut report.summary.performance;
     performance.wall_time_s = wall;
     performance.real_time_factor = report.summary.simulated_time_s / wall.max(1e-9);
@@ -303,8 +363,9 @@ fn check_campaign<'py>(py: Python<'py>, path: &Path) -> PyResult<Bound<'py, PyDi
 }
 
 /// Runs a campaign file (its first `runs` runs, or all) into `out` on `jobs` threads (0: one
-/// per core), as `rlv-sim campaign` does; returns the results folder. The GIL is released while
-/// it runs.
+/// per core), as `rlv-sim campaign` does; returns the results folder and whether a Ctrl-C
+/// stopped it (the runs done are written, the manifest says `complete: false`). The GIL is
+/// released while it runs.
 #[pyfunction]
 #[pyo3(signature = (path, out, jobs = 0, runs = None))]
 fn run_campaign(
@@ -313,26 +374,26 @@ fn run_campaign(
     out: std::path::PathBuf,
     jobs: usize,
     runs: Option<u64>,
-) -> PyResult<String> {
+) -> PyResult<(String, bool)> {
     let p = Prepared::load(&path).map_err(|e| input_error(&e))?;
     let file = path.display().to_string();
-    let outcome = py
-        .detach(|| {
-            campaign::run_campaign(
-                &p,
-                &file,
-                &out,
-                campaign::Options {
-                    runs,
-                    jobs,
-                    shard: None,
-                },
-                &mut |_| {},
-                &|| false,
-            )
-        })
-        .map_err(|e| input_error(&e))?;
-    Ok(outcome.dir.display().to_string())
+    let interrupt = AtomicBool::new(false);
+    let (outcome, interrupted) = interruptible(py, &interrupt, || {
+        campaign::run_campaign(
+            &p,
+            &file,
+            &out,
+            campaign::Options {
+                runs,
+                jobs,
+                shard: None,
+            },
+            &mut |_| {},
+            &|| interrupt.load(Ordering::Relaxed),
+        )
+    })?;
+    let outcome = outcome.map_err(|e| input_error(&e))?;
+    Ok((outcome.dir.display().to_string(), interrupted))
 }
 
 /// The status's name.
@@ -391,6 +452,27 @@ impl NativeSimulation {
         }
         status
     }
+
+    /// [`Self::advance_n`] without the GIL, in chunks of [`STEP_CHUNK`] samples with Python's
+    /// signal handlers run between them: a Ctrl-C raises `KeyboardInterrupt` with the
+    /// simulation at the whole sample it reached, from which it can go on.
+    fn advance_interruptible(
+        &mut self,
+        py: Python<'_>,
+        n: u64,
+        u: Option<&Vec3>,
+    ) -> PyResult<Status> {
+        let (mut left, mut status) = (n, self.sim.status());
+        while left > 0 && status == Status::Running {
+            let chunk = left.min(STEP_CHUNK);
+            status = py.detach(|| self.advance_n(chunk, u));
+            left -= chunk;
+            if left > 0 && status == Status::Running {
+                py.check_signals()?;
+            }
+        }
+        Ok(status)
+    }
 }
 
 #[pymethods]
@@ -398,8 +480,8 @@ impl NativeSimulation {
     /// Steps `n` samples with the built-in controller (fewer at the run's end or a stop);
     /// returns the status (`running`, `finished` or `stopped`). Releases the GIL.
     #[pyo3(signature = (n = 1))]
-    fn step(&mut self, py: Python<'_>, n: u64) -> &'static str {
-        status_name(py.detach(|| self.advance_n(n, None)))
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<&'static str> {
+        Ok(status_name(self.advance_interruptible(py, n, None)?))
     }
 
     /// Steps `n` samples with the moment command `u` = (L, M, N), N·m, held, instead of the
@@ -412,7 +494,7 @@ impl NativeSimulation {
             )));
         }
         let u = Vec3::from(u);
-        Ok(status_name(py.detach(|| self.advance_n(n, Some(&u)))))
+        Ok(status_name(self.advance_interruptible(py, n, Some(&u))?))
     }
 
     /// Steps with the built-in controller until the time reaches `t` (the first sample k with
@@ -426,7 +508,7 @@ impl NativeSimulation {
         let h = self.sim.timing().sample_time;
         let k = ((t / h).round().max(0.0) as u64).min(self.sim.timing().samples());
         let todo = k.saturating_sub(self.sim.sample_index());
-        Ok(status_name(py.detach(|| self.advance_n(todo, None))))
+        Ok(status_name(self.advance_interruptible(py, todo, None)?))
     }
 
     /// The status: `running`, `finished` or `stopped`.

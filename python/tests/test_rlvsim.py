@@ -7,6 +7,7 @@ that need it are skipped without it).
 
 from __future__ import annotations
 
+import _thread
 import json
 import math
 import os
@@ -468,6 +469,85 @@ def test_a_results_folder_that_cannot_be_made_is_an_os_error(tmp_path: Path) -> 
     with pytest.raises(OSError) as e:
         rlvsim.campaign(CAMPAIGN, blocker / "results", runs=1)
     assert not isinstance(e.value, ValueError)
+
+
+# --- Ctrl-C -----------------------------------------------------------------------------------
+
+# Long enough that the interrupt comes well before the end in any build (400,000 samples).
+LONG = {"duration_s": 400.0}
+
+
+@pytest.fixture
+def ctrl_c_after():
+    """Arms a Ctrl-C (as the terminal's SIGINT reaches the main thread) `seconds` from now."""
+    timers = []
+
+    def arm(seconds: float) -> None:
+        t = threading.Timer(seconds, _thread.interrupt_main)
+        timers.append(t)
+        t.start()
+
+    yield arm
+    for t in timers:
+        t.cancel()
+
+
+def test_ctrl_c_stops_a_run_at_a_whole_sample_with_its_results(ctrl_c_after) -> None:
+    ctrl_c_after(0.5)
+    with pytest.raises(rlvsim.RunInterrupted) as e:
+        rlvsim.run(PAPER, LONG, raise_on_stop=False)
+    stop = e.value
+    assert isinstance(stop, KeyboardInterrupt) and not isinstance(stop, Exception)
+    assert stop.kind == "interrupted" and stop.result is not None
+    summary = stop.result.summary
+    assert not summary["completed"] and 0 < summary["samples"] < 400_000
+    rows = stop.result.trajectory["t_s"]
+    assert len(rows) > 0 and rows[-1] <= stop.t_s
+
+
+def test_ctrl_c_stops_stepping_and_the_simulation_goes_on_undisturbed(ctrl_c_after) -> None:
+    sim = rlvsim.Simulation(PAPER, LONG)
+    ctrl_c_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        sim.run_until(400.0)
+    assert sim.status == "running" and 0 < sim.sample_index < 400_000
+    # From where it stopped it goes on as if nothing had happened.
+    t = sim.time + 0.5
+    sim.run_until(t)
+    fresh = rlvsim.Simulation(PAPER, LONG)
+    fresh.run_until(t)
+    assert sim.sample_index == fresh.sample_index and sim.state == fresh.state
+    assert sim.summary() == fresh.summary()
+
+
+def test_ctrl_c_stops_a_campaign_keeping_the_runs_done(tmp_path: Path, ctrl_c_after) -> None:
+    pytest.importorskip("pyarrow")
+    # Many short runs: the campaign checks for the interrupt between chunks of 32 runs.
+    short = PAPER.read_text(encoding="utf-8").replace("duration_s: 40.0", "duration_s: 0.5")
+    assert short != PAPER.read_text(encoding="utf-8")
+    scenario = write(tmp_path, "short.ron", short)
+    campaign_file = write(
+        tmp_path,
+        "many.ron",
+        f"""Campaign(
+    name: "many-short",
+    scenarios: ["{scenario.name}"],
+    runs: 100000,
+    seed: 1,
+    dispersions: [
+        (name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+    ],
+    requirements: [Completes(name: "no departure")],
+)""",
+    )
+    ctrl_c_after(1.0)
+    with pytest.raises(rlvsim.CampaignInterrupted) as e:
+        rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2)
+    result = e.value.result
+    assert isinstance(e.value, KeyboardInterrupt) and result is not None
+    done = result.manifest["runs_done"]
+    assert not result.manifest["complete"] and 0 < done < 100_000 and done % 32 == 0
+    assert result.runs.num_rows == done
 
 
 def test_bad_campaign_arguments() -> None:
