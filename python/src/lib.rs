@@ -59,32 +59,38 @@ fn input_error(e: &(dyn Error + 'static)) -> PyErr {
     PyValueError::new_err(chain(e))
 }
 
-/// Room for `rows` trajectory rows and for their copy as columns, taken before a run starts
-/// so that a trajectory too large for memory raises `MemoryError` (naming the fix) instead of
-/// aborting the interpreter, and nothing computed is lost to it.
-fn trajectory_room(
-    file: &str,
-    rows: u64,
-    what: &str,
-) -> PyResult<(Vec<TrajectoryRow>, Vec<Vec<f64>>)> {
-    let too_large = || {
-        let bytes = rows as f64 * (std::mem::size_of::<TrajectoryRow>() + 8 * COLUMNS.len()) as f64;
-        PyMemoryError::new_err(format!(
-            "{file}: the trajectory of {rows} rows ({:.1} GB with its copy as arrays) does not fit \
-             in memory: raise log_every or shorten duration_s in the scenario, or {what}",
-            bytes / 1e9
-        ))
-    };
-    let n = usize::try_from(rows).map_err(|_| too_large())?;
-    let mut kept = Vec::new();
-    kept.try_reserve_exact(n).map_err(|_| too_large())?;
-    let mut cols = Vec::with_capacity(COLUMNS.len());
-    for _ in COLUMNS {
-        let mut col: Vec<f64> = Vec::new();
-        col.try_reserve_exact(n).map_err(|_| too_large())?;
-        cols.push(col);
-    }
-    Ok((kept, cols))
+/// The `MemoryError` for a trajectory of `rows` rows that does not fit in memory, naming the
+/// fix (`what`: the call's own way out).
+fn too_large(file: &str, rows: u64, what: &str) -> PyErr {
+    let bytes = rows as f64 * (std::mem::size_of::<TrajectoryRow>() + 8 * COLUMNS.len()) as f64;
+    PyMemoryError::new_err(format!(
+        "{file}: the trajectory of {rows} rows ({:.1} GB with its copy as arrays) does not fit \
+         in memory: raise log_every or shorten duration_s in the scenario, or {what}",
+        bytes / 1e9
+    ))
+}
+
+/// An empty vector with room for `n` values, or `err()`: taken before the values are computed,
+/// so that a trajectory too large for memory raises `MemoryError` instead of aborting the
+/// interpreter, and nothing computed is lost to it.
+fn room<T>(n: u64, err: &dyn Fn() -> PyErr) -> PyResult<Vec<T>> {
+    let n = usize::try_from(n).map_err(|_| err())?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| err())?;
+    Ok(v)
+}
+
+/// One vector per column with room for `rows` values each ([`room`]), for [`columns`].
+fn column_room(rows: u64, err: &dyn Fn() -> PyErr) -> PyResult<Vec<Vec<f64>>> {
+    COLUMNS.iter().map(|_| room(rows, err)).collect()
+}
+
+/// The rows a run of `built` keeps: every `log_every`-th of its samples.
+fn logged_rows(built: &Built) -> u64 {
+    built
+        .timing
+        .samples()
+        .div_ceil(u64::from(built.log_every.max(1)))
 }
 
 /// How often a run or a campaign lets Python's signal handlers run (a Ctrl-C is seen within it).
@@ -171,7 +177,7 @@ fn load(
 }
 
 /// The rows as one NumPy array per column, by name, written into `cols` (one vector per
-/// column, with room for the rows: [`trajectory_room`]).
+/// column, with room for the rows: [`column_room`]).
 fn columns<'py>(
     py: Python<'py>,
     rows: &[TrajectoryRow],
@@ -217,22 +223,20 @@ fn run<'py>(
     allow_large: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (scenario, built) = load(&path, &overrides, allow_large)?;
-    let (room, cols) = match trajectory {
-        true => trajectory_room(
-            &path.display().to_string(),
-            built
-                .timing
-                .samples()
-                .div_ceil(u64::from(built.log_every.max(1))),
-            "run it with trajectory=False",
-        )?,
+    let (kept, cols) = match trajectory {
+        true => {
+            let rows = logged_rows(&built);
+            let file = path.display().to_string();
+            let err = || too_large(&file, rows, "run it with trajectory=False");
+            (room(rows, &err)?, column_room(rows, &err)?)
+        }
         false => (Vec::new(), Vec::new()),
     };
     let interrupt = AtomicBool::new(false);
     let ((mut report, rows, wall), _) = interruptible(py, &interrupt, || {
         let t0 = Instant::now();
         let mut recorder = MemoryRecorder::new(&built.plant);
-        recorder.rows = room;
+        recorder.rows = kept;
         let mut watch = Watch(&interrupt);
         let report = if trajectory {
             run_scenario_watched(&scenario, &built, &mut recorder, &mut watch)
@@ -613,12 +617,9 @@ impl NativeSimulation {
     /// The rows recorded so far (every `log_every`-th sample, when made with `record=True`),
     /// one array per column.
     fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (_, cols) = trajectory_room(
-            &self.name,
-            self.rows.len() as u64,
-            "read the rows with last() while stepping",
-        )?;
-        columns(py, &self.rows, cols)
+        let rows = self.rows.len() as u64;
+        let err = || too_large(&self.name, rows, "read the rows with last() while stepping");
+        columns(py, &self.rows, column_room(rows, &err)?)
     }
 }
 
@@ -640,12 +641,10 @@ fn start_simulation(
     // The whole run's rows, reserved now: recording then never grows the vector.
     let rows = match record {
         true => {
-            trajectory_room(
-                &path.display().to_string(),
-                built.timing.samples().div_ceil(log_every),
-                "make the simulation with record=False",
-            )?
-            .0
+            let (file, n) = (path.display().to_string(), logged_rows(&built));
+            room(n, &|| {
+                too_large(&file, n, "make the simulation with record=False")
+            })?
         }
         false => Vec::new(),
     };
