@@ -52,12 +52,14 @@ impl Condition {
         }
     }
 
-    /// Whether it holds (false when the right side is NaN).
+    /// Whether it holds: false when the right side is NaN, and when the left side is not finite
+    /// (an infinite gain is not a gain a loop can apply; the constructors refuse it too).
     pub fn holds(&self) -> bool {
-        match self.relation {
-            Relation::Greater => self.lhs > self.rhs,
-            Relation::GreaterEq => self.lhs >= self.rhs,
-        }
+        self.lhs.is_finite()
+            && match self.relation {
+                Relation::Greater => self.lhs > self.rhs,
+                Relation::GreaterEq => self.lhs >= self.rhs,
+            }
     }
 }
 
@@ -81,16 +83,25 @@ impl fmt::Display for Condition {
 pub struct Audit {
     /// Which theorem and equation (e.g. "Theorem 2, condition (40)").
     pub theorem: String,
-    /// The bounds the conditions were evaluated with, as (name, value).
+    /// The bounds the conditions were evaluated with, as (name, value): norms, bounds on
+    /// norms, sample times, so each a finite non-negative number.
     pub bounds: Vec<(String, f64)>,
     /// Every inequality.
     pub conditions: Vec<Condition>,
 }
 
 impl Audit {
-    /// Whether every condition holds.
+    /// Whether every condition holds, with every bound a finite non-negative number (a
+    /// negative or NaN bound would make some conditions hold for any gains).
     pub fn holds(&self) -> bool {
-        self.conditions.iter().all(Condition::holds)
+        self.invalid_bounds().next().is_none() && self.conditions.iter().all(Condition::holds)
+    }
+
+    /// The bounds that are not finite non-negative numbers: the audit cannot hold with them.
+    pub fn invalid_bounds(&self) -> impl Iterator<Item = &(String, f64)> {
+        self.bounds
+            .iter()
+            .filter(|(_, v)| !(v.is_finite() && *v >= 0.0))
     }
 
     /// The conditions that do not hold.
@@ -117,11 +128,47 @@ impl fmt::Display for Audit {
                 "NOT satisfied"
             }
         )?;
+        for (n, v) in self.invalid_bounds() {
+            writeln!(
+                f,
+                "  [INVALID] bound {n} = {v}: give a finite, non-negative number"
+            )?;
+        }
         for c in &self.conditions {
             writeln!(f, "  {c}")?;
         }
         Ok(())
     }
+}
+
+/// Why a gain proposal could not be made: one of its inputs, or a gain it would propose, is not
+/// a finite number in its range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{input} = {} cannot be used to propose gains: {requirement}", crate::fmt::Num(*.value))]
+pub struct ProposalError {
+    /// The input or gain, in the paper's symbols.
+    pub input: String,
+    /// Its value.
+    pub value: f64,
+    /// What it must be.
+    pub requirement: &'static str,
+}
+
+/// Checks a proposal's inputs, each (name, value, in range, requirement): the first that is not
+/// finite or not in range is the error.
+pub fn check_proposal_inputs(
+    inputs: &[(&str, f64, bool, &'static str)],
+) -> Result<(), ProposalError> {
+    for (name, value, ok, requirement) in inputs {
+        if !(*ok && value.is_finite()) {
+            return Err(ProposalError {
+                input: (*name).to_owned(),
+                value: *value,
+                requirement,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The result of a gain proposal: the gains and what was changed.

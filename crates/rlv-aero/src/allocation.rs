@@ -140,7 +140,30 @@ impl Default for Allocator {
     }
 }
 
+/// The surfaces' names in [`Allocator::limits`] order, for errors.
+const LIMIT_NAMES: [&str; 3] = [
+    "allocator limit on δ_a (aileron)",
+    "allocator limit on δ_f (flap)",
+    "allocator limit on δ_t (tail)",
+];
+
 impl Allocator {
+    /// Checks that every limit is an angle in (0, π/2] rad, naming the first that is not.
+    /// [`Allocator::allocate_at`] makes this check too (three comparisons), so that an allocator
+    /// built by hand with a NaN or negative limit gives an error instead of a panic.
+    pub fn check(&self) -> Result<(), AeroError> {
+        for (k, &limit) in self.limits.iter().enumerate() {
+            if !(limit > 0.0 && limit <= core::f64::consts::FRAC_PI_2) {
+                return Err(AeroError::Invalid {
+                    quantity: LIMIT_NAMES[k],
+                    value: limit,
+                    hint: "a surface's position limit is an angle in (0, π/2] rad",
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Deflections whose moment matches `command` (N·m) as closely as the limits allow,
     /// starting from `start` (e.g. the previous sample's deflections).
     pub fn allocate(
@@ -169,6 +192,8 @@ impl Allocator {
         start: &Deflections,
         effectiveness_hint: Option<&Effectiveness>,
     ) -> Result<Allocation, AeroError> {
+        self.check()?;
+        start.check()?;
         let mut delta = Vector3::from(start.to_array());
         for k in 0..3 {
             delta[k] = delta[k].clamp(-self.limits[k], self.limits[k]);

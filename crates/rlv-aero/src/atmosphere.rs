@@ -211,6 +211,9 @@ impl Atmosphere {
     }
 
     /// The air at geometric altitude `h` (m).
+    ///
+    /// Fails for an altitude outside [0, [`Atmosphere::max_altitude`]] and for an exponential
+    /// atmosphere whose parameters [`Atmosphere::check`] refuses.
     pub fn air(&self, h: f64) -> Result<AirState, AtmosphereError> {
         let max = self.max_altitude();
         if !(h.is_finite() && (0.0..=max).contains(&h)) {
@@ -224,6 +227,8 @@ impl Atmosphere {
             Atmosphere::Us1976 if h <= 86_000.0 => us1976_lower(h),
             Atmosphere::Us1976 => us1976_upper(h),
             Atmosphere::Exponential { rho0, scale_height } => {
+                // A variant built by hand has not been through `check`.
+                self.check()?;
                 let temperature = scale_height * G0 / R_AIR;
                 let density = rho0 * (-h / scale_height).exp();
                 AirState {

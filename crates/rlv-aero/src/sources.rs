@@ -76,6 +76,7 @@ impl AeroData {
         want: Want,
     ) -> Result<Coefficients, AeroError> {
         fc.check()?;
+        d.check()?;
         if let AeroData::Tables(t) = self {
             if let Some(mut grid) = GridTerms::new(t, fc, d, Groups::of(want)) {
                 return build(&mut grid, geometry, fc, d, want);
@@ -150,6 +151,7 @@ impl AeroData {
         d: &Deflections,
         want: Want,
     ) -> Result<Coefficients, AeroError> {
+        d.check()?;
         let fc = &at.fc;
         if let AeroData::Tables(t) = self {
             if let Some(mut zero) = ZeroTerms::at_rest(t, at, d) {
@@ -180,6 +182,7 @@ impl AeroData {
         at: &AeroPoint,
         d: &Deflections,
     ) -> Result<[[f64; 3]; 3], AeroError> {
+        d.check()?;
         let fc = &at.fc;
         if let AeroData::Tables(t) = self {
             if let Some(mut grid) = GridTerms::at_point(t, at, d, Groups::NONE) {

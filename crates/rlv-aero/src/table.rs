@@ -51,6 +51,14 @@ pub enum TableError {
         /// Number of values given.
         got: usize,
     },
+    /// The axes' lengths multiply to more nodes than an index can count.
+    #[error("table `{table}`'s axes have {lengths:?} breakpoints, more nodes than this machine can index; use fewer breakpoints")]
+    TooLarge {
+        /// Table name.
+        table: String,
+        /// Number of breakpoints of each axis.
+        lengths: Vec<usize>,
+    },
     /// A value is NaN or infinite.
     #[error("table `{table}` value #{index} is not finite")]
     NonFiniteValue {
@@ -78,7 +86,7 @@ pub enum TableError {
         /// Highest breakpoint.
         hi: f64,
     },
-    /// A query was NaN.
+    /// A query was NaN or infinite.
     #[error("table `{table}`: the query for axis `{axis}` is not finite")]
     NonFiniteQuery {
         /// Table name.
@@ -133,7 +141,7 @@ impl Axis {
         let uniform = points
             .iter()
             .enumerate()
-            .all(|(i, p)| (p - (points[0] + step * i as f64)).abs() <= 1e-9 * step.abs().max(1.0));
+            .all(|(i, p)| (p - (points[0] + step * i as f64)).abs() <= 1e-9 * step);
         Ok(Self {
             name: name.to_owned(),
             points,
@@ -236,7 +244,13 @@ impl Table {
                 count: axes.len(),
             });
         }
-        let expected: usize = axes.iter().map(|a| a.points.len()).product();
+        let lengths: Vec<usize> = axes.iter().map(|a| a.points.len()).collect();
+        let Some(expected) = lengths.iter().try_fold(1usize, |n, l| n.checked_mul(*l)) else {
+            return Err(TableError::TooLarge {
+                table: name.to_owned(),
+                lengths,
+            });
+        };
         if values.len() != expected {
             return Err(TableError::ValueCount {
                 table: name.to_owned(),
@@ -436,7 +450,7 @@ impl Table {
         }; MAX_AXES];
         let mut out_of_range = false;
         for (k, (axis, &xk)) in self.axes.iter().zip(x).enumerate() {
-            if xk.is_nan() {
+            if !xk.is_finite() {
                 return Err(TableError::NonFiniteQuery {
                     table: self.name.clone(),
                     axis: axis.name.clone(),

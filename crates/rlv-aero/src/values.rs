@@ -219,6 +219,29 @@ impl Deflections {
             tail: a[2],
         }
     }
+
+    /// Checks that every deflection is finite, naming the first that is not. The coefficient
+    /// evaluations ([`AeroData::evaluate`](crate::AeroData::evaluate) and the others) make this
+    /// check, so that a NaN deflection is an error whatever the database's grids and policy.
+    #[inline]
+    pub fn check(&self) -> Result<(), AeroError> {
+        // One comparison for the common case: the sum is NaN if any deflection is not finite.
+        if (self.aileron * 0.0 + self.flap * 0.0 + self.tail * 0.0) == 0.0 {
+            return Ok(());
+        }
+        let names = [
+            "aileron deflection δ_a",
+            "flap deflection δ_f",
+            "tail deflection δ_t",
+        ];
+        let values = self.to_array();
+        let k = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        Err(AeroError::Invalid {
+            quantity: names[k],
+            value: values[k],
+            hint: "deflections must be finite (rad)",
+        })
+    }
 }
 
 /// The six rigid-body coefficients (lift, drag, side force; roll, pitch, yaw).

@@ -289,28 +289,58 @@ pub fn audit_theorem3(stage: &str, g: &StageGains, rate_bound: f64, error_norm: 
 /// Stage gains whose ball (σ + bound/κ)² has radius at most `radius` (rad/s) for the rate bound
 /// `rate_bound`: κ is raised to bound/(√radius − σ) (with a relative `margin`) if needed; σ is
 /// halved until √radius > σ. Says which gains changed.
+///
+/// Fails when the rate bound is not a finite non-negative number, the radius not finite and
+/// above 10⁻²⁴ (σ is halved no further than 10⁻¹²), the margin not a finite non-negative number,
+/// a starting gain not finite, or the proposed κ not finite, naming it.
 pub fn propose_stage_gains(
     g: &StageGains,
     rate_bound: f64,
     radius: f64,
     margin: f64,
-) -> cascade_core::audit::Proposal<StageGains> {
+) -> Result<cascade_core::audit::Proposal<StageGains>, cascade_core::audit::ProposalError> {
+    use cascade_core::audit::check_proposal_inputs;
+    check_proposal_inputs(&[
+        (
+            "rate bound",
+            rate_bound,
+            rate_bound >= 0.0,
+            "finite and ≥ 0",
+        ),
+        ("radius", radius, radius > 1e-24, "finite and > 1e-24"),
+        (
+            "margin",
+            margin,
+            margin >= 0.0,
+            "a relative margin, finite and ≥ 0",
+        ),
+        ("μ_f", g.mu, true, "a starting gain, finite"),
+        ("σ", g.sigma, true, "a starting gain, finite"),
+        ("κ", g.kappa, true, "a starting gain, finite"),
+    ])?;
     let mut out = *g;
     let mut changed = Vec::new();
-    let root = radius.max(0.0).sqrt();
+    let root = radius.sqrt();
     while out.sigma >= root && out.sigma > 1e-12 {
         changed.push(("σ".to_owned(), out.sigma, out.sigma / 2.0));
         out.sigma /= 2.0;
     }
-    let kappa_min = rate_bound / (root - out.sigma);
-    if !(out.kappa >= kappa_min * (1.0 + margin)) && kappa_min.is_finite() {
-        changed.push(("κ".to_owned(), out.kappa, kappa_min * (1.0 + margin)));
-        out.kappa = kappa_min * (1.0 + margin);
+    // √radius > σ here (radius > 10⁻²⁴ and σ is halved to at most 10⁻¹²): κ_min is ≥ 0.
+    let kappa = rate_bound / (root - out.sigma) * (1.0 + margin);
+    check_proposal_inputs(&[(
+        "proposed κ",
+        kappa,
+        true,
+        "finite only with a smaller rate bound or a larger radius",
+    )])?;
+    if !(out.kappa >= kappa) {
+        changed.push(("κ".to_owned(), out.kappa, kappa));
+        out.kappa = kappa;
     }
-    cascade_core::audit::Proposal {
+    Ok(cascade_core::audit::Proposal {
         gains: out,
         changed,
-    }
+    })
 }
 
 /// The radius (σ + bound/κ)² of the ball Theorem 3 guarantees the filter error enters.

@@ -172,13 +172,14 @@ fn invalid_parameters_are_refused_by_name() {
 #[test]
 fn proposal_shrinks_the_ball_to_the_requested_radius() {
     // The published κ = 10 with ‖ẇ_d‖ ≤ 1 rad/s² guarantees only a ball of 0.0102 rad/s.
-    let p = propose_stage_gains(&StageGains::PAPER, 1.0, 1e-4, 0.1);
+    let p = propose_stage_gains(&StageGains::PAPER, 1.0, 1e-4, 0.1).unwrap();
     assert!(ball_radius(&p.gains, 1.0) <= 1e-4, "{:?}", p.gains);
     assert_eq!(p.changed.len(), 1);
     assert_eq!(p.changed[0].0, "κ");
     assert!(audit_theorem3("1", &p.gains, 1.0, 2e-4).holds());
     // Already small enough: nothing changes.
     assert!(propose_stage_gains(&StageGains::PAPER, 1.0, 0.02, 0.1)
+        .unwrap()
         .changed
         .is_empty());
 }
@@ -211,5 +212,70 @@ proptest! {
         }
         prop_assert_eq!(output_announces_step(&Levant::new(50.0, 4).unwrap(), &commands), Ok(()));
         prop_assert_eq!(output_announces_step(&FirstOrder::new(0.02).unwrap(), &commands), Ok(()));
+    }
+}
+
+#[test]
+fn proposals_refuse_inputs_that_are_not_finite_or_in_range() {
+    let g = StageGains::PAPER;
+    let cases = [
+        // An infinite σ used to halve forever, pushing a change each time.
+        (
+            StageGains {
+                sigma: f64::INFINITY,
+                ..g
+            },
+            1.0,
+            1e-4,
+            0.1,
+            "σ",
+        ),
+        (
+            StageGains {
+                kappa: f64::NAN,
+                ..g
+            },
+            1.0,
+            1e-4,
+            0.1,
+            "κ",
+        ),
+        (
+            StageGains {
+                mu: f64::NEG_INFINITY,
+                ..g
+            },
+            1.0,
+            1e-4,
+            0.1,
+            "μ_f",
+        ),
+        (g, -1.0, 1e-4, 0.1, "rate bound"),
+        (g, f64::NAN, 1e-4, 0.1, "rate bound"),
+        (g, 1.0, f64::NAN, 0.1, "radius"),
+        (g, 1.0, 0.0, 0.1, "radius"),
+        (g, 1.0, 1e-30, 0.1, "radius"),
+        (g, 1.0, f64::INFINITY, 0.1, "radius"),
+        (g, 1.0, 1e-4, -0.5, "margin"),
+        (g, 1e308, 1e-20, 0.1, "proposed κ"),
+    ];
+    for (gains, bound, radius, margin, named) in cases {
+        let e = propose_stage_gains(&gains, bound, radius, margin)
+            .expect_err(&format!("{gains:?} {bound} {radius} {margin}"));
+        assert_eq!(e.input, named, "{e}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+    /// Whatever the finite starting gains, a proposal's ball is within the requested radius.
+    #[test]
+    fn a_proposal_brings_the_ball_within_the_radius(
+        sigma in 0.0..10.0f64, kappa in -10.0..100.0f64, bound in 0.0..100.0f64,
+        radius in prop_oneof![Just(1.1e-24), 1e-12..1.0f64], margin in 0.0..1.0f64,
+    ) {
+        let g = StageGains { sigma, kappa, ..StageGains::PAPER };
+        let p = propose_stage_gains(&g, bound, radius, margin).unwrap();
+        prop_assert!(ball_radius(&p.gains, bound) <= radius * (1.0 + 1e-9), "{:?}", p.gains);
     }
 }

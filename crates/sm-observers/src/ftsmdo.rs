@@ -1,6 +1,8 @@
 //! The fast-terminal sliding-mode disturbance observer of Theorem 1, Eqs. (27)–(31).
 
-use cascade_core::audit::{Audit, Condition, Proposal, Relation};
+use cascade_core::audit::{
+    check_proposal_inputs, Audit, Condition, Proposal, ProposalError, Relation,
+};
 use cascade_core::{unit, CascadeSample, DisturbanceEstimate, Observer, Power, Vec3};
 
 use crate::ObserverError;
@@ -271,7 +273,28 @@ pub fn audit_theorem1(loop_name: &str, gains: &FtsmdoGains, d_bar: f64) -> Audit
 /// Gains that satisfy (29) for the bound d̄ with a relative `margin` (e.g. 0.2 for 20 %):
 /// α is raised to (1 + margin) d̄ if needed; non-positive k₁, k₂ are set to 1; an invalid
 /// exponent pair becomes p = 3, q = 2.
-pub fn propose_gains(gains: &FtsmdoGains, d_bar: f64, margin: f64) -> Proposal<FtsmdoGains> {
+///
+/// Fails when d̄ is not a finite non-negative number, the margin not a finite non-negative
+/// number, or a starting gain not finite, naming it.
+pub fn propose_gains(
+    gains: &FtsmdoGains,
+    d_bar: f64,
+    margin: f64,
+) -> Result<Proposal<FtsmdoGains>, ProposalError> {
+    check_proposal_inputs(&[
+        ("d̄", d_bar, d_bar >= 0.0, "a bound on ‖d‖, finite and ≥ 0"),
+        (
+            "margin",
+            margin,
+            margin >= 0.0,
+            "a relative margin, finite and ≥ 0",
+        ),
+        ("α", gains.alpha, true, "a starting gain, finite"),
+        ("k1", gains.k1, true, "a starting gain, finite"),
+        ("k2", gains.k2, true, "a starting gain, finite"),
+        ("p", gains.p, true, "a starting exponent, finite"),
+        ("q", gains.q, true, "a starting exponent, finite"),
+    ])?;
     let mut g = *gains;
     let mut changed = Vec::new();
     let mut set = |name: &str, slot: &mut f64, new: f64| {
@@ -291,5 +314,11 @@ pub fn propose_gains(gains: &FtsmdoGains, d_bar: f64, margin: f64) -> Proposal<F
         set("p", &mut g.p, 3.0);
         set("q", &mut g.q, 2.0);
     }
-    Proposal { gains: g, changed }
+    check_proposal_inputs(&[(
+        "proposed α",
+        g.alpha,
+        true,
+        "(1 + margin) d̄ must be finite: use a smaller margin or bound",
+    )])?;
+    Ok(Proposal { gains: g, changed })
 }

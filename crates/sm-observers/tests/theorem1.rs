@@ -83,7 +83,7 @@ fn audit_reports_the_papers_rate_loop_violation() {
     assert_eq!(failed, vec!["α_w".to_string()]);
     // The attitude loop, with d̄_Ω of order 10⁻², meets (29).
     assert!(audit_theorem1("Ω", &FtsmdoGains::PAPER, 0.02).holds());
-    let p = propose_gains(&FtsmdoGains::PAPER, 7.19, 0.2);
+    let p = propose_gains(&FtsmdoGains::PAPER, 7.19, 0.2).unwrap();
     assert!(audit_theorem1("w", &p.gains, 7.19).holds());
     assert_eq!(p.changed.len(), 1);
     assert_eq!(p.changed[0].0, "α");
@@ -169,4 +169,60 @@ fn invalid_gains_are_refused_with_the_gain_named() {
     assert!(e.to_string().contains("p = 1"), "{e}");
     let e = FtsmdoLoop::new(FtsmdoGains::PAPER, Discretization::Explicit, Some(-1.0)).unwrap_err();
     assert!(e.to_string().contains("smoothing"), "{e}");
+}
+
+#[test]
+fn proposals_refuse_inputs_that_are_not_finite_or_in_range() {
+    let g = FtsmdoGains::PAPER;
+    let cases = [
+        (g, -1.0, 0.2, "d̄"),
+        (g, f64::NAN, 0.2, "d̄"),
+        (g, f64::INFINITY, 0.2, "d̄"),
+        (g, 7.19, -0.1, "margin"),
+        (g, 7.19, f64::NAN, "margin"),
+        (
+            FtsmdoGains {
+                alpha: f64::INFINITY,
+                ..g
+            },
+            7.19,
+            0.2,
+            "α",
+        ),
+        (FtsmdoGains { k1: f64::NAN, ..g }, 7.19, 0.2, "k1"),
+        (
+            FtsmdoGains {
+                q: f64::NEG_INFINITY,
+                ..g
+            },
+            7.19,
+            0.2,
+            "q",
+        ),
+        (g, 1e308, 1.0, "proposed α"),
+    ];
+    for (gains, d_bar, margin, named) in cases {
+        let e = propose_gains(&gains, d_bar, margin)
+            .expect_err(&format!("{gains:?} d̄ = {d_bar} margin = {margin}"));
+        assert_eq!(e.input, named, "{e}");
+    }
+    // A margin of 0 meets the non-strict α ≥ d̄ exactly.
+    let p = propose_gains(&g, 7.19, 0.0).unwrap();
+    assert!(audit_theorem1("w", &p.gains, 7.19).holds());
+}
+
+#[test]
+fn an_audit_with_an_invalid_bound_or_an_infinite_gain_does_not_hold() {
+    for d_bar in [-1.0, f64::NAN, f64::NEG_INFINITY] {
+        let a = audit_theorem1("Ω", &FtsmdoGains::PAPER, d_bar);
+        assert!(!a.holds(), "d̄ = {d_bar}: {a}");
+        assert!(a.to_string().contains("[INVALID] bound d̄_Ω"), "{a}");
+    }
+    let infinite = FtsmdoGains {
+        alpha: f64::INFINITY,
+        ..FtsmdoGains::PAPER
+    };
+    let a = audit_theorem1("Ω", &infinite, 0.02);
+    let failed: Vec<_> = a.failures().map(|c| c.lhs_name.as_str()).collect();
+    assert_eq!(failed, ["α_Ω"], "{a}");
 }

@@ -1,7 +1,9 @@
 //! Gains of the fast surfaces and super-twisting reaching laws, and the conditions of
 //! Theorems 2 and 4.
 
-use cascade_core::audit::{Audit, Condition, Proposal, Relation};
+use cascade_core::audit::{
+    check_proposal_inputs, Audit, Condition, Proposal, ProposalError, Relation,
+};
 use cascade_core::Mat3;
 
 use crate::ControlError;
@@ -212,8 +214,35 @@ pub fn audit_theorem2(which: LoopKind, g: &ReachingGains, b: f64) -> Audit {
 }
 
 /// Gains meeting (40)/(63) at bound B with a relative `margin`: λ₂, λ₄ and then λ₃ are raised
-/// to (1 + margin) times their thresholds where they fall short; λ₁ is kept.
-pub fn propose_reaching_gains(g: &ReachingGains, b: f64, margin: f64) -> Proposal<ReachingGains> {
+/// to (1 + margin) times their thresholds where they fall short (λ₂ ≤ 0 with B = 0 becomes 1);
+/// λ₁ is kept.
+///
+/// Fails when B is not a finite non-negative number, the margin not finite and > 0 (λ₄ on its
+/// threshold leaves no finite λ₃), λ₁ not finite and > 0, a starting gain not finite, or a
+/// proposed gain not finite (a margin so small that λ₃'s threshold overflows), naming it.
+pub fn propose_reaching_gains(
+    g: &ReachingGains,
+    b: f64,
+    margin: f64,
+) -> Result<Proposal<ReachingGains>, ProposalError> {
+    check_proposal_inputs(&[
+        ("B", b, b >= 0.0, "a bound on ‖d/dt d̃‖, finite and ≥ 0"),
+        (
+            "margin",
+            margin,
+            margin > 0.0,
+            "a relative margin, finite and > 0",
+        ),
+        (
+            "λ1",
+            g.lambda1,
+            g.lambda1 > 0.0,
+            "kept as given: finite and > 0",
+        ),
+        ("λ2", g.lambda2, true, "a starting gain, finite"),
+        ("λ3", g.lambda3, true, "a starting gain, finite"),
+        ("λ4", g.lambda4, true, "a starting gain, finite"),
+    ])?;
     let mut out = *g;
     let mut changed = Vec::new();
     let k = 1.0 + margin;
@@ -221,6 +250,10 @@ pub fn propose_reaching_gains(g: &ReachingGains, b: f64, margin: f64) -> Proposa
     if !(out.lambda2 > l2min * k) && l2min > 0.0 {
         changed.push(("λ2".to_owned(), out.lambda2, l2min * k));
         out.lambda2 = l2min * k;
+    } else if !(out.lambda2 > 0.0) {
+        // B = 0: any λ₂ > 0 will do; there is no threshold to scale.
+        changed.push(("λ2".to_owned(), out.lambda2, 1.0));
+        out.lambda2 = 1.0;
     }
     let (_, _, l4min) = out.thresholds(b);
     if !(out.lambda4 > l4min) {
@@ -237,10 +270,16 @@ pub fn propose_reaching_gains(g: &ReachingGains, b: f64, margin: f64) -> Proposa
         changed.push(("λ3".to_owned(), out.lambda3, l3min * k));
         out.lambda3 = l3min * k;
     }
-    Proposal {
+    let too_small = "finite only with a larger margin";
+    check_proposal_inputs(&[
+        ("proposed λ2", out.lambda2, true, too_small),
+        ("proposed λ3", out.lambda3, true, too_small),
+        ("proposed λ4", out.lambda4, true, too_small),
+    ])?;
+    Ok(Proposal {
         gains: out,
         changed,
-    }
+    })
 }
 
 /// The matrices Ξ_Ω1 and Ξ_Ω2 of Eq. (46), exactly as printed.

@@ -38,7 +38,7 @@ fn paper_inner_gains_violate_condition_63_at_every_bound() {
 
 #[test]
 fn proposal_meets_the_condition_and_says_what_changed() {
-    let p = propose_reaching_gains(&ReachingGains::PAPER_OUTER, 0.5, 0.1);
+    let p = propose_reaching_gains(&ReachingGains::PAPER_OUTER, 0.5, 0.1).unwrap();
     assert!(audit_theorem2(LoopKind::Outer, &p.gains, 0.5).holds());
     let names: Vec<_> = p.changed.iter().map(|c| c.0.as_str()).collect();
     assert!(names.contains(&"λ3") && names.contains(&"λ4"), "{names:?}");
@@ -82,7 +82,7 @@ proptest! {
         s0 in prop::array::uniform3(-1.0..1.0f64), w0 in prop::array::uniform3(-1.0..1.0f64),
         freq in 0.2..3.0f64,
     ) {
-        let g = propose_reaching_gains(&ReachingGains { lambda1: l[0], lambda2: l[1], lambda3: 1.0, lambda4: l[2] }, b, 0.1).gains;
+        let g = propose_reaching_gains(&ReachingGains { lambda1: l[0], lambda2: l[1], lambda3: 1.0, lambda4: l[2] }, b, 0.1).unwrap().gains;
         prop_assert!(audit_theorem2(LoopKind::Outer, &g, b).holds());
         let v = |t: f64| unit(&Vec3::new((freq * t).sin(), (1.3 * freq * t).cos(), 0.5)) * b;
         let (mut s, mut w) = (Vec3::from(s0), Vec3::from(w0));
@@ -121,5 +121,79 @@ proptest! {
         let e = Vec3::from(e);
         let def = g.l0 * e + g.l1 * sig_vec(&e, (g.m + g.n) / g.n) + g.l2 * sig_vec(&e, (g.n + g.m) / g.m);
         prop_assert!((l.surface(&e) - def).norm() <= 1e-12 * (1.0 + def.norm()));
+    }
+}
+
+#[test]
+fn proposals_refuse_inputs_that_are_not_finite_or_in_range() {
+    let g = ReachingGains::PAPER_OUTER;
+    let with = |f: fn(&mut ReachingGains)| {
+        let mut g = ReachingGains::PAPER_OUTER;
+        f(&mut g);
+        g
+    };
+    let cases = [
+        (g, -0.1, 0.1, "B"),
+        (g, f64::NAN, 0.1, "B"),
+        (g, f64::INFINITY, 0.1, "B"),
+        // On its threshold λ₄ leaves λ₃'s threshold infinite: a margin of 0 proposes nothing.
+        (g, 0.5, 0.0, "margin"),
+        (g, 0.5, -0.2, "margin"),
+        (g, 0.5, f64::NAN, "margin"),
+        (with(|g| g.lambda1 = 0.0), 0.5, 0.1, "λ1"),
+        (with(|g| g.lambda1 = f64::NAN), 0.5, 0.1, "λ1"),
+        (with(|g| g.lambda3 = f64::INFINITY), 0.5, 0.1, "λ3"),
+        (with(|g| g.lambda4 = f64::NAN), 0.5, 0.1, "λ4"),
+        // So large a bound that the thresholds overflow.
+        (g, 1e200, 0.1, "proposed λ"),
+    ];
+    for (gains, b, margin, named) in cases {
+        let e = propose_reaching_gains(&gains, b, margin)
+            .expect_err(&format!("{gains:?} B = {b} margin = {margin}"));
+        assert!(
+            e.input.starts_with(named) && e.to_string().contains("cannot be used"),
+            "{named}: {e}"
+        );
+    }
+}
+
+#[test]
+fn an_audit_with_an_invalid_bound_or_an_infinite_gain_does_not_hold() {
+    let g = ReachingGains::PAPER_OUTER;
+    let good = propose_reaching_gains(&g, 0.5, 0.1).unwrap().gains;
+    assert!(audit_theorem2(LoopKind::Outer, &good, 0.5).holds());
+    for b in [-1.0, f64::NAN, f64::NEG_INFINITY, f64::INFINITY] {
+        let a = audit_theorem2(LoopKind::Outer, &good, b);
+        assert!(!a.holds(), "B = {b}");
+        assert_eq!(a.invalid_bounds().count(), 1, "B = {b}");
+        assert!(a.to_string().contains("[INVALID] bound B_Ω"), "{a}");
+    }
+    let infinite = ReachingGains {
+        lambda3: f64::INFINITY,
+        ..good
+    };
+    let a = audit_theorem2(LoopKind::Outer, &infinite, 0.5);
+    let failed: Vec<_> = a.failures().map(|c| c.lhs_name.as_str()).collect();
+    assert_eq!(failed, ["λ3_Ω"], "{a}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+    /// For every finite bound, margin and starting gains, the proposal either meets (40) or
+    /// says which input or gain it could not use; it never returns gains its own audit refuses.
+    #[test]
+    fn a_proposal_meets_its_condition_or_is_an_error(
+        l in prop::array::uniform3(-10.0..100.0f64), l1 in 1e-3..100.0f64,
+        b in prop_oneof![Just(0.0), 0.0..1e3f64], margin in prop_oneof![Just(1e-9), 1e-9..2.0f64],
+    ) {
+        let g = ReachingGains { lambda1: l1, lambda2: l[0], lambda3: l[1], lambda4: l[2] };
+        match propose_reaching_gains(&g, b, margin) {
+            Ok(p) => {
+                let a = audit_theorem2(LoopKind::Inner, &p.gains, b);
+                prop_assert!(a.holds(), "{a}");
+                prop_assert_eq!(p.gains.lambda1, l1);
+            }
+            Err(e) => prop_assert!(e.input.starts_with("proposed"), "{e}"),
+        }
     }
 }

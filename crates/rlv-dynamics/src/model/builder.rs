@@ -111,7 +111,8 @@ impl RlvPlantBuilder {
     /// vehicle's mass, principal moments, geometry and surface limit
     /// ([`DynamicsError::Vehicle`]), the perturbations' scales ([`PERTURBATION_SCALE_RANGE`],
     /// [`DynamicsError::Argument`]), the atmosphere's parameters and a constant speed of sound
-    /// ([`DynamicsError::Atmosphere`]).
+    /// ([`DynamicsError::Atmosphere`]) and the allocator's position limits
+    /// ([`DynamicsError::Aero`]).
     pub fn build(self) -> Result<RlvPlant, DynamicsError> {
         let inertia_inv = inverse(&self.vehicle.inertia, InertiaMatrix::Nominal)?;
         crate::vehicle::sanity(&self.vehicle).map_err(|(field, problem)| {
@@ -125,6 +126,7 @@ impl RlvPlantBuilder {
             perturbed_inertia(&self.vehicle.inertia, &self.perturbations)?;
         self.atmosphere.check()?;
         self.speed_of_sound.check()?;
+        self.allocator.check()?;
         Ok(RlvPlant {
             vehicle: self.vehicle,
             aero: self.aero,
