@@ -63,6 +63,32 @@ pub struct ElasticAero {
 }
 
 impl ElasticAero {
+    /// The first coefficient that is not finite, as (mode index from 0, the field's name as in
+    /// a vehicle file, its value); `None` when all are finite.
+    pub fn first_not_finite(&self) -> Option<(usize, &'static str, f64)> {
+        self.modes.iter().enumerate().find_map(|(i, m)| {
+            let named = [
+                ("n_alpha2", m.n_alpha2),
+                ("n_alpha", m.n_alpha),
+                ("n_0", m.n_0),
+                ("n_delta[0]", m.n_delta[0]),
+                ("n_delta[1]", m.n_delta[1]),
+                ("n_delta[2]", m.n_delta[2]),
+                ("n_eta[0]", m.n_eta[0]),
+                ("n_eta[1]", m.n_eta[1]),
+                ("n_eta[2]", m.n_eta[2]),
+                ("lift_per_eta", m.lift_per_eta),
+                ("drag_per_eta", m.drag_per_eta),
+                ("roll_per_eta", m.roll_per_eta),
+                ("pitch_per_eta", m.pitch_per_eta),
+            ];
+            named
+                .into_iter()
+                .find(|(_, v)| !v.is_finite())
+                .map(|(name, v)| (i, name, v))
+        })
+    }
+
     /// The generalized-force coefficients C_Ni (dimensionless), Eq. (2).
     pub fn force_coefficients(&self, alpha: f64, d: &Deflections, eta: &[f64; 3]) -> [f64; 3] {
         let delta = d.to_array();

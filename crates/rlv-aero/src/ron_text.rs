@@ -44,8 +44,10 @@ impl fmt::Display for RonError {
     }
 }
 
-/// Parses `T` from RON text, every error located and explained.
+/// Parses `T` from RON text, every error located and explained. A leading byte-order mark
+/// (which some editors write at the start of UTF-8 files) is skipped.
 pub fn from_str<T: DeserializeOwned>(text: &str) -> Result<T, RonError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let options = ron::Options::default().with_recursion_limit(RECURSION_LIMIT);
     let mut de = ron::Deserializer::from_str_with_options(text, &options)
         .map_err(|e| diagnose(text, &e, None))?;
@@ -420,7 +422,7 @@ fn plain(code: &ron::Error) -> Option<&'static str> {
         E::UnclosedBlockComment => "the block comment is not closed: add `*/`",
         E::TrailingCharacters => "unexpected text after the end of the file's value; remove it",
         E::IntegerOutOfBounds => {
-            "the whole number is out of range for this field (counts are from 1 to 4294967295)"
+            "the whole number does not fit this field (it is negative, or too large for it): give one in the field's documented range"
         }
         E::Utf8Error(_) => "the text is not UTF-8; save the file as UTF-8 text",
         _ => return None,

@@ -268,6 +268,16 @@ impl Vehicle {
                 ));
             }
         }
+        if let Some((i, name, v)) = f.elastic.first_not_finite() {
+            return Err(bad(
+                "elastic.modes",
+                format!(
+                    "mode {} (entry {i}): `{name}` = {} must be finite",
+                    i + 1,
+                    Num(v)
+                ),
+            ));
+        }
         let vehicle = Self {
             name: f.name.clone(),
             mass,

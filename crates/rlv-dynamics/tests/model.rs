@@ -140,6 +140,21 @@ fn invalid_vehicles_are_named_errors() {
             "(0, 45] deg",
         ),
         ("mass: 9375.0", "mass: 9375.0, wingspan: 3.0", "wingspan"),
+        (
+            "lift_per_eta: 0.03",
+            "lift_per_eta: NaN",
+            "`elastic.modes`: mode 1 (entry 0): `lift_per_eta` = NaN must be finite",
+        ),
+        (
+            "n_delta: (5.7e-6, 1.9e-5, 0.0)",
+            "n_delta: (5.7e-6, inf, 0.0)",
+            "mode 2 (entry 1): `n_delta[1]`",
+        ),
+        (
+            "n_eta: (0.0, 0.0, 0.0),\n             lift_per_eta: 0.05",
+            "n_eta: (0.0, 0.0, -inf),\n             lift_per_eta: 0.05",
+            "mode 2 (entry 1): `n_eta[2]`",
+        ),
     ];
     for (from, to, needle) in cases {
         let msg = vehicle_err(from, to);

@@ -412,6 +412,28 @@ const MISTAKES: &[(&str, &str, &str)] = &[
         "low: 20.0, high: 35.0",
         "low: 35.0, high: 20.0",
     ),
+    (
+        "one field twice",
+        r#"path: "disturbances.d_w_amplitude_ftlbf", distribution: TruncatedNormal(mean: 1.0e6, std: 3.0e5, low: 0.2e6, high: 2.0e6)"#,
+        r#"path: "initial.beta_deg", distribution: Uniform(low: 21.0, high: 30.0)"#,
+    ),
+    (
+        "continuous on a whole number",
+        r#"path: "devices.seed", distribution: Seed"#,
+        r#"path: "devices.seed", distribution: Uniform(low: 1.0, high: 5.0)"#,
+    ),
+    ("negative seed", "seed: 11,", "seed: -1,"),
+    (
+        "no dispersion",
+        r#"dispersions: [
+        (name: "beta0", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+        (name: "dw", path: "disturbances.d_w_amplitude_ftlbf", distribution: TruncatedNormal(mean: 1.0e6, std: 3.0e5, low: 0.2e6, high: 2.0e6)),
+        (name: "noise", path: "devices.seed", distribution: Seed),
+        (name: "mode1", path: "disturbances.mode_frequency_scale[0]", distribution: LogUniform(low: 0.8, high: 1.25)),
+        (name: "l0", path: "controller.outer_surface.l0", distribution: Uniform(low: 0.9, high: 1.0), only: ["realistic-proposed"]),
+    ],"#,
+        "dispersions: [],",
+    ),
 ];
 
 #[test]
@@ -443,6 +465,22 @@ fn bad_campaigns_name_the_field_and_the_fix() {
             "distribution",
             "`low` (35) must be below `high` (20)",
         ],
+        &[
+            "dispersions[1].path",
+            "`initial.beta_deg` is dispersed by `beta0` too in design",
+            "give each field one dispersion",
+        ],
+        &[
+            "dispersion `noise`",
+            "is a whole number",
+            "disperse a whole-number field with Choice of whole numbers, or Seed",
+        ],
+        &["campaign.ron:5:", "field `seed`", "does not fit this field"],
+        &[
+            "field `dispersions`",
+            "is empty",
+            "disperse at least one field",
+        ],
     ];
     for ((what, from, to), fragments) in MISTAKES.iter().zip(expected) {
         assert!(
@@ -467,6 +505,46 @@ fn bad_campaigns_name_the_field_and_the_fix() {
         );
         let _ = std::fs::remove_dir_all(&d);
     }
+}
+
+#[test]
+fn thread_counts_out_of_range_are_refused_before_anything_is_written() {
+    let d = setup("jobs", CAMPAIGN);
+    for jobs in ["0", "1025", "100000", "-1", "two"] {
+        let (c, _, e) = rlv_sim(
+            &d,
+            &[
+                "campaign",
+                "campaign.ron",
+                "--out",
+                "x",
+                &format!("--jobs={jobs}"),
+            ],
+        );
+        assert_eq!(c, 2, "--jobs {jobs}: {e}");
+        assert!(e.contains("from 1 to 1024"), "--jobs {jobs}: {e}");
+        assert!(!d.join("x").exists(), "--jobs {jobs} wrote results");
+    }
+    // The library refuses them too (for callers such as the Python package), before writing.
+    let p = rlv_sim::campaign::Prepared::load(&d.join("campaign.ron")).unwrap();
+    let options = rlv_sim::campaign::Options {
+        runs: Some(2),
+        jobs: rlv_sim::campaign::MAX_JOBS + 1,
+        shard: None,
+    };
+    let e = rlv_sim::campaign::run_campaign(
+        &p,
+        "campaign.ron",
+        &d.join("y"),
+        options,
+        &mut |_| {},
+        &|| false,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("give at most 1024"), "{e}");
+    assert!(!d.join("y").exists(), "a refused campaign wrote results");
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]

@@ -316,6 +316,54 @@ fn malformed_folders_are_named_errors() {
         Err(ReportError::NoRuns { path }) => assert!(path.ends_with("runs.csv")),
         other => panic!("{other:?}"),
     }
+    // Rows repeated, dropped or moved by hand.
+    let csv = runs_csv();
+    let lines: Vec<&str> = csv.lines().collect();
+    let rejoin = |l: &[&str]| l.join("\n") + "\n";
+    let mut repeated = lines.clone();
+    repeated.push(lines[3]);
+    let mut swapped = lines.clone();
+    swapped.swap(1, 2);
+    let mut run_twice = lines.clone();
+    run_twice.splice(3..5, [lines[1], lines[2]]);
+    for (what, text, line) in [
+        ("a row repeated at the end", rejoin(&repeated), 22),
+        (
+            "the last row dropped",
+            rejoin(&lines[..lines.len() - 1]),
+            20,
+        ),
+        ("two designs swapped", rejoin(&swapped), 2),
+        ("run 0 twice instead of run 1", rejoin(&run_twice), 4),
+    ] {
+        std::fs::write(p.join("runs.csv"), text).unwrap();
+        match write_report(p) {
+            Err(ReportError::Csv {
+                line: l, message, ..
+            }) => {
+                assert_eq!(l, line, "{what}: {message}");
+                assert!(message.contains("rerun the campaign"), "{what}: {message}");
+            }
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+    // The manifest's count of runs done: 10 holds, 9 does not.
+    std::fs::write(p.join("runs.csv"), runs_csv()).unwrap();
+    let with_done = |n: u32| {
+        MANIFEST.replace(
+            r#""runs": 10,"#,
+            &format!(r#""runs": 10, "runs_done": {n},"#),
+        )
+    };
+    std::fs::write(p.join("manifest.json"), with_done(10)).unwrap();
+    write_report(p).unwrap();
+    std::fs::write(p.join("manifest.json"), with_done(9)).unwrap();
+    let err = write_report(p).unwrap_err().to_string();
+    assert!(
+        err.contains("20 rows for 2 designs") && err.contains("9 runs"),
+        "{err}"
+    );
+    std::fs::write(p.join("manifest.json"), MANIFEST).unwrap();
     // A series file that is not Parquet.
     std::fs::write(p.join("runs.csv"), runs_csv()).unwrap();
     std::fs::write(p.join("series.parquet"), "not parquet").unwrap();

@@ -463,6 +463,32 @@ fn fields_that_do_not_fit_together_name_the_field_and_the_fix() {
             "sample_time_s",
             "shorter than the shortest sample time, 1e-6 s; lengthen it",
         ),
+        // A mode RK4 cannot integrate at this step.
+        (
+            "sample_time_s: 0.001",
+            "sample_time_s: 0.03",
+            "plant_substeps",
+            "beyond RK4's stability limit 2.8: raise plant_substeps to at least 2",
+        ),
+        // Values each in their type's range that overflowed the first command.
+        (
+            "period_s: 20.0",
+            "period_s: 1e-300",
+            "commands",
+            "period_s = 1e-300 s is shorter than two samples (0.002 s)",
+        ),
+        (
+            "amplitude_deg: (1.0, 1.0, 2.0)",
+            "amplitude_deg: (1.0, 1.0, 1e308)",
+            "commands",
+            "keep it within ±180°",
+        ),
+        (
+            "rates_degps: (0.0, 0.0, 0.0)",
+            "rates_degps: (0.0, 1e308, 0.0)",
+            "initial.rates_degps",
+            "rate q = 1e308 deg/s: give body rates within ±3600 deg/s",
+        ),
     ];
     for (from, to, expected, fix) in cases {
         let s = Scenario::from_ron("x.ron", &text("paper.ron").replacen(from, to, 1)).unwrap();
@@ -477,6 +503,20 @@ fn fields_that_do_not_fit_together_name_the_field_and_the_fix() {
             "{shown}"
         );
     }
+}
+
+/// A byte-order mark at the start of a file (as some editors write) is not part of the text.
+#[test]
+fn a_leading_byte_order_mark_is_skipped() {
+    let plain = text("paper.ron");
+    let marked = format!("\u{feff}{plain}");
+    assert_eq!(
+        Scenario::from_ron("x.ron", &marked).unwrap(),
+        Scenario::from_ron("x.ron", &plain).unwrap()
+    );
+    // Only at the start: elsewhere it is a character the parser names.
+    let inside = plain.replacen("    initial:", "\u{feff}    initial:", 1);
+    assert!(Scenario::from_ron("x.ron", &inside).is_err());
 }
 
 /// A cause is printed once: by the error that owns it, not again by the one that wraps it.

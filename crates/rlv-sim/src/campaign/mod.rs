@@ -30,7 +30,7 @@ pub mod table;
 pub use error::{chain, CampaignError};
 pub use run::{
     read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, ShardEntry,
-    Tally, CHUNK_RUNS,
+    Tally, CHUNK_RUNS, MAX_JOBS,
 };
 pub use sample::{Distribution, Sampling};
 pub use shard::{merge, resume, Merged, Shard};

@@ -152,6 +152,9 @@ struct Manifest {
     version: String,
     master_seed: u64,
     runs: u64,
+    /// The runs written (absent from hand-made manifests: the rows are then not counted).
+    #[serde(default)]
+    runs_done: Option<u64>,
     designs: Vec<String>,
     dispersions: Vec<Dispersion>,
     requirements: Vec<Requirement>,
@@ -329,7 +332,58 @@ fn read_runs(path: &Path, m: &Manifest) -> Result<(Vec<Row>, bool), ReportError>
             path: path.to_owned(),
         });
     }
+    check_layout(path, &rows, m)?;
     Ok((rows, cols.roll_tv.is_some()))
+}
+
+/// The rows as the campaign writes them: for each run in increasing order, one row per design
+/// in the manifest's order, and as many runs as the manifest says were done. A row repeated,
+/// dropped or moved by hand would otherwise be counted in the report as it stands.
+fn check_layout(path: &Path, rows: &[Row], m: &Manifest) -> Result<(), ReportError> {
+    let designs = m.designs.len().max(1);
+    let bad = |i: usize, message: String| ReportError::Csv {
+        path: path.to_owned(),
+        // The header is line 1.
+        line: i as u64 + 2,
+        message,
+    };
+    for (i, r) in rows.iter().enumerate() {
+        let design = i % designs;
+        let previous = (i >= designs).then(|| rows[i - designs].run);
+        let in_order = if design == 0 {
+            previous.is_none_or(|p| r.run > p)
+        } else {
+            r.run == rows[i - design].run
+        };
+        if r.design != design || !in_order {
+            return Err(bad(
+                i,
+                format!(
+                    "run {} of design `{}` is out of place: the campaign writes each run once, in increasing order, with a row per design in the order {:?}; rerun the campaign (or `campaign merge` its shards) instead of editing the table",
+                    r.run,
+                    m.designs.get(r.design).map_or("?", String::as_str),
+                    m.designs
+                ),
+            ));
+        }
+    }
+    let runs = (rows.len() / designs) as u64;
+    let expected = match m.runs_done {
+        Some(done) if runs != done => format!("manifest.json says {done} runs were done"),
+        _ if !rows.len().is_multiple_of(designs) => format!(
+            "the last run lacks a row of design `{}`",
+            m.designs[rows.len() % designs]
+        ),
+        _ => return Ok(()),
+    };
+    Err(bad(
+        rows.len() - 1,
+        format!(
+            "{} rows for {} designs, but {expected}: the table is cut short or has rows added; rerun the campaign",
+            rows.len(),
+            designs,
+        ),
+    ))
 }
 
 /// Reads the fields of one record by column index.

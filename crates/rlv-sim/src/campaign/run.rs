@@ -21,6 +21,11 @@ use crate::run_scenario_watched;
 /// thread count (the files are the same bytes for any `--jobs`).
 pub const CHUNK_RUNS: u64 = 32;
 
+/// The most threads a campaign starts. Each holds a simulation and its buffers, and no machine
+/// a campaign runs on has more cores than this; a larger count is a mistake, refused before
+/// anything is written. A campaign never starts more threads than it has runs.
+pub const MAX_JOBS: usize = 1024;
+
 /// How to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Options {
@@ -610,10 +615,18 @@ pub(crate) fn run_ranges(
     stop: &dyn Fn() -> bool,
 ) -> Result<Outcome, CampaignError> {
     let total: u64 = ranges.iter().map(|[a, b]| b - a).sum();
+    if jobs > MAX_JOBS {
+        return Err(CampaignError::Selection {
+            problem: format!(
+                "{jobs} threads: give at most {MAX_JOBS} (one per core is the default)"
+            ),
+        });
+    }
     fresh_results_folder(out)?;
     let (mut runs, mut series) = writers(p, out)?;
+    let threads = usize::try_from(total).map_or(jobs, |t| jobs.min(t.max(1)));
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
+        .num_threads(threads)
         .build()
         .map_err(|e| CampaignError::Selection {
             problem: format!("cannot start {jobs} threads: {e}"),

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::error::CampaignError;
 use super::sample::{Distribution, Sampler, Sampling};
 use super::table::{self, MetricPattern};
-use crate::scenario::{FieldPath, Scenario, Seconds};
+use crate::scenario::{FieldPath, OverrideError, Scenario, Seconds};
 
 /// The most runs one campaign may plan.
 pub const MAX_RUNS: u32 = 10_000_000;
@@ -236,7 +236,7 @@ fn valid_name(name: &str) -> bool {
 /// Whether the file's first item (after comments and blanks) is a `Campaign(...)`: how
 /// `rlv-sim check` tells a campaign from a scenario.
 pub fn is_campaign_text(text: &str) -> bool {
-    let mut rest = text;
+    let mut rest = text.strip_prefix('\u{feff}').unwrap_or(text);
     loop {
         rest = rest.trim_start();
         if let Some(r) = rest.strip_prefix("//") {
@@ -313,6 +313,12 @@ impl Prepared {
             return Err(invalid(
                 "scenarios".into(),
                 "is empty: name at least one scenario file".into(),
+            ));
+        }
+        if campaign.dispersions.is_empty() {
+            return Err(invalid(
+                "dispersions".into(),
+                "is empty: every run would be the same case; disperse at least one field (a sensor-noise `Seed` for repeated noise realisations)".into(),
             ));
         }
         let base = path.parent().unwrap_or(Path::new("."));
@@ -403,6 +409,34 @@ impl Prepared {
             for design in designs.iter_mut() {
                 if !d.only.is_empty() && !d.only.contains(&design.name) {
                     continue;
+                }
+                // Two dispersions of one field in one design: the later would overwrite the
+                // earlier, whose column would record values never applied.
+                if let Some(&j) = design.dispersions.iter().find(|&&j| paths[j] == fp) {
+                    return Err(invalid(
+                        field("path"),
+                        format!(
+                            "`{}` is dispersed by `{}` too in design `{}`: give each field one dispersion (or split them between designs with `only`)",
+                            d.path, campaign.dispersions[j].name, design.name
+                        ),
+                    ));
+                }
+                // A continuous distribution on a whole-number field: its ends may be whole
+                // numbers, the values between them are not.
+                if !d.distribution.is_integral() {
+                    if let Err(e @ OverrideError::NotAnInteger { .. }) =
+                        design.scenario.with_overrides(&[(fp.clone(), 0.5)])
+                    {
+                        return Err(CampaignError::Dispersion {
+                            file: file.clone(),
+                            dispersion: d.name.clone(),
+                            design: design.name.clone(),
+                            value: 0.5,
+                            problem: format!(
+                                "{e}; a continuous distribution gives fractions: disperse a whole-number field with Choice of whole numbers, or Seed"
+                            ),
+                        });
+                    }
                 }
                 design.dispersions.push(k);
                 for v in d.distribution.extremes() {

@@ -130,6 +130,28 @@ impl Scenario {
             mode.frequency *= f.get();
             mode.damping *= z.get();
         }
+        // RK4 is stable for a lightly damped mode while hω stays inside its stability region
+        // (2√2 ≈ 2.83 on the imaginary axis); beyond it the mode grows without bound.
+        const RK4_LIMIT: f64 = 2.8;
+        let step = timing.sample_time / f64::from(timing.substeps.max(1));
+        for (k, mode) in vehicle.modes.iter().enumerate() {
+            let h_omega = step * mode.frequency;
+            if !(h_omega <= RK4_LIMIT) {
+                let needed = (timing.sample_time * mode.frequency / RK4_LIMIT).ceil();
+                return Err(invalid(
+                    file,
+                    "plant_substeps",
+                    format!(
+                        "mode {} at {} rad/s (the vehicle's frequency × disturbances.mode_frequency_scale[{k}]) times the integration step {} s is {}, beyond RK4's stability limit {RK4_LIMIT}: raise plant_substeps to at least {} or lower the frequency",
+                        k + 1,
+                        short(mode.frequency),
+                        short(step),
+                        short(h_omega),
+                        short(needed)
+                    ),
+                ));
+            }
+        }
         let allocator = self.allocator(&vehicle);
         let actuators = self.actuators(file, &allocator, timing)?;
         let atmosphere = self.atmosphere(file)?;
@@ -429,6 +451,20 @@ impl Scenario {
         x[idx::ALPHA] = r(i.alpha_deg.get());
         x[idx::BETA] = r(i.beta_deg.get());
         x[idx::MU] = wrapped("initial.bank_deg", i.bank_deg.get());
+        // Beyond ten turns a second no attitude loop is flying the vehicle, and the products of
+        // such rates overflow the controller's terms at the first sample.
+        const RATE_LIMIT_DEGPS: f64 = 3600.0;
+        if let Some(k) = (0..3).find(|&k| i.rates_degps[k].get().abs() > RATE_LIMIT_DEGPS) {
+            return Err(invalid(
+                file,
+                "initial.rates_degps",
+                format!(
+                    "rate {} = {} deg/s: give body rates within ±{RATE_LIMIT_DEGPS} deg/s",
+                    ["p", "q", "r"][k],
+                    short(i.rates_degps[k].get())
+                ),
+            ));
+        }
         for k in 0..3 {
             x[idx::P + k] = r(i.rates_degps[k].get());
             x[idx::ETA + k] = i.eta[k].get();
@@ -468,6 +504,29 @@ impl Scenario {
                     ),
                 ));
             }
+        }
+        if !(amplitude[2].abs() <= 180.0) {
+            return Err(invalid(
+                file,
+                "commands",
+                format!(
+                    "amplitude_deg[2] (bank) = {}°: a bank amplitude beyond 180° repeats attitudes; keep it within ±180°",
+                    short(amplitude[2])
+                ),
+            ));
+        }
+        // The sine must be resolved by the sampling (and 2π/period stay finite).
+        let h = self.sample_time_s.get();
+        if !(period_s.get() >= 2.0 * h) {
+            return Err(invalid(
+                file,
+                "commands",
+                format!(
+                    "period_s = {} s is shorter than two samples ({} s): the commands would alias; give a period of at least 2 × sample_time_s",
+                    short(period_s.get()),
+                    short(2.0 * h)
+                ),
+            ));
         }
         let w = wrap_deg(mean[2]);
         if w != mean[2] {

@@ -22,8 +22,8 @@ pub struct CampaignArgs {
     /// The results folder (created if missing; earlier results in it are replaced).
     #[arg(long, value_name = "DIR", required = true)]
     out: Option<PathBuf>,
-    /// Threads (default: one per core).
-    #[arg(long, value_name = "K")]
+    /// Threads, 1 to 1024 (default: one per core).
+    #[arg(long, value_name = "K", value_parser = parse_jobs)]
     jobs: Option<usize>,
     /// Run only runs 0..N-1 of the campaign (a prefix: the same values as in the full campaign).
     #[arg(long, value_name = "N")]
@@ -54,8 +54,8 @@ enum Action {
         /// The campaign file, where it is not at the path the shards' manifests record.
         #[arg(long, value_name = "FILE")]
         campaign: Option<PathBuf>,
-        /// Threads (default: one per core).
-        #[arg(long, value_name = "K")]
+        /// Threads, 1 to 1024 (default: one per core).
+        #[arg(long, value_name = "K", value_parser = parse_jobs)]
         jobs: Option<usize>,
     },
     /// Write DIR/report/report.md and its figures from a results folder.
@@ -134,9 +134,20 @@ fn sample_cost(p: &Prepared) -> Result<Vec<f64>> {
     Ok(costs)
 }
 
+/// `--jobs K`: a thread count from 1 to [`rlv_sim::campaign::MAX_JOBS`].
+fn parse_jobs(text: &str) -> Result<usize, String> {
+    let max = rlv_sim::campaign::MAX_JOBS;
+    match text.parse::<usize>() {
+        Ok(k) if (1..=max).contains(&k) => Ok(k),
+        _ => Err(format!(
+            "give a whole number of threads from 1 to {max} (leave --jobs out for one per core)"
+        )),
+    }
+}
+
 /// Threads the campaign will use.
 fn threads(jobs: Option<usize>) -> usize {
-    jobs.filter(|&j| j > 0).unwrap_or_else(|| {
+    jobs.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     })
 }
