@@ -488,9 +488,9 @@ def campaign(
     runs: Optional[int] = None,
 ) -> CampaignResult:
     """Run a Monte Carlo campaign file, as ``rlv-sim campaign``: its first ``runs`` runs (all by
-    default) on ``jobs`` threads (0: one per core) into ``out`` (a temporary folder, removed with
-    the result, when omitted). Returns the :class:`CampaignResult`; its ``runs`` is the runs
-    table. The GIL is released while it runs; Ctrl-C stops it between two chunks of runs and
+    default) on ``jobs`` threads (0: one per core; at most 1024, and never more than the runs)
+    into ``out`` (a temporary folder, removed with the result, when omitted). Returns the
+    :class:`CampaignResult`; its ``runs`` is the runs table. The GIL is released while it runs; Ctrl-C stops it between two chunks of runs and
     raises :class:`CampaignInterrupted` (a ``KeyboardInterrupt``) whose ``result`` holds the
     runs done (``rlv-sim campaign resume`` runs the rest)."""
     for name, value, least in (("jobs", jobs, 0), ("runs", runs, 1)):

@@ -367,7 +367,7 @@ fn check_campaign<'py>(py: Python<'py>, path: &Path) -> PyResult<Bound<'py, PyDi
 }
 
 /// Runs a campaign file (its first `runs` runs, or all) into `out` on `jobs` threads (0: one
-/// per core), as `rlv-sim campaign` does; returns the results folder and whether a Ctrl-C
+/// per core; at most 1024), as `rlv-sim campaign` does; returns the results folder and whether a Ctrl-C
 /// stopped it (the runs done are written, the manifest says `complete: false`). The GIL is
 /// released while it runs.
 #[pyfunction]

@@ -555,5 +555,7 @@ def test_bad_campaign_arguments() -> None:
         rlvsim.campaign(CAMPAIGN, runs=0)
     with pytest.raises(ValueError, match="jobs"):
         rlvsim.campaign(CAMPAIGN, jobs=-1)
+    with pytest.raises(ValueError, match="1025 threads: give at most 1024"):
+        rlvsim.campaign(CAMPAIGN, jobs=1025, runs=1)
     with pytest.raises(ValueError):
         rlvsim.campaign(PAPER, runs=1)

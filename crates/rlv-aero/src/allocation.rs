@@ -149,7 +149,7 @@ const LIMIT_NAMES: [&str; 3] = [
 
 impl Allocator {
     /// Checks that every limit is an angle in (0, π/2] rad, naming the first that is not.
-    /// [`Allocator::allocate_at`] makes this check too (three comparisons), so that an allocator
+    /// [`Allocator::allocate_at`] makes this check too (a few comparisons), so that an allocator
     /// built by hand with a NaN or negative limit gives an error instead of a panic.
     pub fn check(&self) -> Result<(), AeroError> {
         for (k, &limit) in self.limits.iter().enumerate() {
