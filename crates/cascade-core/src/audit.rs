@@ -154,21 +154,28 @@ pub struct ProposalError {
     pub requirement: &'static str,
 }
 
-/// Checks a proposal's inputs, each (name, value, in range, requirement): the first that is not
-/// finite or not in range is the error.
-pub fn check_proposal_inputs(
-    inputs: &[(&str, f64, bool, &'static str)],
-) -> Result<(), ProposalError> {
-    for (name, value, ok, requirement) in inputs {
-        if !(*ok && value.is_finite()) {
-            return Err(ProposalError {
-                input: (*name).to_owned(),
-                value: *value,
-                requirement,
-            });
-        }
+/// A named value with whether it is in range and what the range is, for [`first_invalid`]:
+/// (name, value, in range, requirement).
+pub type NamedValue<'a> = (&'a str, f64, bool, &'static str);
+
+/// The first of `values` that is not finite or not in range (the gains' and the proposals'
+/// input checks).
+pub fn first_invalid<'a, 'b>(values: &'b [NamedValue<'a>]) -> Option<&'b NamedValue<'a>> {
+    values
+        .iter()
+        .find(|(_, value, ok, _)| !(*ok && value.is_finite()))
+}
+
+/// Checks a proposal's inputs: the first that is not finite or not in range is the error.
+pub fn check_proposal_inputs(inputs: &[NamedValue<'_>]) -> Result<(), ProposalError> {
+    match first_invalid(inputs) {
+        None => Ok(()),
+        Some(&(name, value, _, requirement)) => Err(ProposalError {
+            input: name.to_owned(),
+            value,
+            requirement,
+        }),
     }
-    Ok(())
 }
 
 /// The result of a gain proposal: the gains and what was changed.

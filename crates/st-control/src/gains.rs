@@ -2,7 +2,8 @@
 //! Theorems 2 and 4.
 
 use cascade_core::audit::{
-    check_proposal_inputs, Audit, Condition, Proposal, ProposalError, Relation,
+    check_proposal_inputs, first_invalid, Audit, Condition, NamedValue, Proposal, ProposalError,
+    Relation,
 };
 use cascade_core::Mat3;
 
@@ -141,17 +142,15 @@ impl ReachingGains {
     }
 }
 
-fn check_all(which: &str, checks: &[(&str, f64, bool, &'static str)]) -> Result<(), ControlError> {
-    for (name, value, ok, requirement) in checks {
-        if !(*ok && value.is_finite()) {
-            return Err(ControlError::Gain {
-                name: format!("{name} ({which})"),
-                value: *value,
-                requirement,
-            });
-        }
+fn check_all(which: &str, checks: &[NamedValue<'_>]) -> Result<(), ControlError> {
+    match first_invalid(checks) {
+        None => Ok(()),
+        Some(&(name, value, _, requirement)) => Err(ControlError::Gain {
+            name: format!("{name} ({which})"),
+            value,
+            requirement,
+        }),
     }
-    Ok(())
 }
 
 /// Which loop of the cascade a reaching law closes.
