@@ -314,7 +314,7 @@ pub enum InertiaError {
     #[error("entries must be finite")]
     NonFinite,
     /// The matrix is not positive definite.
-    #[error("the matrix [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]] with Ixx = {}, Iyy = {}, Izz = {} is not positive definite; moments of inertia must be positive and dominate the products", Num(*.ixx), Num(*.iyy), Num(*.izz))]
+    #[error("the matrix [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]] with Ixx = {}, Iyy = {}, Izz = {}, Ixy = {}, Ixz = {}, Iyz = {} is not positive definite (its smallest eigenvalue is {} in the file's unit); moments of inertia must be positive and dominate the products", Num(*.ixx), Num(*.iyy), Num(*.izz), Num(*.ixy), Num(*.ixz), Num(*.iyz), Num(*.smallest_eigenvalue))]
     NotPositiveDefinite {
         /// I_xx as given, in the file's unit.
         ixx: f64,
@@ -322,6 +322,14 @@ pub enum InertiaError {
         iyy: f64,
         /// I_zz as given.
         izz: f64,
+        /// I_xy as given (the matrix holds −I_xy).
+        ixy: f64,
+        /// I_xz as given.
+        ixz: f64,
+        /// I_yz as given.
+        iyz: f64,
+        /// The matrix's smallest eigenvalue, in the file's unit (zero or negative).
+        smallest_eigenvalue: f64,
     },
     /// The principal moments violate a triangle inequality.
     #[error("principal moments [{}, {}, {}] kg·m² violate the triangle inequality (no physical body has them)", Num(.principal[0]), Num(.principal[1]), Num(.principal[2]))]
@@ -351,6 +359,10 @@ pub fn inertia_matrix(i: &InertiaFile) -> Result<Mat3, InertiaError> {
             ixx: i.ixx,
             iyy: i.iyy,
             izz: i.izz,
+            ixy: i.ixy,
+            ixz: i.ixz,
+            iyz: i.iyz,
+            smallest_eigenvalue: m.symmetric_eigenvalues().min() / s,
         });
     }
     let eig = m.symmetric_eigenvalues();

@@ -126,6 +126,8 @@ fn invalid_vehicles_are_named_errors() {
     let cases = [
         ("ixx: 434270.0", "ixx: -434270.0", "inertia"),
         ("ixz: 17880.0", "ixz: 9000000.0", "positive definite"),
+        ("ixz: 17880.0", "ixz: 9000000.0", "Ixz = 9000000,"),
+        ("ixz: 17880.0", "ixz: 9000000.0", "smallest eigenvalue is -"),
         ("area_m2: 334.729", "area_m2: -1.0", "geometry.area_m2"),
         ("mass: 9375.0", "mass: -1.0", "`mass`"),
         ("damping: 0.02", "damping: 1.5", "modes.damping"),

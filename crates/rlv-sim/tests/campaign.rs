@@ -434,6 +434,7 @@ const MISTAKES: &[(&str, &str, &str)] = &[
     ],"#,
         "dispersions: [],",
     ),
+    ("empty only", r#"only: ["realistic-proposed"]"#, "only: []"),
 ];
 
 #[test]
@@ -480,6 +481,11 @@ fn bad_campaigns_name_the_field_and_the_fix() {
             "field `dispersions`",
             "is empty",
             "disperse at least one field",
+        ],
+        &[
+            "campaign.ron:11:",
+            "`only: []` selects no design",
+            "leave `only` out",
         ],
     ];
     for ((what, from, to), fragments) in MISTAKES.iter().zip(expected) {

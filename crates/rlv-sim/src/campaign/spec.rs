@@ -101,9 +101,27 @@ pub struct Dispersion {
     pub path: String,
     /// Its distribution.
     pub distribution: Distribution,
-    /// The designs (scenario names) it applies to; empty: every design.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    /// The designs (scenario names) it applies to; empty: every design. In a campaign file,
+    /// leaving `only` out means every design, and `only: []` is refused (it would select
+    /// none).
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "designs_named"
+    )]
     pub only: Vec<String>,
+}
+
+/// A dispersion's `only` as written: at least one design (an empty list is not "every
+/// design", which is written by leaving `only` out).
+fn designs_named<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<String>, D::Error> {
+    let names = Vec::<String>::deserialize(d)?;
+    if names.is_empty() {
+        return Err(serde::de::Error::custom(
+            "`only: []` selects no design: name the designs the dispersion applies to, or leave `only` out to apply it to every design",
+        ));
+    }
+    Ok(names)
 }
 
 /// A requirement on each run.
