@@ -232,6 +232,8 @@ const BENCH_END: &str = "<!-- campaign-bench:end -->";
 /// Run count of the benchmark (the target's); a tenth of it also runs, to show that memory
 /// does not grow with the run count.
 pub(crate) const BENCH_RUNS: u32 = 10_000;
+/// CPU a run may take for the target: 300 s on 2 cores over 10,000 runs.
+const TARGET_CPU_PER_RUN_S: f64 = 300.0 * 2.0 / 10_000.0;
 /// Run counts of the two callgrind campaigns whose difference gives the instructions per run.
 const INSTRUCTION_RUNS: [u32; 2] = [2, 6];
 
@@ -290,7 +292,7 @@ pub(crate) fn bench(root: &Path, target: &Path, write: bool, runs: u32) -> Resul
     let per_run = (counted[1] as f64 - counted[0] as f64)
         / f64::from(INSTRUCTION_RUNS[1] - INSTRUCTION_RUNS[0]);
     let samples = rlv_sim::Scenario::load(&scenario)?.samples() as f64;
-    let (mut wall_at_target, mut size_at_target) = (0.0, 0.0);
+    let (mut wall_at_target, mut size_at_target, mut cpu_per_run) = (0.0, 0.0, 0.0);
     for runs in [runs / 10, runs] {
         let mut c = base.clone();
         c.name = format!("bench-{runs}");
@@ -319,6 +321,7 @@ pub(crate) fn bench(root: &Path, target: &Path, write: bool, runs: u32) -> Resul
         ));
         wall_at_target = m.wall_s;
         size_at_target = size as f64;
+        cpu_per_run = m.cpu_s / f64::from(runs);
     }
     let report = format!(
         "The dispersions of `scenarios/campaigns/paper.ron` on `scenarios/paper.ron` alone (40 s at \
@@ -329,7 +332,14 @@ pub(crate) fn bench(root: &Path, target: &Path, write: bool, runs: u32) -> Resul
          thread, no kept trajectories, ({b} runs − {a} runs) / {d}): {per_run:.0} M, \
          {per_sample:.0} per sample (the loop, the coarse series, the metrics and each run's \
          scenario build). Instruction counts do not vary with the machine's load; CPU and wall \
-         times do.\n",
+         times do.\n\nThis host ran {rate:.1} G instructions per CPU second ({per_run:.0} M in \
+         {cpu_ms:.1} ms of CPU a run, at {runs} runs). 10,000 runs in 300 s on 2 cores allow at \
+         most {budget_ms:.0} ms of CPU a run, so at this count the time target holds on a host of \
+         at least {needed:.1} G instructions per CPU second.\n",
+        rate = per_run / cpu_per_run / 1e9,
+        cpu_ms = 1e3 * cpu_per_run,
+        budget_ms = 1e3 * TARGET_CPU_PER_RUN_S,
+        needed = per_run / TARGET_CPU_PER_RUN_S / 1e9,
         verdict = if runs < BENCH_RUNS {
             "not measured (fewer runs)"
         } else if wall_at_target < 300.0 {
