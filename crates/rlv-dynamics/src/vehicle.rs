@@ -254,17 +254,25 @@ impl Vehicle {
                 ),
             ));
         }
-        for m in &f.modes {
+        for (k, m) in f.modes.iter().enumerate() {
             if !(m.frequency_radps.is_finite() && m.frequency_radps > 0.0) {
                 return Err(bad(
                     "modes.frequency_radps",
-                    format!("{} must be finite and positive", Num(m.frequency_radps)),
+                    format!(
+                        "mode {} (modes[{k}]): {} must be finite and positive",
+                        k + 1,
+                        Num(m.frequency_radps)
+                    ),
                 ));
             }
             if !(m.damping.is_finite() && (0.0..1.0).contains(&m.damping)) {
                 return Err(bad(
                     "modes.damping",
-                    format!("{} must be in [0, 1)", Num(m.damping)),
+                    format!(
+                        "mode {} (modes[{k}]): {} must be in [0, 1)",
+                        k + 1,
+                        Num(m.damping)
+                    ),
                 ));
             }
         }

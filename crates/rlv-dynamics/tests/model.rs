@@ -132,6 +132,16 @@ fn invalid_vehicles_are_named_errors() {
         ("mass: 9375.0", "mass: -1.0", "`mass`"),
         ("damping: 0.02", "damping: 1.5", "modes.damping"),
         (
+            "53.92, damping: 0.02",
+            "53.92, damping: 1.5",
+            "mode 2 (modes[1]): 1.5 must be in [0, 1)",
+        ),
+        (
+            "frequency_radps: 109.1",
+            "frequency_radps: -1.0",
+            "mode 3 (modes[2]): -1 must be finite and positive",
+        ),
+        (
             "surface_limit_deg: 20.0",
             "surface_limit_deg: 0.0",
             "surface_limit_deg",
