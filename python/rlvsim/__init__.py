@@ -21,6 +21,7 @@ carrying what was computed.
 
 from __future__ import annotations
 
+import collections.abc
 import json
 import math
 import numbers
@@ -91,8 +92,31 @@ def _overrides(overrides: Overrides) -> List[Tuple[str, float]]:
             raise TypeError(f"overrides: a field path is text, got {path!r}")
         if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
             raise TypeError(f"overrides: `{path}` takes a number, got {value!r}")
-        pairs.append((path, float(value)))
+        pairs.append((path, _real(f"overrides: `{path}`", value, exact=True)))
     return pairs
+
+
+def _real(name: str, value: Any, exact: bool = False) -> float:
+    """``value`` as a float, or a ValueError naming ``name``: an integer too large for a double
+    (``OverflowError``), or, when ``exact``, one that a double cannot hold exactly (beyond 2⁵³:
+    a seed would be silently rounded to another one)."""
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ValueError(f"{name}: {value} is too large for a number of this field") from None
+    if exact and isinstance(value, (int, np.integer)) and int(x) != int(value):
+        raise ValueError(
+            f"{name}: the whole number {value} is beyond 2**53 and would be rounded to "
+            f"{int(x)}; give one of at most 2**53 = {2**53}"
+        )
+    return x
+
+
+def _flag(name: str, value: Any) -> bool:
+    """``value`` as a bool; a TypeError for anything but True or False (``"no"`` is true)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name}: expected True or False, got {value!r}")
+    return bool(value)
 
 
 class Condition:
@@ -174,7 +198,9 @@ def check(path: PathLike, overrides: Overrides = None, *, allow_large: bool = Fa
     write instead, and ``FileNotFoundError`` for a missing file. ``allow_large`` accepts a
     scenario above the size limits (samples, RK4 steps, output bytes).
     """
-    return CheckResult(_native.check(os.fspath(path), _overrides(overrides), bool(allow_large)))
+    return CheckResult(
+        _native.check(os.fspath(path), _overrides(overrides), _flag("allow_large", allow_large))
+    )
 
 
 class RunResult:
@@ -251,9 +277,15 @@ def run(
     instead (``completed`` false). A trajectory too large for memory raises ``MemoryError``
     before the run starts. The GIL is released while the run goes; Ctrl-C stops it at a whole
     sample and raises :class:`RunInterrupted` (a ``KeyboardInterrupt``, whatever
-    ``raise_on_stop``) with the run up to there.
+    ``raise_on_stop``) with the run up to there. Another exception that a signal handler of
+    the caller's raises while the run goes (``SystemExit`` from a SIGTERM handler, a
+    ``TimeoutError`` from a SIGALRM one) stops the run the same way and is raised as it is.
     """
-    raw = _native.run(os.fspath(path), _overrides(overrides), bool(trajectory), bool(allow_large))
+    keep = _flag("trajectory", trajectory)
+    raise_on_stop = _flag("raise_on_stop", raise_on_stop)
+    raw = _native.run(
+        os.fspath(path), _overrides(overrides), keep, _flag("allow_large", allow_large)
+    )
     result = RunResult(json.loads(raw["summary"]), raw["trajectory"])
     stop = result.stop
     if stop is not None and not result.completed:
@@ -264,7 +296,10 @@ def run(
 
 def _moment(u: Any) -> Tuple[float, float, float]:
     """``u`` as three floats: a sequence or array of three real numbers (not text)."""
-    if isinstance(u, (str, bytes, bytearray)) or not hasattr(u, "__len__"):
+    if (
+        isinstance(u, (str, bytes, bytearray, Mapping, collections.abc.Set))
+        or not hasattr(u, "__len__")
+    ):
         raise TypeError(f"u: expected three numbers (L, M, N in N·m), got {u!r}")
     if len(u) != 3:
         raise ValueError(f"u: expected three numbers (L, M, N in N·m), got {len(u)}")
@@ -272,7 +307,7 @@ def _moment(u: Any) -> Tuple[float, float, float]:
     for v in values:
         if isinstance(v, bool) or not isinstance(v, numbers.Real):
             raise TypeError(f"u: expected three numbers (L, M, N in N·m), got {v!r} in {u!r}")
-    return (float(values[0]), float(values[1]), float(values[2]))
+    return (_real("u", values[0]), _real("u", values[1]), _real("u", values[2]))
 
 
 class Simulation:
@@ -310,13 +345,22 @@ class Simulation:
                 f"controller: expected 'builtin' or 'external', got {controller!r}"
             )
         self._controller = controller
-        self._record = bool(record)
+        self._record = _flag("record", record)
         native, stop = _native.start_simulation(
-            os.fspath(path), _overrides(overrides), bool(record), bool(allow_large)
+            os.fspath(path), _overrides(overrides), self._record, _flag("allow_large", allow_large)
         )
         if native is None:
             raise stopped(json.loads(stop))
         self._native = native
+
+    def __copy__(self) -> "Simulation":
+        raise TypeError(
+            "a Simulation cannot be copied (the copy would share its native state): start "
+            "another Simulation from the scenario and step it to the same time"
+        )
+
+    def __deepcopy__(self, memo: Any) -> "Simulation":
+        return self.__copy__()
 
     def _after(self, status: str) -> str:
         if status == "stopped":
@@ -454,8 +498,22 @@ class CampaignResult:
     def __init__(self, directory: str, keep: Optional[tempfile.TemporaryDirectory] = None) -> None:
         self.dir = directory
         self._keep = keep
-        with open(os.path.join(directory, "manifest.json"), encoding="utf-8") as f:
-            self.manifest: Dict[str, Any] = json.load(f)
+        path = os.path.join(directory, "manifest.json")
+        with open(path, encoding="utf-8") as f:
+            try:
+                self.manifest: Dict[str, Any] = json.load(f)
+            except ValueError as e:
+                raise ValueError(f"{path}: not a campaign manifest ({e})") from None
+        missing = [
+            k
+            for k in ("campaign", "runs_done", "tallies")
+            if not isinstance(self.manifest, dict) or k not in self.manifest
+        ]
+        if missing:
+            raise ValueError(
+                f"{path}: not a campaign manifest (no {', '.join(missing)}): give the folder "
+                "`rlv-sim campaign` or rlvsim.campaign wrote"
+            )
 
     @property
     def runs(self) -> Any:
@@ -492,7 +550,13 @@ def campaign(
     into ``out`` (a temporary folder, removed with the result, when omitted). Returns the
     :class:`CampaignResult`; its ``runs`` is the runs table. The GIL is released while it runs; Ctrl-C stops it between two chunks of runs and
     raises :class:`CampaignInterrupted` (a ``KeyboardInterrupt``) whose ``result`` holds the
-    runs done (``rlv-sim campaign resume`` runs the rest)."""
+    runs done (running the campaign again gives the same runs, the rest with them; ``rlv-sim
+    campaign resume`` is for sharded campaigns); once the last chunk has begun, the
+    campaign completes and is returned. Another exception that a signal handler raises stops
+    it the same way (the runs done are written) and is raised as it is. ``out`` is a new or
+    empty folder or an earlier campaign's results folder; one that holds a ``runs.csv`` or
+    ``manifest.json`` of no campaign is refused (``ValueError``), so nothing of the user's is
+    replaced."""
     for name, value, least in (("jobs", jobs, 0), ("runs", runs, 1)):
         if value is None and name == "runs":
             continue

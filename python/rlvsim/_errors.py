@@ -100,7 +100,8 @@ class CampaignInterrupted(KeyboardInterrupt):
 
     Attributes:
         result: the :class:`rlvsim.CampaignResult` of the runs done (written; its manifest says
-            ``complete: false``, and ``rlv-sim campaign resume`` runs the rest).
+            ``complete: false``; running the campaign again gives the same runs, the rest with
+            them).
     """
 
     def __init__(self, message: str, result: Optional[Any] = None) -> None:

@@ -27,7 +27,8 @@ use cascade_core::Vec3;
 use cascade_sim::{Commands, Flow, Probe, ProbeError, Record, Status};
 use numpy::PyArray1;
 use pyo3::exceptions::{
-    PyFileNotFoundError, PyMemoryError, PyOSError, PyPermissionError, PyRuntimeError, PyValueError,
+    PyFileNotFoundError, PyKeyboardInterrupt, PyMemoryError, PyOSError, PyPermissionError,
+    PyRuntimeError, PyValueError,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -35,6 +36,7 @@ use rlv_dynamics::state::NAMES;
 use rlv_dynamics::{RlvInput, State};
 use rlv_sim::campaign::{self, chain, Prepared};
 use rlv_sim::domain::{DomainPolicy, GridCount};
+use rlv_sim::files::FileError;
 use rlv_sim::metrics::{RlvMetrics, StopSummary};
 use rlv_sim::output::{MemoryRecorder, TrajectoryRow, COLUMNS, UNITS};
 use rlv_sim::scenario::FieldPath;
@@ -45,18 +47,34 @@ use serde::Serialize;
 /// read or written, `FileNotFoundError`, `PermissionError` or else `OSError`; `ValueError` for
 /// the rest.
 fn input_error(e: &(dyn Error + 'static)) -> PyErr {
+    error_of_kind(io_kind(e), chain(e))
+}
+
+/// The kind of the first operating-system error in `e`'s chain, if any (a [`FileError::Io`]
+/// holds its own as a field, not as a source).
+fn io_kind(e: &(dyn Error + 'static)) -> Option<std::io::ErrorKind> {
     let mut cause: Option<&(dyn Error + 'static)> = Some(e);
     while let Some(c) = cause {
         if let Some(io) = c.downcast_ref::<std::io::Error>() {
-            return match io.kind() {
-                std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(chain(e)),
-                std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(chain(e)),
-                _ => PyOSError::new_err(chain(e)),
-            };
+            return Some(io.kind());
+        }
+        if let Some(FileError::Io { error, .. }) = c.downcast_ref::<FileError>() {
+            return Some(error.kind());
         }
         cause = c.source();
     }
-    PyValueError::new_err(chain(e))
+    None
+}
+
+/// `FileNotFoundError`, `PermissionError` or `OSError` for an operating-system error of
+/// `kind`, `ValueError` for none.
+fn error_of_kind(kind: Option<std::io::ErrorKind>, message: String) -> PyErr {
+    match kind {
+        Some(std::io::ErrorKind::NotFound) => PyFileNotFoundError::new_err(message),
+        Some(std::io::ErrorKind::PermissionDenied) => PyPermissionError::new_err(message),
+        Some(_) => PyOSError::new_err(message),
+        None => PyValueError::new_err(message),
+    }
 }
 
 /// The `MemoryError` for a trajectory of `rows` rows that does not fit in memory, naming the
@@ -102,12 +120,12 @@ const STEP_CHUNK: u64 = 1000;
 /// Runs `work` on a thread of its own while the calling thread waits for it without the GIL
 /// and, every [`SIGNAL_POLL`], lets Python's signal handlers run: a Ctrl-C (or another handler
 /// that raises) sets `interrupt`, which `work` watches to stop at its next whole sample or run.
-/// Returns what `work` returned and whether it was interrupted.
+/// Returns what `work` returned and the exception a signal handler raised, if one did.
 fn interruptible<T: Send>(
     py: Python<'_>,
     interrupt: &AtomicBool,
     work: impl FnOnce() -> T + Send,
-) -> PyResult<(T, bool)> {
+) -> PyResult<(T, Option<PyErr>)> {
     let waiting = std::thread::current();
     std::thread::scope(|s| {
         let worker = s.spawn(move || {
@@ -115,12 +133,14 @@ fn interruptible<T: Send>(
             waiting.unpark();
             out
         });
-        let mut interrupted = false;
+        let mut signal = None;
         while !worker.is_finished() {
             py.detach(|| std::thread::park_timeout(SIGNAL_POLL));
-            if !interrupted && !worker.is_finished() && py.check_signals().is_err() {
-                interrupt.store(true, Ordering::Relaxed);
-                interrupted = true;
+            if signal.is_none() && !worker.is_finished() {
+                if let Err(e) = py.check_signals() {
+                    interrupt.store(true, Ordering::Relaxed);
+                    signal = Some(e);
+                }
             }
         }
         let out = worker.join().map_err(|_| {
@@ -129,8 +149,19 @@ fn interruptible<T: Send>(
                  scenario file",
             )
         })?;
-        Ok((out, interrupted))
+        Ok((out, signal))
     })
+}
+
+/// The exception a signal handler raised while the work ran, if it is not the
+/// `KeyboardInterrupt` of Ctrl-C (which the callers turn into their own interrupted result):
+/// a handler's `SystemExit` or `TimeoutError` goes to the caller as the handler meant it.
+fn handler_error(py: Python<'_>, signal: Option<PyErr>) -> PyResult<bool> {
+    match signal {
+        Some(e) if !e.is_instance_of::<PyKeyboardInterrupt>(py) => Err(e),
+        Some(_) => Ok(true),
+        None => Ok(false),
+    }
 }
 
 /// Ends a run at the sample where `interrupt` is first seen set ([`Flow::Interrupt`]), after
@@ -147,11 +178,13 @@ impl Probe<State, RlvInput> for Watch<'_> {
     }
 }
 
-/// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do.
+/// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do;
+/// the output limit counts the trajectory only when one is kept (`trajectory`).
 fn load(
     path: &Path,
     overrides: &[(String, f64)],
     allow_large: bool,
+    trajectory: bool,
 ) -> PyResult<(Scenario, Built)> {
     let file = path.display().to_string();
     let mut scenario = Scenario::load(path).map_err(|e| input_error(&e))?;
@@ -170,8 +203,12 @@ fn load(
     let built = scenario
         .build(&file, path.parent().unwrap_or(Path::new(".")))
         .map_err(|e| input_error(&e))?;
-    budget::estimate(&scenario, &built)
-        .check(&scenario, &file, allow_large)
+    let cost = budget::estimate(&scenario, &built);
+    let cost = match trajectory {
+        true => cost,
+        false => cost.without_trajectory(),
+    };
+    cost.check_as(&scenario, &file, allow_large, "allow_large=True")
         .map_err(|e| input_error(&e))?;
     Ok((scenario, built))
 }
@@ -222,7 +259,7 @@ fn run<'py>(
     trajectory: bool,
     allow_large: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (scenario, built) = load(&path, &overrides, allow_large)?;
+    let (scenario, built) = load(&path, &overrides, allow_large, trajectory)?;
     let (kept, cols) = match trajectory {
         true => {
             let rows = logged_rows(&built);
@@ -233,7 +270,7 @@ fn run<'py>(
         false => (Vec::new(), Vec::new()),
     };
     let interrupt = AtomicBool::new(false);
-    let ((mut report, rows, wall), _) = interruptible(py, &interrupt, || {
+    let ((mut report, rows, wall), signal) = interruptible(py, &interrupt, || {
         let t0 = Instant::now();
         let mut recorder = MemoryRecorder::new(&built.plant);
         recorder.rows = kept;
@@ -245,6 +282,7 @@ fn run<'py>(
         };
         (report, recorder.rows, t0.elapsed().as_secs_f64())
     })?;
+    handler_error(py, signal)?;
     let performance = &mut report.summary.performance;
     performance.wall_time_s = wall;
     performance.real_time_factor = report.summary.simulated_time_s / wall.max(1e-9);
@@ -268,7 +306,8 @@ fn check<'py>(
     overrides: Vec<(String, f64)>,
     allow_large: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let text = rlv_sim::files::read_text(&path).map_err(|e| input_error(&e))?;
+    let text = rlv_sim::files::read_text(&path)
+        .map_err(|e| error_of_kind(io_kind(&e), format!("{}: {}", path.display(), chain(&e))))?;
     if campaign::is_campaign_text(&text) {
         if !overrides.is_empty() {
             return Err(PyValueError::new_err(format!(
@@ -278,7 +317,7 @@ fn check<'py>(
         }
         return check_campaign(py, &path);
     }
-    let (s, b) = load(&path, &overrides, allow_large)?;
+    let (s, b) = load(&path, &overrides, allow_large, true)?;
     let out = PyDict::new(py);
     out.set_item("kind", "scenario")?;
     out.set_item("file", path.display().to_string())?;
@@ -368,8 +407,9 @@ fn check_campaign<'py>(py: Python<'py>, path: &Path) -> PyResult<Bound<'py, PyDi
 
 /// Runs a campaign file (its first `runs` runs, or all) into `out` on `jobs` threads (0: one
 /// per core; at most 1024), as `rlv-sim campaign` does; returns the results folder and whether a Ctrl-C
-/// stopped it (the runs done are written, the manifest says `complete: false`). The GIL is
-/// released while it runs.
+/// stopped it (the runs done are written, the manifest says `complete: false`; a Ctrl-C after
+/// the last chunk began stops nothing). Another exception from a signal handler stops it the
+/// same way and is raised. The GIL is released while it runs.
 #[pyfunction]
 #[pyo3(signature = (path, out, jobs = 0, runs = None))]
 fn run_campaign(
@@ -382,7 +422,7 @@ fn run_campaign(
     let p = Prepared::load(&path).map_err(|e| input_error(&e))?;
     let file = path.display().to_string();
     let interrupt = AtomicBool::new(false);
-    let (outcome, interrupted) = interruptible(py, &interrupt, || {
+    let (outcome, signal) = interruptible(py, &interrupt, || {
         campaign::run_campaign(
             &p,
             &file,
@@ -397,6 +437,8 @@ fn run_campaign(
         )
     })?;
     let outcome = outcome.map_err(|e| input_error(&e))?;
+    // A Ctrl-C that came after the last chunk began stopped nothing: the campaign is complete.
+    let interrupted = handler_error(py, signal)? && !outcome.manifest.complete;
     Ok((outcome.dir.display().to_string(), interrupted))
 }
 
@@ -634,7 +676,7 @@ fn start_simulation(
     record: bool,
     allow_large: bool,
 ) -> PyResult<(Option<NativeSimulation>, Option<String>)> {
-    let (scenario, built) = load(&path, &overrides, allow_large)?;
+    let (scenario, built) = load(&path, &overrides, allow_large, record)?;
     let metrics = metrics_for(&scenario, &built);
     let grid = GridCount::new(&built.plant);
     let log_every = u64::from(built.log_every.max(1));

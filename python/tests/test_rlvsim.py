@@ -8,10 +8,12 @@ that need it are skipped without it).
 from __future__ import annotations
 
 import _thread
+import copy
 import json
 import math
 import os
 import pickle
+import signal
 import subprocess
 import sys
 import threading
@@ -349,7 +351,10 @@ def test_bad_stepping_arguments_are_value_errors() -> None:
     assert sim.sample_index == 0 and ext.sample_index == 0
 
 
-@pytest.mark.parametrize("u", ["123", b"\x01\x02\x03", iter((1.0, 2.0, 3.0)), (1.0, "2", 3.0), 5.0])
+@pytest.mark.parametrize(
+    "u",
+    ["123", b"\x01\x02\x03", iter((1.0, 2.0, 3.0)), (1.0, "2", 3.0), 5.0, {5.0: 1, 6.0: 2, 7.0: 3}, {3e5, 1e5, 2e5}],
+)
 def test_a_moment_command_that_is_not_three_numbers_is_a_type_error(u: object) -> None:
     ext = rlvsim.Simulation(PAPER, controller="external")
     with pytest.raises(TypeError, match="u:"):
@@ -559,3 +564,154 @@ def test_bad_campaign_arguments() -> None:
         rlvsim.campaign(CAMPAIGN, jobs=1025, runs=1)
     with pytest.raises(ValueError):
         rlvsim.campaign(PAPER, runs=1)
+
+
+# --- values Python holds that a double or a flag does not -------------------------------------
+
+
+def test_numbers_that_do_not_fit_are_value_errors_naming_the_field() -> None:
+    with pytest.raises(ValueError, match=r"`initial.beta_deg`: .* too large"):
+        rlvsim.run(PAPER, {"initial.beta_deg": 10**400})
+    # A seed beyond 2**53 would be rounded to another seed, silently.
+    with pytest.raises(ValueError, match=r"`devices.seed`: .*2\*\*53"):
+        rlvsim.check(PAPER, {"devices.seed": 2**53 + 1})
+    rlvsim.check(PAPER, {"devices.seed": 2**53})
+    ext = rlvsim.Simulation(PAPER, controller="external")
+    with pytest.raises(ValueError, match="u: .*too large"):
+        ext.step(u=[10**400, 0, 0])
+    assert ext.sample_index == 0
+
+
+def test_flags_take_true_or_false_only() -> None:
+    for call in (
+        lambda: rlvsim.run(PAPER, SHORT, trajectory="no"),  # type: ignore[arg-type]
+        lambda: rlvsim.run(PAPER, SHORT, raise_on_stop="False"),  # type: ignore[arg-type]
+        lambda: rlvsim.check(PAPER, allow_large=1),  # type: ignore[arg-type]
+        lambda: rlvsim.Simulation(PAPER, record="yes"),  # type: ignore[arg-type]
+    ):
+        with pytest.raises(TypeError, match="expected True or False"):
+            call()
+    assert rlvsim.run(PAPER, SHORT, trajectory=np.bool_(False)).trajectory is None
+
+
+def test_a_simulation_is_not_copied() -> None:
+    sim = rlvsim.Simulation(PAPER)
+    for f in (copy.copy, copy.deepcopy):
+        with pytest.raises(TypeError, match="cannot be copied"):
+            f(sim)
+    assert sim.step() == "running" and sim.sample_index == 1
+
+
+def test_the_output_limit_counts_only_a_kept_trajectory() -> None:
+    long = {"duration_s": 3000.0, "log_every": 1}
+    with pytest.raises(ValueError, match=r"log_every.*allow_large=True") as e:
+        rlvsim.check(PAPER, long)
+    assert "--allow-large" not in str(e.value)
+    with pytest.raises(ValueError, match="allow_large=True"):
+        rlvsim.Simulation(PAPER, long, record=True)
+    # Without a trajectory the same run is inside the limits (it is built, not run, here).
+    sim = rlvsim.Simulation(PAPER, long, record=False)
+    assert sim.sample_index == 0
+
+
+def test_missing_files_are_file_not_found_naming_the_file(tmp_path: Path) -> None:
+    absent = tmp_path / "absent.ron"
+    with pytest.raises(FileNotFoundError, match="absent.ron"):
+        rlvsim.check(absent)
+    with pytest.raises(FileNotFoundError, match="absent.ron"):
+        rlvsim.campaign(absent, tmp_path / "out")
+    with pytest.raises(ValueError, match="directory"):
+        rlvsim.check(tmp_path)
+    vehicle = PAPER.read_text(encoding="utf-8").replace(
+        "    initial:", '    vehicle: File("gone.vehicle.ron"),\n    initial:', 1
+    )
+    scenario = write(tmp_path, "s.ron", vehicle)
+    with pytest.raises(FileNotFoundError, match="gone.vehicle.ron"):
+        rlvsim.run(scenario)
+
+
+def test_a_folder_of_someone_elses_files_is_not_overwritten(tmp_path: Path) -> None:
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "runs.csv").write_text("my,own\n", encoding="utf-8")
+    with pytest.raises(ValueError, match="no campaign manifest.json"):
+        rlvsim.campaign(CAMPAIGN, mine, runs=1)
+    assert (mine / "runs.csv").read_text(encoding="utf-8") == "my,own\n"
+    with pytest.raises(ValueError, match="empty path"):
+        rlvsim.campaign(CAMPAIGN, "", runs=1)
+    (tmp_path / "notes").mkdir()
+    (tmp_path / "notes" / "manifest.json").write_text("{}", encoding="utf-8")
+    with pytest.raises(ValueError, match="not a campaign manifest"):
+        rlvsim.CampaignResult(str(tmp_path / "notes"))
+
+
+# --- a signal handler of the caller's ---------------------------------------------------------
+
+
+@pytest.fixture
+def alarm_raises():
+    """A SIGALRM handler that raises TimeoutError("deadline"), armed `seconds` from now."""
+
+    def handler(signum, frame):
+        raise TimeoutError("deadline")
+
+    old = signal.signal(signal.SIGALRM, handler)
+
+    def arm(seconds: float) -> None:
+        signal.setitimer(signal.ITIMER_REAL, seconds)
+
+    yield arm
+    signal.setitimer(signal.ITIMER_REAL, 0)
+    signal.signal(signal.SIGALRM, old)
+
+
+def test_a_signal_handlers_exception_reaches_the_caller(tmp_path: Path, alarm_raises) -> None:
+    alarm_raises(0.2)
+    with pytest.raises(TimeoutError, match="deadline"):
+        rlvsim.run(PAPER, LONG)
+    short = PAPER.read_text(encoding="utf-8").replace("duration_s: 40.0", "duration_s: 0.5")
+    scenario = write(tmp_path, "short.ron", short)
+    campaign_file = write(
+        tmp_path,
+        "many.ron",
+        f"""Campaign(
+    name: "many-short",
+    scenarios: ["{scenario.name}"],
+    runs: 100000,
+    seed: 1,
+    dispersions: [
+        (name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+    ],
+    requirements: [Completes(name: "no departure")],
+)""",
+    )
+    alarm_raises(1.0)
+    with pytest.raises(TimeoutError, match="deadline"):
+        rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2)
+    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text(encoding="utf-8"))
+    assert not manifest["complete"] and 0 < manifest["runs_done"] < 100_000
+
+
+def test_ctrl_c_once_every_run_has_begun_returns_the_complete_campaign(tmp_path: Path, ctrl_c_after) -> None:
+    pytest.importorskip("pyarrow")
+    # One chunk (20 runs of 200 s): the interrupt comes while it runs, and stops nothing.
+    slow = PAPER.read_text(encoding="utf-8").replace("duration_s: 40.0", "duration_s: 200.0")
+    scenario = write(tmp_path, "slow.ron", slow)
+    campaign_file = write(
+        tmp_path,
+        "one-chunk.ron",
+        f"""Campaign(
+    name: "one-chunk",
+    scenarios: ["{scenario.name}"],
+    runs: 20,
+    seed: 1,
+    dispersions: [
+        (name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+    ],
+    requirements: [Completes(name: "no departure")],
+)""",
+    )
+    ctrl_c_after(0.5)
+    result = rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2)
+    assert result.manifest["complete"] and result.manifest["runs_done"] == 20
+    assert result.runs.num_rows == 20

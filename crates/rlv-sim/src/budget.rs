@@ -134,6 +134,18 @@ impl Budget {
         file: &str,
         allow_large: bool,
     ) -> Result<(), ScenarioError> {
+        self.check_as(scenario, file, allow_large, "`--allow-large`")
+    }
+
+    /// [`Self::check`] for a caller whose way to allow large runs is `how` (the Python
+    /// package's `allow_large=True`), which the error names instead of the command's flag.
+    pub fn check_as(
+        &self,
+        scenario: &Scenario,
+        file: &str,
+        allow_large: bool,
+        how: &str,
+    ) -> Result<(), ScenarioError> {
         if allow_large {
             return Ok(());
         }
@@ -142,8 +154,19 @@ impl Budget {
             Some((field, problem)) => Err(ScenarioError::Invalid {
                 file: file.to_owned(),
                 field,
-                problem: format!("{problem}, or allow large runs (`--allow-large`)"),
+                problem: format!("{problem}, or allow large runs ({how})"),
             }),
+        }
+    }
+
+    /// The budget of the same run that writes no trajectory (`rlv-sim run --format none`, the
+    /// Python package's `trajectory=False`): no rows, no bytes of output, so the output limit
+    /// does not refuse it.
+    pub fn without_trajectory(self) -> Self {
+        Self {
+            output_rows: 0,
+            output_bytes: 0,
+            ..self
         }
     }
 

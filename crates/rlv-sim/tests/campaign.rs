@@ -72,7 +72,11 @@ fn read(path: &Path) -> Vec<u8> {
 fn a_campaign_is_the_same_bytes_on_one_or_two_threads_and_a_prefix_is_the_same_runs() {
     let d = setup("jobs", CAMPAIGN);
     // A trajectory kept by an earlier campaign in the same folder is removed.
-    std::fs::create_dir_all(d.join("one/trajectories")).unwrap();
+    let (c0, o0, e0) = rlv_sim(
+        &d,
+        &["campaign", "campaign.ron", "--out", "one", "--runs", "2"],
+    );
+    assert_eq!(c0, 0, "{o0}{e0}");
     std::fs::write(d.join("one/trajectories/old-run000099.parquet"), b"stale").unwrap();
     let (c1, o1, e1) = rlv_sim(
         &d,
@@ -550,6 +554,68 @@ fn thread_counts_out_of_range_are_refused_before_anything_is_written() {
     .to_string();
     assert!(e.contains("give at most 1024"), "{e}");
     assert!(!d.join("y").exists(), "a refused campaign wrote results");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_folder_that_holds_files_of_no_campaign_is_not_overwritten() {
+    let d = setup("foreign", CAMPAIGN);
+    let run = |out: &str| {
+        rlv_sim(
+            &d,
+            &["campaign", "campaign.ron", "--out", out, "--runs", "2"],
+        )
+    };
+    // A user's own runs.csv, and a kept trajectory of no campaign: refused, left as they were.
+    for (file, text) in [
+        ("mine/runs.csv", "my,own\n1,2\n"),
+        ("theirs/trajectories/run.parquet", "not ours"),
+    ] {
+        let path = d.join(file);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, text).unwrap();
+        let folder = file.split('/').next().unwrap();
+        let (c, _, e) = run(folder);
+        assert_eq!(c, 2, "{file}: {e}");
+        assert!(e.contains("no campaign manifest.json"), "{file}: {e}");
+        assert!(e.contains("give a new or empty folder"), "{file}: {e}");
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            text,
+            "{file} was changed"
+        );
+        assert!(!d.join(folder).join("manifest.json").exists());
+    }
+    // An empty path (the command line refuses it before; the library is called with it from
+    // Python).
+    let p = rlv_sim::campaign::Prepared::load(&d.join("campaign.ron")).unwrap();
+    let options = rlv_sim::campaign::Options {
+        runs: Some(1),
+        jobs: 1,
+        shard: None,
+    };
+    let e = rlv_sim::campaign::run_campaign(
+        &p,
+        "campaign.ron",
+        Path::new(""),
+        options,
+        &mut |_| {},
+        &|| false,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("empty path"), "{e}");
+    // A new folder, a campaign's own results again, and a folder of other files are accepted;
+    // the other files stay.
+    let (c, _, e) = run("ok");
+    assert_eq!(c, 0, "{e}");
+    std::fs::write(d.join("ok/notes.txt"), "keep").unwrap();
+    let (c, _, e) = run("ok");
+    assert_eq!(c, 0, "a campaign's own folder: {e}");
+    assert_eq!(
+        std::fs::read_to_string(d.join("ok/notes.txt")).unwrap(),
+        "keep"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -126,6 +126,47 @@ fn shipped_scenarios_are_inside_the_limits() {
         .is_ok());
 }
 
+/// A run over the output limit only by its trajectory is refused when it writes one and
+/// accepted when it does not (`--format none`, Python's `trajectory=False`); the error names
+/// the caller's own way to allow it.
+#[test]
+fn the_output_limit_counts_a_trajectory_only_when_one_is_written() {
+    let text = std::fs::read_to_string(root().join("scenarios/paper.ron"))
+        .unwrap()
+        .replace("duration_s: 40.0", "duration_s: 3000.0")
+        .replace("log_every: 10", "log_every: 1");
+    let s = Scenario::from_ron("long.ron", &text).unwrap();
+    let b = s.build("long.ron", &root().join("scenarios")).unwrap();
+    let cost = budget::estimate(&s, &b);
+    let e = cost.check(&s, "long.ron", false).unwrap_err().to_string();
+    assert!(
+        e.contains("log_every") && e.contains("(`--allow-large`)"),
+        "{e}"
+    );
+    let e = cost
+        .check_as(&s, "long.ron", false, "allow_large=True")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("(allow_large=True)") && !e.contains("--allow-large"),
+        "{e}"
+    );
+    let quiet = cost.without_trajectory();
+    assert_eq!((quiet.output_rows, quiet.output_bytes), (0, 0));
+    assert_eq!(quiet.samples, cost.samples);
+    assert!(quiet.check(&s, "long.ron", false).is_ok());
+    // The other limits still hold without a trajectory.
+    let longer = text.replace("duration_s: 3000.0", "duration_s: 20000.0");
+    let s = Scenario::from_ron("longer.ron", &longer).unwrap();
+    let b = s.build("longer.ron", &root().join("scenarios")).unwrap();
+    let e = budget::estimate(&s, &b)
+        .without_trajectory()
+        .check(&s, "longer.ron", false)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("duration_s") && e.contains("samples"), "{e}");
+}
+
 /// The estimate of the paper's run, field by field.
 #[test]
 fn the_estimate_counts_samples_steps_rows_and_bytes() {

@@ -543,7 +543,18 @@ fn causes_are_not_repeated() {
     );
     std::fs::write(&p, t).unwrap();
     let e = Scenario::load_and_build(&p).err().unwrap();
-    assert!(matches!(e, ScenarioError::Vehicle { .. }), "{e}");
+    // An input error with the operating system's own error as its cause, as for the aero file.
+    assert!(
+        matches!(
+            &e,
+            ScenarioError::Input {
+                field: Some("vehicle"),
+                source: rlv_sim::files::FileError::Io { error, .. },
+                ..
+            } if error.kind() == std::io::ErrorKind::NotFound
+        ),
+        "{e:?}"
+    );
     let full = chain(&e);
     assert!(
         full.contains("field `vehicle`") && full.contains("gone.vehicle.ron"),

@@ -429,14 +429,10 @@ pub(crate) fn fresh_results_folder(out: &Path) -> Result<(), CampaignError> {
         let path = path.display().to_string();
         move |source| CampaignError::Io { path, what, source }
     };
+    not_someone_elses(out)?;
     std::fs::create_dir_all(out.join("trajectories"))
         .map_err(io(out, "creating the results folder"))?;
-    for stale in [
-        "runs.csv",
-        "runs.parquet",
-        "series.parquet",
-        "manifest.json",
-    ] {
+    for stale in RESULT_FILES {
         crate::files::remove_stale(&out.join(stale))
             .map_err(io(out, "removing an earlier result"))?;
     }
@@ -449,6 +445,54 @@ pub(crate) fn fresh_results_folder(out: &Path) -> Result<(), CampaignError> {
             .path();
         if path.extension().is_some_and(|e| e == "parquet") {
             crate::files::remove_stale(&path).map_err(io(&path, "removing an earlier result"))?;
+        }
+    }
+    Ok(())
+}
+
+/// The files a campaign writes at the top of its results folder (and replaces there).
+const RESULT_FILES: [&str; 4] = [
+    "runs.csv",
+    "runs.parquet",
+    "series.parquet",
+    "manifest.json",
+];
+
+/// Refuses a results folder that is not one: an empty path, or a folder that holds files a
+/// campaign would replace (`runs.csv`, `trajectories/*.parquet`, …) but no campaign
+/// `manifest.json` of this version, so that `--out .` in a folder of the user's own
+/// `runs.csv` does not delete it. A new or empty folder, a campaign's own results and a
+/// folder of shards (whose files are in subfolders) are accepted.
+fn not_someone_elses(out: &Path) -> Result<(), CampaignError> {
+    let refuse = |problem: String| CampaignError::Results {
+        path: out.display().to_string(),
+        problem,
+    };
+    if out.as_os_str().is_empty() {
+        return Err(refuse(
+            "the results folder is an empty path: give a new or empty folder".into(),
+        ));
+    }
+    if !out.join("manifest.json").exists() || read_manifest(out).is_err() {
+        let mut found: Vec<String> = RESULT_FILES
+            .iter()
+            .filter(|f| out.join(f).exists())
+            .map(|f| f.to_string())
+            .collect();
+        if let Ok(entries) = std::fs::read_dir(out.join("trajectories")) {
+            let parquet = entries
+                .flatten()
+                .filter(|e| e.path().extension().is_some_and(|x| x == "parquet"))
+                .count();
+            if parquet > 0 {
+                found.push(format!("trajectories/ ({parquet} .parquet files)"));
+            }
+        }
+        if !found.is_empty() {
+            return Err(refuse(format!(
+                "holds {} but no campaign manifest.json of this version, so it is not a campaign's results folder and a campaign here would replace them: give a new or empty folder, or remove them (an unfinished campaign's files included)",
+                found.join(", ")
+            )));
         }
     }
     Ok(())

@@ -178,15 +178,17 @@ impl Scenario {
         match &self.vehicle {
             VehicleSource::WingedCone => Vehicle::winged_cone(),
             VehicleSource::File(p) => {
-                let (path, text) = input(file, "vehicle", &base.join(p))?;
-                match text {
-                    Ok(text) => Vehicle::from_ron(&path, &text),
-                    Err(e) => Err(rlv_dynamics::DynamicsError::Vehicle {
-                        file: path,
-                        field: "(file)",
-                        problem: format!("cannot read: {e}"),
-                    }),
-                }
+                let path = base.join(p);
+                // A file that cannot be read is an input error with the operating system's
+                // cause (a missing file is `FileNotFoundError` in Python), as for the aero file.
+                let text =
+                    crate::files::read_text(&path).map_err(|source| ScenarioError::Input {
+                        file: file.to_owned(),
+                        field: Some("vehicle"),
+                        path: path.display().to_string(),
+                        source,
+                    })?;
+                Vehicle::from_ron(&path.display().to_string(), &text)
             }
         }
         .map_err(|source| ScenarioError::Vehicle {

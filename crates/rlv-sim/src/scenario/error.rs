@@ -16,8 +16,9 @@ pub enum ScenarioError {
         /// Cause.
         source: std::io::Error,
     },
-    /// An input file (the scenario, or the vehicle or aero file it names) is not a regular
-    /// file, is larger than [`crate::files::MAX_INPUT_BYTES`], or is not UTF-8 text.
+    /// An input file (the scenario, or the vehicle or aero file it names) cannot be read, is
+    /// not a regular file, is larger than [`crate::files::MAX_INPUT_BYTES`], or is not UTF-8
+    /// text.
     #[error("{file}: {}", input_context(.field, .path))]
     Input {
         /// The scenario file.

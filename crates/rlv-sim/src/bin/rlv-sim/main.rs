@@ -521,7 +521,12 @@ fn run(
     console: &mut Console,
 ) -> Result<u8> {
     let (s, b) = load(path)?;
-    budget::estimate(&s, &b).check(&s, &path.display().to_string(), allow_large)?;
+    let cost = budget::estimate(&s, &b);
+    let cost = match format {
+        Format::None => cost.without_trajectory(),
+        _ => cost,
+    };
+    cost.check(&s, &path.display().to_string(), allow_large)?;
     let outputs = Outputs::prepare(out, format)?;
     let recorders = outputs.recorders(&b, &s.name)?;
     let interrupts = Interrupts::register().context("catching SIGINT and SIGTERM")?;
