@@ -489,6 +489,25 @@ fn fields_that_do_not_fit_together_name_the_field_and_the_fix() {
             "initial.rates_degps",
             "rate q = 1e308 deg/s: give body rates within ±3600 deg/s",
         ),
+        // Angles taken modulo 360° that are no angle once wrapped.
+        (
+            "bank_deg: -5.46",
+            "bank_deg: 1e19",
+            "initial.bank_deg",
+            "1e19° is more than ten turns: give the angle within ±3600°",
+        ),
+        (
+            "heading_deg: 0.0",
+            "heading_deg: -3600.5",
+            "initial.heading_deg",
+            "give the angle within ±3600°",
+        ),
+        (
+            "mean_deg: (5.0, 0.0, -5.0)",
+            "mean_deg: (5.0, 0.0, 1e308)",
+            "commands.mean_deg[2]",
+            "more than ten turns",
+        ),
     ];
     for (from, to, expected, fix) in cases {
         let s = Scenario::from_ron("x.ron", &text("paper.ron").replacen(from, to, 1)).unwrap();

@@ -432,7 +432,8 @@ impl Scenario {
     fn initial_state(&self, file: &str, notes: &mut Vec<String>) -> Result<State, ScenarioError> {
         let i = &self.initial;
         let r = |d: f64| d.to_radians();
-        let mut wrapped = |field: &str, d: f64| {
+        let mut wrapped = |field: &'static str, d: f64| {
+            turns_checked(file, field, d)?;
             let w = wrap_deg(d);
             if w != d {
                 notes.push(format!(
@@ -441,18 +442,18 @@ impl Scenario {
                     short(w)
                 ));
             }
-            w.to_radians()
+            Ok::<f64, ScenarioError>(w.to_radians())
         };
         let mut x = State::zeros();
         x[idx::H] = i.altitude_m.get();
         x[idx::V] = i.velocity_mps.get();
         x[idx::GAMMA] = r(i.flight_path_deg.get());
-        x[idx::CHI] = wrapped("initial.heading_deg", i.heading_deg.get());
+        x[idx::CHI] = wrapped("initial.heading_deg", i.heading_deg.get())?;
         x[idx::LAT] = r(i.latitude_deg.get());
-        x[idx::LON] = wrapped("initial.longitude_deg", i.longitude_deg.get());
+        x[idx::LON] = wrapped("initial.longitude_deg", i.longitude_deg.get())?;
         x[idx::ALPHA] = r(i.alpha_deg.get());
         x[idx::BETA] = r(i.beta_deg.get());
-        x[idx::MU] = wrapped("initial.bank_deg", i.bank_deg.get());
+        x[idx::MU] = wrapped("initial.bank_deg", i.bank_deg.get())?;
         // Beyond ten turns a second no attitude loop is flying the vehicle, and the products of
         // such rates overflow the controller's terms at the first sample.
         const RATE_LIMIT_DEGPS: f64 = 3600.0;
@@ -530,6 +531,7 @@ impl Scenario {
                 ),
             ));
         }
+        turns_checked(file, "commands.mean_deg[2]", mean[2])?;
         let w = wrap_deg(mean[2]);
         if w != mean[2] {
             notes.push(format!(
@@ -783,6 +785,25 @@ fn input(
             source,
         }),
     }
+}
+
+/// The most an angle that is taken modulo 360° may be (ten turns): beyond it the number is a
+/// slip (1e19° is a bank of −80° once wrapped, and a different one for the next bit).
+const MAX_WRAPPED_DEG: f64 = 3600.0;
+
+/// Refuses an angle at `field` beyond [`MAX_WRAPPED_DEG`].
+fn turns_checked(file: &str, field: &'static str, deg: f64) -> Result<(), ScenarioError> {
+    if deg.abs() <= MAX_WRAPPED_DEG {
+        return Ok(());
+    }
+    Err(invalid(
+        file,
+        field,
+        format!(
+            "{}° is more than ten turns: give the angle within ±{MAX_WRAPPED_DEG}° (it is taken modulo 360°)",
+            short(deg)
+        ),
+    ))
 }
 
 /// A value that does not fit with the others, at `field`.
