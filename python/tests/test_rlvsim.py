@@ -43,6 +43,29 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
     return p
 
 
+def beta_campaign(tmp_path: Path, name: str, duration_s: float, runs: int) -> Path:
+    """A campaign file `name`.ron of `runs` runs of the paper's case shortened or lengthened to
+    `duration_s`, its initial β dispersed."""
+    text = PAPER.read_text(encoding="utf-8")
+    timed = text.replace("duration_s: 40.0", f"duration_s: {duration_s}")
+    scenario = write(tmp_path, f"{name}-scenario.ron", timed)
+    assert scenario.read_text(encoding="utf-8") != text
+    return write(
+        tmp_path,
+        f"{name}.ron",
+        f"""Campaign(
+    name: "{name}",
+    scenarios: ["{scenario.name}"],
+    runs: {runs},
+    seed: 1,
+    dispersions: [
+        (name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+    ],
+    requirements: [Completes(name: "no departure")],
+)""",
+    )
+
+
 @pytest.fixture(scope="module")
 def paper_run() -> rlvsim.RunResult:
     return rlvsim.run(PAPER)
@@ -528,23 +551,7 @@ def test_ctrl_c_stops_stepping_and_the_simulation_goes_on_undisturbed(ctrl_c_aft
 def test_ctrl_c_stops_a_campaign_keeping_the_runs_done(tmp_path: Path, ctrl_c_after) -> None:
     pytest.importorskip("pyarrow")
     # Many short runs: the campaign checks for the interrupt between chunks of 32 runs.
-    short = PAPER.read_text(encoding="utf-8").replace("duration_s: 40.0", "duration_s: 0.5")
-    assert short != PAPER.read_text(encoding="utf-8")
-    scenario = write(tmp_path, "short.ron", short)
-    campaign_file = write(
-        tmp_path,
-        "many.ron",
-        f"""Campaign(
-    name: "many-short",
-    scenarios: ["{scenario.name}"],
-    runs: 100000,
-    seed: 1,
-    dispersions: [
-        (name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
-    ],
-    requirements: [Completes(name: "no departure")],
-)""",
-    )
+    campaign_file = beta_campaign(tmp_path, "many-short", 0.5, 100_000)
     ctrl_c_after(1.0)
     with pytest.raises(rlvsim.CampaignInterrupted) as e:
         rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2)
@@ -669,22 +676,7 @@ def test_a_signal_handlers_exception_reaches_the_caller(tmp_path: Path, alarm_ra
     alarm_raises(0.2)
     with pytest.raises(TimeoutError, match="deadline"):
         rlvsim.run(PAPER, LONG)
-    short = PAPER.read_text(encoding="utf-8").replace("duration_s: 40.0", "duration_s: 0.5")
-    scenario = write(tmp_path, "short.ron", short)
-    campaign_file = write(
-        tmp_path,
-        "many.ron",
-        f"""Campaign(
-    name: "many-short",
-    scenarios: ["{scenario.name}"],
-    runs: 100000,
-    seed: 1,
-    dispersions: [
-        (name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
-    ],
-    requirements: [Completes(name: "no departure")],
-)""",
-    )
+    campaign_file = beta_campaign(tmp_path, "many-short", 0.5, 100_000)
     alarm_raises(1.0)
     with pytest.raises(TimeoutError, match="deadline"):
         rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2)
@@ -695,22 +687,7 @@ def test_a_signal_handlers_exception_reaches_the_caller(tmp_path: Path, alarm_ra
 def test_ctrl_c_once_every_run_has_begun_returns_the_complete_campaign(tmp_path: Path, ctrl_c_after) -> None:
     pytest.importorskip("pyarrow")
     # One chunk (20 runs of 200 s): the interrupt comes while it runs, and stops nothing.
-    slow = PAPER.read_text(encoding="utf-8").replace("duration_s: 40.0", "duration_s: 200.0")
-    scenario = write(tmp_path, "slow.ron", slow)
-    campaign_file = write(
-        tmp_path,
-        "one-chunk.ron",
-        f"""Campaign(
-    name: "one-chunk",
-    scenarios: ["{scenario.name}"],
-    runs: 20,
-    seed: 1,
-    dispersions: [
-        (name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
-    ],
-    requirements: [Completes(name: "no departure")],
-)""",
-    )
+    campaign_file = beta_campaign(tmp_path, "one-chunk", 200.0, 20)
     ctrl_c_after(0.5)
     result = rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2)
     assert result.manifest["complete"] and result.manifest["runs_done"] == 20
