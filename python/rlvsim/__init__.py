@@ -294,6 +294,50 @@ def run(
     return result
 
 
+class _InUseError(RuntimeError):
+    """A call that found the simulation in use by another (see :class:`_InUse`)."""
+
+
+class _InUse:
+    """The native simulation, its "already borrowed" errors explained: a call that finds it in
+    use by another (a step on another thread, or the step a signal handler of the caller's
+    interrupted to read it) raises a ``RuntimeError`` that says so; the simulation is left as
+    the other call leaves it."""
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: Any) -> None:
+        self._native = native
+
+    @staticmethod
+    def _explained(e: RuntimeError) -> RuntimeError:
+        if isinstance(e, _InUseError) or "borrowed" not in str(e):
+            return e
+        return _InUseError(
+            "the simulation is in use by another call (a step or run_until on another thread, "
+            "or the step a signal handler was called from): read or step it once that call "
+            f"has returned ({e})"
+        )
+
+    def __getattr__(self, name: str) -> Any:
+        if name == "_native":  # not yet set (an object made without __init__)
+            raise AttributeError(name)
+        try:
+            value = getattr(self._native, name)
+        except RuntimeError as e:
+            raise self._explained(e) from None
+        if not callable(value):
+            return value
+
+        def call(*args: Any) -> Any:
+            try:
+                return value(*args)
+            except RuntimeError as e:
+                raise self._explained(e) from None
+
+        return call
+
+
 def _moment(u: Any) -> Tuple[float, float, float]:
     """``u`` as three floats: a sequence or array of three real numbers (not text)."""
     if (
@@ -351,7 +395,7 @@ class Simulation:
         )
         if native is None:
             raise stopped(json.loads(stop))
-        self._native = native
+        self._native = _InUse(native)
 
     def __copy__(self) -> "Simulation":
         raise TypeError(
@@ -562,6 +606,10 @@ def campaign(
             continue
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
             raise ValueError(f"{name}: expected a whole number ≥ {least}, got {value!r}")
+    if jobs > 1024:
+        raise ValueError(f"jobs: {jobs} threads: give at most 1024 (0: one per core)")
+    if runs is not None and runs >= 2**64:
+        raise ValueError(f"runs: {runs} is more runs than a campaign can count (below 2**64)")
     keep = None
     if out is None:
         keep = tempfile.TemporaryDirectory(prefix="rlvsim-campaign-")

@@ -569,6 +569,10 @@ def test_bad_campaign_arguments() -> None:
         rlvsim.campaign(CAMPAIGN, jobs=-1)
     with pytest.raises(ValueError, match="1025 threads: give at most 1024"):
         rlvsim.campaign(CAMPAIGN, jobs=1025, runs=1)
+    with pytest.raises(ValueError, match="jobs: .* give at most 1024"):
+        rlvsim.campaign(CAMPAIGN, jobs=10**30, runs=1)
+    with pytest.raises(ValueError, match="runs: .*below 2\\*\\*64"):
+        rlvsim.campaign(CAMPAIGN, runs=2**64)
     with pytest.raises(ValueError):
         rlvsim.campaign(PAPER, runs=1)
 
@@ -692,3 +696,20 @@ def test_ctrl_c_once_every_run_has_begun_returns_the_complete_campaign(tmp_path:
     result = rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2)
     assert result.manifest["complete"] and result.manifest["runs_done"] == 20
     assert result.runs.num_rows == 20
+
+
+def test_reading_a_simulation_from_a_signal_handler_while_it_steps_says_so() -> None:
+    sim = rlvsim.Simulation(PAPER, LONG)
+    read: list = []
+    old = signal.signal(signal.SIGALRM, lambda *a: read.append(sim.time))
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.2)
+        with pytest.raises(RuntimeError, match="in use by another call") as e:
+            sim.run_until(400.0)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    assert "borrow" in str(e.value) and read == []
+    # The step stopped at a whole chunk; the simulation goes on from there.
+    assert sim.status == "running" and 0 < sim.sample_index < 400_000
+    assert sim.step() == "running"
