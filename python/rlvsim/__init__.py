@@ -606,8 +606,9 @@ def campaign(
             continue
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
             raise ValueError(f"{name}: expected a whole number ≥ {least}, got {value!r}")
-    if jobs > 1024:
-        raise ValueError(f"jobs: {jobs} threads: give at most 1024 (0: one per core)")
+    # Beyond the native integers (the thread limit itself is the library's, checked there).
+    if jobs >= 2**64:
+        raise ValueError(f"jobs: {jobs} threads is more than can be counted; 0 gives one per core")
     if runs is not None and runs >= 2**64:
         raise ValueError(f"runs: {runs} is more runs than a campaign can count (below 2**64)")
     keep = None

@@ -569,7 +569,7 @@ def test_bad_campaign_arguments() -> None:
         rlvsim.campaign(CAMPAIGN, jobs=-1)
     with pytest.raises(ValueError, match="1025 threads: give at most 1024"):
         rlvsim.campaign(CAMPAIGN, jobs=1025, runs=1)
-    with pytest.raises(ValueError, match="jobs: .* give at most 1024"):
+    with pytest.raises(ValueError, match="jobs: .* more than can be counted"):
         rlvsim.campaign(CAMPAIGN, jobs=10**30, runs=1)
     with pytest.raises(ValueError, match="runs: .*below 2\\*\\*64"):
         rlvsim.campaign(CAMPAIGN, runs=2**64)
