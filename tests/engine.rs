@@ -10,7 +10,7 @@ use workspace_tests::{run, scenario};
 #[test]
 fn two_runs_of_a_scenario_are_bit_identical() {
     let mut s = scenario("paper");
-    s.duration_s = rlv_sim::scenario::Seconds::new(5.0).unwrap();
+    s.duration_s = rlv_scenario::Seconds::new(5.0).unwrap();
     let (a, b) = (run(&s), run(&s));
     assert!(a.summary == b.summary);
     let bits = |t: &workspace_tests::Traced| {
@@ -64,7 +64,7 @@ fn rk4_is_fourth_order_on_the_open_loop_plant() {
 #[test]
 fn a_diverging_run_stops_with_when_where_and_why_and_keeps_its_log() {
     let mut s = scenario("gain-study/theorem-gains-explicit");
-    s.log_every = rlv_sim::scenario::Count::ONE;
+    s.log_every = rlv_scenario::Count::ONE;
     let t = run(&s);
     let stop = t.summary.stop.clone().expect("this run diverges").message;
     for needle in ["t = ", "sample", "during"] {

@@ -4,9 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
+use result_compare::{compare, Difference, Results};
+use rlv_output::{MemoryRecorder, COLUMNS};
 use rlv_sim::metrics::Summary;
-use rlv_sim::output::{MemoryRecorder, COLUMNS};
-use rlv_sim::regression::{compare, Difference, Results};
 use rlv_sim::{run_scenario, Scenario};
 
 /// The workspace root.
@@ -27,8 +27,8 @@ pub fn scenario(name: &str) -> Scenario {
 pub struct Traced {
     /// Summary at the full sample rate.
     pub summary: Summary,
-    /// Decimated rows, each in `rlv_sim::output::COLUMNS` order.
-    pub rows: Vec<[f64; rlv_sim::output::COLUMNS.len()]>,
+    /// Decimated rows, each in `rlv_output::COLUMNS` order.
+    pub rows: Vec<[f64; rlv_output::COLUMNS.len()]>,
 }
 
 /// Runs a scenario (optionally shortened) and keeps its decimated rows.

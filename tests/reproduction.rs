@@ -5,8 +5,8 @@
 //! The comparison holds under a 1e-12 change of the disturbance inputs and fails under a 1 %
 //! one. And the paper's claims, checked against the runs.
 
-use rlv_sim::claims::{evaluate, more_accurate_than, Verdict};
-use rlv_sim::regression::scale_disturbances;
+use rlv_reproduce::claims::{evaluate, more_accurate_than, Verdict};
+
 use rlv_sim::Scenario;
 use workspace_tests::{results, run, scenario, snapshot_differences, snapshot_text};
 
@@ -37,7 +37,7 @@ const SNAPSHOTS: [(&str, &str); 6] = [
     ("realistic/surfaces-ndi", "realistic-surfaces-ndi"),
 ];
 
-fn results_of(s: &Scenario) -> rlv_sim::regression::Results {
+fn results_of(s: &Scenario) -> result_compare::Results {
     results(s, &run(s), &TRAJECTORY, EVERY_S)
 }
 
@@ -105,7 +105,7 @@ fn paper_literal_stops_cleanly_and_keeps_its_log() {
 fn snapshots_hold_when_the_disturbances_move_by_1e_12() {
     for (file, name) in SNAPSHOTS {
         let mut s = scenario(file);
-        scale_disturbances(&mut s, 1.0 + 1e-12).unwrap();
+        s.scale_disturbances(1.0 + 1e-12).unwrap();
         let d = snapshot_differences("reproduction", name, &results_of(&s));
         assert!(d.is_empty(), "{name} moved beyond its rules: {d:#?}");
     }
@@ -114,7 +114,7 @@ fn snapshots_hold_when_the_disturbances_move_by_1e_12() {
 #[test]
 fn snapshots_fail_when_the_paper_disturbances_move_by_1_percent() {
     let mut s = scenario("paper");
-    scale_disturbances(&mut s, 1.01).unwrap();
+    s.scale_disturbances(1.01).unwrap();
     let d = snapshot_differences("reproduction", "paper", &results_of(&s));
     assert!(
         d.iter().any(|d| d.path.starts_with("summary.")),
@@ -160,7 +160,7 @@ fn fig2_against_the_designed_smc_holds_in_the_papers_loop_only() {
     let paper = run(&scenario("paper")).summary;
     let realistic = scenario("realistic/smc-designed");
     let mut ideal = realistic.clone();
-    ideal.devices = rlv_sim::scenario::DevicesSpec::default();
+    ideal.devices = rlv_scenario::DevicesSpec::default();
     let claim = |baseline: &Scenario| {
         more_accurate_than(&paper, &run(baseline).summary, "designed SMC", "its").verdict
     };

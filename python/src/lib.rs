@@ -32,15 +32,16 @@ use pyo3::exceptions::{
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use rlv_campaign::{self as campaign, chain, Prepared};
 use rlv_dynamics::state::NAMES;
 use rlv_dynamics::{RlvInput, State};
-use rlv_sim::campaign::{self, chain, Prepared};
-use rlv_sim::domain::{DomainPolicy, GridCount};
-use rlv_sim::files::FileError;
+use rlv_files::FileError;
+use rlv_output::{MemoryRecorder, TrajectoryRow, COLUMNS, UNITS};
+use rlv_scenario::audit;
+use rlv_scenario::domain::{DomainPolicy, GridCount};
+use rlv_scenario::FieldPath;
 use rlv_sim::metrics::{RlvMetrics, StopSummary};
-use rlv_sim::output::{MemoryRecorder, TrajectoryRow, COLUMNS, UNITS};
-use rlv_sim::scenario::FieldPath;
-use rlv_sim::{audit, budget, metrics_for, run_scenario_watched, Built, OwnedSimulation, Scenario};
+use rlv_sim::{budget, metrics_for, run_scenario_watched, Built, OwnedSimulation, Scenario};
 use serde::Serialize;
 
 /// The Python exception for an input error, with the whole message: for a file that cannot be
@@ -306,7 +307,7 @@ fn check<'py>(
     overrides: Vec<(String, f64)>,
     allow_large: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let text = rlv_sim::files::read_text(&path)
+    let text = rlv_files::read_text(&path)
         .map_err(|e| error_of_kind(io_kind(&e), format!("{}: {}", path.display(), chain(&e))))?;
     if campaign::is_campaign_text(&text) {
         if !overrides.is_empty() {

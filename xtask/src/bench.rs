@@ -20,7 +20,7 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use rlv_sim::scenario::{Count, Seconds};
+use rlv_scenario::{Count, Seconds};
 use rlv_sim::Scenario;
 
 /// The scenario every measurement runs (its variants change only duration and `log_every`).

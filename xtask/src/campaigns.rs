@@ -9,7 +9,7 @@
 //! of the last run again without running (after a change to the report alone).
 //!
 //! With `--check` (part of `cargo xtask ci`) nothing is written: the committed rows are run
-//! again from the campaign files through [`rlv_sim::campaign::rerun`], which refuses a campaign
+//! again from the campaign files through [`rlv_campaign::rerun`], which refuses a campaign
 //! or scenario file that no longer hashes as it did when the report was made, and each must
 //! agree with its row by the rules the reproduction's checks use for the design's
 //! `sensitivity` (the same bits on the machine that made them; within the rules elsewhere).
@@ -142,7 +142,7 @@ fn generate(root: &Path, target: &Path, binary: &Path, name: &str, reuse: bool) 
 
 /// Reruns the committed rows of campaign `name` and fails unless each agrees with its row by
 /// the rules the reproduction's checks use for the design's `sensitivity`
-/// ([`rlv_sim::regression::rule`]): the same bits here, but a last-bit difference of a
+/// ([`result_compare::rule`]): the same bits here, but a last-bit difference of a
 /// platform's maths library must not fail a check.
 fn check_one(root: &Path, target: &Path, name: &str) -> Result<()> {
     let docs = root.join("docs/campaigns").join(name);
@@ -162,11 +162,10 @@ fn check_one(root: &Path, target: &Path, name: &str) -> Result<()> {
     let file = root.join(campaign_file(name));
     let stale =
         || format!("docs/campaigns/{name} is stale: regenerate it with `cargo xtask campaigns`");
-    let prepared = rlv_sim::campaign::Prepared::load(&file).with_context(stale)?;
+    let prepared = rlv_campaign::Prepared::load(&file).with_context(stale)?;
     for run in 0..CHECKED_RUNS {
         println!("== campaign {name}: run {run} again");
-        let reruns =
-            rlv_sim::campaign::rerun(&scratch, run, None, Some(&file)).with_context(stale)?;
+        let reruns = rlv_campaign::rerun(&scratch, run, None, Some(&file)).with_context(stale)?;
         for r in reruns {
             let sensitivity = prepared
                 .designs
@@ -202,12 +201,12 @@ fn check_one(root: &Path, target: &Path, name: &str) -> Result<()> {
 }
 
 /// Whether a rerun's `now` agrees with the committed `then` in `column` of the runs table:
-/// metrics and the stop time by [`rlv_sim::regression::rule`]; the verdicts of a chattering or
+/// metrics and the stop time by [`result_compare::rule`]; the verdicts of a chattering or
 /// diverging run may flip with its metrics near a limit; the stop message (its numbers) follows
 /// the stop's kind and time; everything else (run, design, the dispersed values, completed,
 /// the stop's kind, a smooth run's verdicts) exactly.
-fn agrees(s: rlv_sim::regression::Sensitivity, column: &str, then: &str, now: &str) -> bool {
-    use rlv_sim::regression::{rule, Sensitivity};
+fn agrees(s: result_compare::Sensitivity, column: &str, then: &str, now: &str) -> bool {
+    use result_compare::{rule, Sensitivity};
     let number = |path: &str| match (then.parse::<f64>(), now.parse::<f64>()) {
         (Ok(a), Ok(b)) => rule(s, path).accepts(a, 0.0, b),
         _ => then == now,
@@ -252,7 +251,7 @@ pub(crate) fn bench(root: &Path, target: &Path, write: bool, runs: u32) -> Resul
     }
     std::fs::create_dir_all(&scratch)?;
     let base_file = root.join(campaign_file("paper"));
-    let base = rlv_sim::campaign::Campaign::from_ron(
+    let base = rlv_campaign::Campaign::from_ron(
         &base_file.display().to_string(),
         &std::fs::read_to_string(&base_file)?,
     )?;
@@ -476,7 +475,7 @@ fn folder_bytes(dir: &Path) -> Result<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rlv_sim::regression::Sensitivity;
+    use result_compare::Sensitivity;
 
     #[test]
     fn rerun_rows_agree_by_the_rules_of_their_sensitivity() {

@@ -24,7 +24,7 @@ use anyhow::{bail, Context, Result};
 use rlv_aero::database::{AeroDatabaseFile, AxisFile, TableFile};
 use rlv_aero::ron_text;
 use rlv_dynamics::Vehicle;
-use rlv_sim::scenario::{AeroSource, VehicleSource};
+use rlv_scenario::{AeroSource, VehicleSource};
 use rlv_sim::Scenario;
 
 /// The name every input is parsed under (it starts every located message).

@@ -1,4 +1,5 @@
-//! Numbers in messages: bounded in length whatever the value.
+//! Messages: numbers bounded in length whatever the value ([`Num`]), and an error with its
+//! causes on one line ([`chain`]).
 //!
 //! `f64`'s own `Display` writes every digit of the integer part, so a diverged β of 1e300 rad
 //! prints as a 301-digit number, and `{:.3}` keeps all of them. [`Num`] writes at most 17
@@ -88,4 +89,36 @@ mod tests {
             }
         }
     }
+}
+
+/// An error and its causes on one line, joined by `": "` (what `anyhow` prints for `{:#}`):
+/// `paper.ron: field `vehicle`: cannot load the vehicle: v.ron:3:5: …`. The one formatter of
+/// error chains in the workspace, for libraries and tests that print or compare a whole error.
+///
+/// ```
+/// use std::io;
+/// #[derive(Debug)]
+/// struct Outer(io::Error);
+/// impl std::fmt::Display for Outer {
+///     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+///         f.write_str("cannot load the vehicle")
+///     }
+/// }
+/// impl std::error::Error for Outer {
+///     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+///         Some(&self.0)
+///     }
+/// }
+/// let e = Outer(io::Error::other("disk full"));
+/// assert_eq!(cascade_core::fmt::chain(&e), "cannot load the vehicle: disk full");
+/// ```
+pub fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
 }

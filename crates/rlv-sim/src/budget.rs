@@ -3,9 +3,10 @@
 //!
 //! Two kinds of limit:
 //!
-//! - **Hard bounds**, checked by [`Scenario::build`]: every sub-step count is at most
-//!   [`MAX_SUBSTEPS`] and the sample time at least [`MIN_SAMPLE_TIME_S`]. No flag lifts them: a
-//!   value beyond them is a typing slip, not a study.
+//! - **Hard bounds**, checked by [`Scenario::build`] ([`rlv_scenario::limits`]): every sub-step
+//!   count is at most [`MAX_SUBSTEPS`](rlv_scenario::limits::MAX_SUBSTEPS) and the sample time
+//!   at least [`MIN_SAMPLE_TIME_S`](rlv_scenario::limits::MIN_SAMPLE_TIME_S). No flag lifts
+//!   them: a value beyond them is a typing slip, not a study.
 //! - **Soft limits** ([`LIMITS`]), checked by [`Budget::check`]: a run larger than a few minutes
 //!   of computing or a gigabyte of output is refused unless the caller allows large runs (the
 //!   `rlv-sim` command's `--allow-large`). They are far above every shipped scenario (the 40 s
@@ -15,15 +16,10 @@
 
 use std::fmt;
 
-use crate::output::COLUMNS;
-use crate::scenario::{Built, FilterSchemeSpec, FilterSpec, Scenario, ScenarioError};
+use rlv_scenario::limits::{filter_substeps, filter_substeps_field};
+use rlv_scenario::{Built, Scenario, ScenarioError};
 
-/// The most sub-steps per sample of the plant (`plant_substeps`) or of the command filter
-/// (`Substeps(n)`, `Levant(substeps: n)`).
-pub const MAX_SUBSTEPS: u32 = 1000;
-
-/// The shortest sample time, s (1 µs; the paper's is 1 ms).
-pub const MIN_SAMPLE_TIME_S: f64 = 1e-6;
+use crate::trajectory::COLUMNS;
 
 /// The bytes of one CSV value, at most: the shortest form that reads back to the same bits
 /// has at most 24 characters (`-2.2250738585072014e-308`), and a separator follows it.
@@ -98,30 +94,6 @@ pub fn estimate(scenario: &Scenario, built: &Built) -> Budget {
             .saturating_mul(row_bytes)
             .saturating_add(header_bytes),
         memory_bytes: MEMORY_BYTES_FIXED,
-    }
-}
-
-/// The command filter's sub-steps per sample.
-fn filter_substeps(scenario: &Scenario) -> u32 {
-    match scenario.filter {
-        FilterSpec::IntegralSliding {
-            scheme: FilterSchemeSpec::Substeps(n),
-            ..
-        } => n.get(),
-        FilterSpec::Levant { substeps, .. } => substeps.get(),
-        _ => 1,
-    }
-}
-
-/// The field that sets a filter's sub-steps, if it has them.
-fn filter_substeps_field(scenario: &Scenario) -> Option<&'static str> {
-    match scenario.filter {
-        FilterSpec::IntegralSliding {
-            scheme: FilterSchemeSpec::Substeps(_),
-            ..
-        } => Some("filter.IntegralSliding.scheme"),
-        FilterSpec::Levant { .. } => Some("filter.Levant.substeps"),
-        _ => None,
     }
 }
 
@@ -254,36 +226,4 @@ impl fmt::Display for Budget {
             bytes(self.memory_bytes)
         )
     }
-}
-
-/// The hard bounds, independent of any flag: the sample time and every sub-step count.
-/// Called by [`Scenario::build`].
-pub(crate) fn check_bounds(scenario: &Scenario, file: &str) -> Result<(), ScenarioError> {
-    let invalid = |field, problem| ScenarioError::Invalid {
-        file: file.to_owned(),
-        field,
-        problem,
-    };
-    let h = scenario.sample_time_s.get();
-    if !(h >= MIN_SAMPLE_TIME_S) {
-        return Err(invalid(
-            "sample_time_s",
-            format!("{h:e} s is shorter than the shortest sample time, {MIN_SAMPLE_TIME_S:e} s; lengthen it (the paper's is 0.001 s)"),
-        ));
-    }
-    let substeps = [
-        Some(("plant_substeps", scenario.plant_substeps.get())),
-        filter_substeps_field(scenario).map(|f| (f, filter_substeps(scenario))),
-    ];
-    for (field, n) in substeps.into_iter().flatten() {
-        if n > MAX_SUBSTEPS {
-            return Err(invalid(
-                field,
-                format!(
-                    "{n} sub-steps per sample is more than the limit of {MAX_SUBSTEPS}; lower it"
-                ),
-            ));
-        }
-    }
-    Ok(())
 }

@@ -1,31 +1,28 @@
-//! Closed-loop simulation of the aeroservoelastic RLV, and the `rlv-sim` command.
+//! A run of a built RLV reentry attitude scenario: the closed loop run to its end (or stepped),
+//! measured at the full sample rate, with the one schema of what a run produces.
 //!
-//! One job: join the plant (`rlv-dynamics`), the observers (`sm-observers`), the filters
-//! (`sm-filters`) and the controllers (`st-control`) into a run described by a scenario file,
-//! measure it at the full sample rate, and write what it produced.
+//! One job: take what `rlv-scenario` built (the plant of `rlv-dynamics`, the observer, filter
+//! and controller of `sm-observers`, `sm-filters` and `st-control`) and run it on the engine of
+//! `cascade-sim`, measuring it as it goes.
 //!
-//! - [`scenario`]: the RON scenario schema and its checked builder.
-//! - [`blocks`]: enum dispatch over the blocks a scenario can choose.
-//! - [`metrics`]: the summary computed inside the run.
-//! - [`domain`]: the model's domain: the policy off the aerodynamic tables' grid, and the probe
-//!   that counts the samples off it.
-//! - [`output`]: the CSV trajectory recorder and `summary.json`.
-//! - [`audit`]: every gain condition of Theorems 1–4 for a scenario.
-//! - [`budget`]: what a scenario asks of the machine, estimated before the run, and the limits.
-//! - [`files`]: bounded reading of input files, and outputs renamed into place when complete.
-//! - [`regression`]: a run's results compared with a reference, with a tolerance that fits each
-//!   quantity and the scenario's [`regression::Sensitivity`].
+//! - [`run`](mod@run): [`run_scenario`] and [`run_scenario_watched`], the run of a built
+//!   scenario with its metrics, the samples off the aerodynamic grid and a recorder.
+//! - [`metrics`]: the full-rate metrics (a probe) and the [`Summary`] they produce.
+//! - [`trajectory`]: the trajectory's column schema (names and units), the rows the recorders
+//!   of `rlv-output` write.
+//! - [`budget`]: what a run asks of the machine, estimated before it, and the soft limits.
 //!
-//! What it does not do: no equations of motion and no control law of its own. It is the only
-//! crate (with `xtask`) that knows all the others.
+//! What it does not do: no equations of motion and no control law of its own, no scenario
+//! parsing (`rlv-scenario`), no files (`rlv-output` writes them), no campaigns
+//! (`rlv-campaign`).
 //!
-//! Key design decision: the library reads no clock and no environment; the binary measures
+//! Key design decision: the library reads no clock and no environment; the command measures
 //! wall time and fills it into the summary. The same scenario gives the same bits.
 //!
 //! # Example: a scenario from text, run for 0.2 s
 //!
 //! The paper's design on the default vehicle, parsed with [`Scenario::from_ron`], built,
-//! audited ([`audit::audit`]) and run ([`run_scenario`]) without a trajectory recorder.
+//! audited ([`rlv_scenario::audit::audit`]) and run ([`run_scenario`]) without a trajectory recorder.
 //!
 //! ```rust
 //! use rlv_sim::{run_scenario, Scenario};
@@ -57,7 +54,7 @@
 //! fn main() -> Result<(), Box<dyn std::error::Error>> {
 //!     let scenario = Scenario::from_ron("short.ron", SCENARIO)?;
 //!     let built = scenario.build("short.ron", std::path::Path::new("."))?;
-//!     let conditions = rlv_sim::audit::audit(&scenario); // Theorems 1–4 at the scenario's bounds
+//!     let conditions = rlv_scenario::audit::audit(&scenario); // Theorems 1–4 at the scenario's bounds
 //!     assert!(!conditions.is_empty());
 //!     let report = run_scenario(&scenario, &built, &mut ()); // no trajectory recorder
 //!     assert!(report.summary.completed && report.summary.samples == 200);
@@ -65,23 +62,14 @@
 //! }
 //! ```
 
-pub mod audit;
-pub mod blocks;
 pub mod budget;
-pub mod campaign;
-pub mod claims;
-pub mod domain;
-pub mod files;
 pub mod metrics;
-pub mod output;
-pub mod regression;
 pub mod run;
-pub mod scenario;
+pub mod trajectory;
 
-pub use run::{
-    metrics_for, run_scenario, run_scenario_watched, OwnedSimulation, RunReport, ScenarioSimulation,
-};
-pub use scenario::{Built, Scenario, ScenarioError};
+pub use metrics::Summary;
+pub use rlv_scenario::{Built, OwnedSimulation, Scenario, ScenarioError, ScenarioSimulation};
+pub use run::{metrics_for, run_scenario, run_scenario_watched, RunReport};
 
 // The README's examples run as doctests too (without being part of the rendered docs).
 #[cfg(doctest)]

@@ -447,7 +447,7 @@ pub struct Summary {
     /// The domain policy and the samples off each aerodynamic table's grid (absent from
     /// summaries written before it was reported).
     #[serde(default)]
-    pub domain: crate::domain::DomainReport,
+    pub domain: rlv_scenario::domain::DomainReport,
 }
 
 impl Summary {
@@ -1109,7 +1109,7 @@ impl RlvMetrics {
                 steps: self.n,
                 ..Performance::default()
             },
-            domain: crate::domain::DomainReport::default(),
+            domain: rlv_scenario::domain::DomainReport::default(),
         };
         summary.observer_convergence = (0..2)
             .map(|i| {

@@ -3,10 +3,10 @@
 use cascade_sim::{ClosedLoop, Every, Probe, Simulation, Stop};
 use rlv_dynamics::{DynamicsError, RlvInput, State};
 
-use crate::blocks::AnyObserver;
-use crate::domain::GridProbe;
 use crate::metrics::{ObserverLoop, RlvMetrics, Summary};
-use crate::scenario::{Built, Scenario};
+use rlv_scenario::blocks::AnyObserver;
+use rlv_scenario::domain::GridProbe;
+use rlv_scenario::{Built, Scenario};
 
 /// What a run produced: the summary (complete or up to the stop), the final state, and why the
 /// run stopped early, typed (the summary keeps its message).
@@ -17,49 +17,6 @@ pub struct RunReport {
     pub final_state: State,
     /// Why the run stopped early, if it did: the sample, the stage and the reason.
     pub stop: Option<Stop<DynamicsError>>,
-}
-
-/// The simulation of a built scenario, ready to step (borrowing the plant; the blocks are
-/// small values and copied in).
-pub type ScenarioSimulation<'a> = Simulation<
-    &'a rlv_dynamics::RlvPlant,
-    crate::blocks::AnyObserver,
-    crate::blocks::AnyController,
-    crate::scenario::SineCommands,
->;
-
-/// The simulation of a built scenario that owns its plant, for a caller that keeps it beyond
-/// the [`Built`] (the Python package's `Simulation`, for one).
-pub type OwnedSimulation = Simulation<
-    rlv_dynamics::RlvPlant,
-    crate::blocks::AnyObserver,
-    crate::blocks::AnyController,
-    crate::scenario::SineCommands,
->;
-
-impl Built {
-    /// The simulation of this scenario at t = 0, ready to step (`step`, `run_until`,
-    /// `step_with_input`); fails where the run would stop at its first sample.
-    pub fn simulation(&self) -> Result<ScenarioSimulation<'_>, Stop<DynamicsError>> {
-        let parts = ClosedLoop {
-            plant: &self.plant,
-            observer: self.observer,
-            controller: self.controller,
-            commands: self.commands,
-        };
-        Simulation::with_devices(parts, self.timing, self.x0, self.devices)
-    }
-
-    /// [`Built::simulation`], the plant moved into the simulation: the same run, bit for bit.
-    pub fn into_simulation(self) -> Result<OwnedSimulation, Stop<DynamicsError>> {
-        let parts = ClosedLoop {
-            plant: self.plant,
-            observer: self.observer,
-            controller: self.controller,
-            commands: self.commands,
-        };
-        Simulation::with_devices(parts, self.timing, self.x0, self.devices)
-    }
 }
 
 /// The full-rate metrics of a scenario, with the observer's loops for Theorem 1's convergence

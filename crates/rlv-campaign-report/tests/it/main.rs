@@ -1,0 +1,3 @@
+//! The integration tests of `rlv-campaign-report`, one binary.
+
+mod report;

@@ -1,0 +1,428 @@
+//! The campaign report on a synthetic results folder whose statistics are known by
+//! construction: 10 runs of two designs, design `b` always worse than `a`, the dispersion
+//! `beta0` increasing with the run index and with every error.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use rlv_campaign::table::{SeriesRow, SeriesWriter};
+use rlv_campaign_report::{
+    nearest_rank, spearman, wilson, write_report, ReportError, ReportFiles, Z95,
+};
+
+const RUNS: u64 = 10;
+
+/// A folder under the system's temporary directory, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!(
+            "rlv-sim-campaign-report-{tag}-{}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+const MANIFEST: &str = r#"{
+  "campaign": "synthetic",
+  "description": "Ten runs, design b always worse.",
+  "version": "0.1.0",
+  "master_seed": 42,
+  "runs": 10,
+  "designs": ["a", "b"],
+  "dispersions": [
+    {"name": "beta0", "path": "initial.beta_deg", "distribution": "Uniform(20, 35)"},
+    {"name": "wobble", "path": "plant.mass_scale", "distribution": "Normal(1, 0.05)"}
+  ],
+  "requirements": [
+    {"name": "settles", "description": "channels.*.settle_time_s ≤ 5"},
+    {"name": "bounded", "description": "elastic.eta1.peak ≤ 1"}
+  ],
+  "series_every_s": 0.1,
+  "extra_key": {"ignored": true}
+}"#;
+
+/// The max RMS error (on β) of run r: a = 0.2 + 0.02 r, b = 2a + 0.1.
+fn rms(r: u64, design: usize) -> [f64; 3] {
+    let a = [0.1 + 0.01 * r as f64, 0.2 + 0.02 * r as f64, 0.05];
+    if design == 0 {
+        a
+    } else {
+        a.map(|v| 2.0 * v + 0.1)
+    }
+}
+
+/// Design a fails `settles` on run 3; design b fails `bounded` from run 4 on and stops early
+/// on run 9.
+fn requirements(r: u64, design: usize) -> [bool; 2] {
+    match design {
+        0 => [r != 3, true],
+        _ => [true, r < 4],
+    }
+}
+
+fn runs_csv() -> String {
+    let mut s = String::from(
+        "run,design,d.beta0,d.wobble,completed,stop_kind,stop_time_s,\
+         m.channels.alpha.rms_error_deg,m.channels.beta.rms_error_deg,\
+         m.channels.mu.rms_error_deg,m.moments.roll.total_variation_nm,m.elastic.eta1.peak,\
+         req.settles,req.bounded,pass\n",
+    );
+    for r in 0..RUNS {
+        for (d, name) in ["a", "b"].iter().enumerate() {
+            let beta0 = 20.0 + 1.5 * r as f64;
+            let wobble = [1.0, 0.97, 1.04, 0.99, 1.02][(r % 5) as usize];
+            let stopped = d == 1 && r == 9;
+            let (completed, kind, time) = if stopped {
+                ("false", "divergence", "12.3")
+            } else {
+                ("true", "", "")
+            };
+            let m = rms(r, d);
+            let tv = 1.0e5 * (1.0 + r as f64) * (1.0 + d as f64);
+            let eta = if stopped { String::new() } else { "0.5".into() };
+            let req = requirements(r, d);
+            let _ = writeln!(
+                s,
+                "{r},{name},{beta0},{wobble},{completed},{kind},{time},{},{},{},{tv},{eta},{},{},{}",
+                m[0],
+                m[1],
+                m[2],
+                req[0],
+                req[1],
+                req[0] && req[1]
+            );
+        }
+    }
+    s
+}
+
+/// 11 samples over 1 s per run (6 for the stopped run): |error| = (r + 1) · t · scale, written
+/// by the campaign's own series writer.
+fn write_series(dir: &Path) {
+    let designs = ["a".to_owned(), "b".to_owned()];
+    let mut w = SeriesWriter::create(dir, "synthetic", &designs).unwrap();
+    for r in 0..RUNS {
+        for d in 0..designs.len() {
+            let samples = if d == 1 && r == 9 { 6 } else { 11 };
+            let rows: Vec<SeriesRow> = (0..samples)
+                .map(|k| {
+                    let time = k as f64 * 0.1;
+                    let v = (r + 1) as f64 * time * (1.0 + d as f64);
+                    let mut values = [v; 9];
+                    values[1] = -v;
+                    (time, values)
+                })
+                .collect();
+            w.write(&[(r, d, &rows)]).unwrap();
+        }
+    }
+    w.finish().unwrap();
+}
+
+fn synthetic(tag: &str) -> TempDir {
+    let dir = TempDir::new(tag);
+    std::fs::write(dir.0.join("manifest.json"), MANIFEST).unwrap();
+    std::fs::write(dir.0.join("runs.csv"), runs_csv()).unwrap();
+    write_series(&dir.0);
+    dir
+}
+
+/// The markdown table row that starts with `prefix`.
+fn row<'a>(md: &'a str, prefix: &str) -> &'a str {
+    md.lines()
+        .find(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no row {prefix:?} in\n{md}"))
+}
+
+#[test]
+fn the_report_states_the_known_statistics() {
+    let dir = synthetic("stats");
+    let files = write_report(&dir.0).unwrap();
+    let md = std::fs::read_to_string(&files.markdown).unwrap();
+    assert!(md.starts_with("# Campaign report: synthetic"), "{md}");
+    assert!(md.contains("| beta0 | `initial.beta_deg` | Uniform(20, 35) |"));
+    assert!(md.contains("Wilson"));
+    // Pass rates: a passes 9 of 10, b 4 of 10 (published-style values of the Wilson interval).
+    assert_eq!(
+        row(&md, "| a | all |"),
+        "| a | all | 9 | 10 | 0.9000 | 0.5958–0.9821 |"
+    );
+    assert_eq!(
+        row(&md, "| b | all |"),
+        "| b | all | 4 | 10 | 0.4000 | 0.1682–0.6873 |"
+    );
+    assert_eq!(
+        row(&md, "| a | settles |"),
+        "| a | settles | 9 | 10 | 0.9000 | 0.5958–0.9821 |"
+    );
+    assert_eq!(
+        row(&md, "| b | settles |"),
+        "| b | settles | 10 | 10 | 1.000 | 0.7225–1.000 |"
+    );
+    assert_eq!(row(&md, "| b | 9 |"), "| b | 9 | 1 divergence |");
+    // Worst cases: the last five runs, largest first; the failed runs.
+    let worst_a = md.split("### Design `a`").nth(1).unwrap();
+    let worst_b = md.split("### Design `b`").nth(1).unwrap();
+    assert!(
+        worst_a.contains("| 1 | 9 | 0.3800 | β | true |"),
+        "{worst_a}"
+    );
+    assert!(
+        worst_a.contains("| 5 | 5 | 0.3000 | β | true |"),
+        "{worst_a}"
+    );
+    let ranked = worst_a.split("Failed").next().unwrap().lines();
+    let ranks: Vec<&str> = ranked
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| rank"))
+        .collect();
+    assert_eq!(ranks.len(), 5, "five worst runs listed: {ranks:?}");
+    assert!(worst_a.contains("Failed runs (1): 3\n"), "{worst_a}");
+    assert!(
+        worst_b.contains("| 1 | 9 | 0.8600 | β | false |"),
+        "{worst_b}"
+    );
+    assert!(
+        worst_b.contains("Failed runs (6): 4, 5, 6, 7, 8, 9\n"),
+        "{worst_b}"
+    );
+    // Paired: a below b on every run; median of a − b (nearest rank 5 of 10) = −0.3 − 0.02·5.
+    assert_eq!(row(&md, "| a | b |"), "| a | b | 10 | 1.000 | -0.4000 |");
+    // Sensitivity: beta0 increases with every error, so ρ = 1 for the max RMS error.
+    assert!(
+        row(&md, "| a | beta0 |").starts_with("| a | beta0 | 1.00 | 1.00 | 1.00 | — | 1.00 |"),
+        "{md}"
+    );
+}
+
+#[test]
+fn every_linked_figure_exists_and_is_svg() {
+    let dir = synthetic("figures");
+    let files = write_report(&dir.0).unwrap();
+    let md = std::fs::read_to_string(&files.markdown).unwrap();
+    let linked: Vec<&str> = md
+        .split("](")
+        .skip(1)
+        .filter_map(|rest| rest.split_once(')').map(|(name, _)| name))
+        .collect();
+    assert_eq!(linked.len(), files.figures.len(), "{linked:?}");
+    for (name, path) in linked.iter().zip(&files.figures) {
+        assert_eq!(path.file_name().unwrap().to_str().unwrap(), *name);
+        let svg = std::fs::read_to_string(dir.0.join("report").join(name)).unwrap();
+        assert!(
+            svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"),
+            "{name}"
+        );
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{name}");
+    }
+    for want in [
+        "histogram-rms.svg",
+        "histogram-roll-tv.svg",
+        "envelopes.svg",
+        "scatter-beta0.svg",
+        "scatter-wobble.svg",
+        "paired-a-b.svg",
+    ] {
+        assert!(linked.contains(&want), "{want} in {linked:?}");
+    }
+    // The scatter plots draw one marker per run and design (and two legend swatches).
+    let scatter = std::fs::read_to_string(dir.0.join("report/scatter-beta0.svg")).unwrap();
+    assert_eq!(scatter.matches("<circle").count(), 2 * RUNS as usize + 2);
+}
+
+#[test]
+fn the_same_folder_gives_the_same_bytes() {
+    let dir = synthetic("bytes");
+    let first = write_report(&dir.0).unwrap();
+    let read = |f: &ReportFiles| -> Vec<String> {
+        std::iter::once(&f.markdown)
+            .chain(&f.figures)
+            .map(|p| std::fs::read_to_string(p).unwrap())
+            .collect()
+    };
+    let a = read(&first);
+    let second = write_report(&dir.0).unwrap();
+    assert_eq!(first, second);
+    assert_eq!(a, read(&second));
+}
+
+#[test]
+fn malformed_folders_are_named_errors() {
+    let dir = synthetic("bad");
+    let p = &dir.0;
+    // No manifest.
+    std::fs::remove_file(p.join("manifest.json")).unwrap();
+    match write_report(p) {
+        Err(ReportError::Read { path, .. }) => assert!(path.ends_with("manifest.json")),
+        other => panic!("{other:?}"),
+    }
+    // A manifest without `designs`.
+    std::fs::write(p.join("manifest.json"), r#"{"campaign": "x"}"#).unwrap();
+    let err = write_report(p).unwrap_err();
+    assert!(matches!(err, ReportError::Manifest { .. }), "{err}");
+    std::fs::write(p.join("manifest.json"), MANIFEST).unwrap();
+    // A missing column.
+    let csv = runs_csv().replace(",pass\n", "\n");
+    let csv: String = csv
+        .lines()
+        .map(|l| {
+            let fields: Vec<&str> = l.split(',').collect();
+            let keep = if l.starts_with("run,") {
+                fields.len()
+            } else {
+                fields.len() - 1
+            };
+            fields[..keep].join(",") + "\n"
+        })
+        .collect();
+    std::fs::write(p.join("runs.csv"), csv).unwrap();
+    match write_report(p) {
+        Err(ReportError::MissingColumn { path, column }) => {
+            assert!(path.ends_with("runs.csv"));
+            assert_eq!(column, "pass");
+        }
+        other => panic!("{other:?}"),
+    }
+    // A malformed value names its line and column.
+    std::fs::write(
+        p.join("runs.csv"),
+        runs_csv().replacen(",true,", ",maybe,", 1),
+    )
+    .unwrap();
+    match write_report(p) {
+        Err(ReportError::Csv { line, message, .. }) => {
+            assert_eq!(line, 2);
+            assert!(
+                message.contains("completed") && message.contains("maybe"),
+                "{message}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    // No runs.
+    let header = runs_csv().lines().next().unwrap().to_owned() + "\n";
+    std::fs::write(p.join("runs.csv"), header).unwrap();
+    match write_report(p) {
+        Err(ReportError::NoRuns { path }) => assert!(path.ends_with("runs.csv")),
+        other => panic!("{other:?}"),
+    }
+    // Rows repeated, dropped or moved by hand.
+    let csv = runs_csv();
+    let lines: Vec<&str> = csv.lines().collect();
+    let rejoin = |l: &[&str]| l.join("\n") + "\n";
+    let mut repeated = lines.clone();
+    repeated.push(lines[3]);
+    let mut swapped = lines.clone();
+    swapped.swap(1, 2);
+    let mut run_twice = lines.clone();
+    run_twice.splice(3..5, [lines[1], lines[2]]);
+    for (what, text, line) in [
+        ("a row repeated at the end", rejoin(&repeated), 22),
+        (
+            "the last row dropped",
+            rejoin(&lines[..lines.len() - 1]),
+            20,
+        ),
+        ("two designs swapped", rejoin(&swapped), 2),
+        ("run 0 twice instead of run 1", rejoin(&run_twice), 4),
+    ] {
+        std::fs::write(p.join("runs.csv"), text).unwrap();
+        match write_report(p) {
+            Err(ReportError::Csv {
+                line: l, message, ..
+            }) => {
+                assert_eq!(l, line, "{what}: {message}");
+                assert!(message.contains("rerun the campaign"), "{what}: {message}");
+            }
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+    // The manifest's count of runs done: 10 holds, 9 does not.
+    std::fs::write(p.join("runs.csv"), runs_csv()).unwrap();
+    let with_done = |n: u32| {
+        MANIFEST.replace(
+            r#""runs": 10,"#,
+            &format!(r#""runs": 10, "runs_done": {n},"#),
+        )
+    };
+    std::fs::write(p.join("manifest.json"), with_done(10)).unwrap();
+    write_report(p).unwrap();
+    std::fs::write(p.join("manifest.json"), with_done(9)).unwrap();
+    let err = write_report(p).unwrap_err().to_string();
+    assert!(
+        err.contains("20 rows for 2 designs") && err.contains("9 runs"),
+        "{err}"
+    );
+    std::fs::write(p.join("manifest.json"), MANIFEST).unwrap();
+    // A series file that is not Parquet.
+    std::fs::write(p.join("runs.csv"), runs_csv()).unwrap();
+    std::fs::write(p.join("series.parquet"), "not parquet").unwrap();
+    let err = write_report(p).unwrap_err();
+    assert!(matches!(err, ReportError::Series { .. }), "{err}");
+}
+
+#[test]
+fn wilson_matches_published_intervals() {
+    // Newcombe (1998), Table I, method 3 (Wilson score, 95 %).
+    let cases = [
+        (81, 263, 0.2553, 0.3662),
+        (15, 148, 0.0624, 0.1605),
+        (0, 20, 0.0, 0.1611),
+        (1, 29, 0.0061, 0.1718),
+        (0, 10, 0.0, 0.2775),
+        (10, 10, 0.7225, 1.0),
+    ];
+    for (k, n, lo, hi) in cases {
+        let (l, h) = wilson(k, n, Z95);
+        assert!(
+            (l - lo).abs() < 5e-5 && (h - hi).abs() < 5e-5,
+            "{k}/{n}: {l} {h}"
+        );
+    }
+    assert_eq!(wilson(3, 0, Z95), (0.0, 1.0));
+    assert_eq!(wilson(12, 10, Z95), wilson(10, 10, Z95));
+}
+
+#[test]
+fn spearman_on_known_cases() {
+    let x = [1.0, 2.0, 3.0, 4.0, 5.0];
+    assert_eq!(spearman(&x, &[2.0, 4.0, 8.0, 16.0, 32.0]), Some(1.0));
+    assert_eq!(spearman(&x, &[5.0, 4.0, 3.0, 2.0, 1.0]), Some(-1.0));
+    // Ties: ranks x = (1, 2.5, 2.5, 4), y = (1, 3, 2, 4): ρ = 4.5 / √(4.5 · 5) = √0.9.
+    let rho = spearman(&[1.0, 2.0, 2.0, 3.0], &[1.0, 3.0, 2.0, 4.0]).unwrap();
+    assert!((rho - 0.9f64.sqrt()).abs() < 1e-12, "{rho}");
+    // Undefined: a constant sample, one pair, unequal lengths, a NaN.
+    assert_eq!(spearman(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]), None);
+    assert_eq!(spearman(&[1.0], &[1.0]), None);
+    assert_eq!(spearman(&[1.0, 2.0], &[1.0]), None);
+    assert_eq!(spearman(&[1.0, f64::NAN], &[1.0, 2.0]), None);
+}
+
+#[test]
+fn nearest_rank_percentiles() {
+    // The nearest-rank examples of the usual definition: 15, 20, 35, 40, 50.
+    let v = [15.0, 20.0, 35.0, 40.0, 50.0];
+    for (p, want) in [
+        (0.0, 15.0),
+        (5.0, 15.0),
+        (30.0, 20.0),
+        (40.0, 20.0),
+        (50.0, 35.0),
+        (100.0, 50.0),
+    ] {
+        assert_eq!(nearest_rank(&v, p), Some(want), "{p} %");
+    }
+    assert_eq!(nearest_rank(&[], 50.0), None);
+    assert_eq!(nearest_rank(&v, 101.0), None);
+    assert_eq!(nearest_rank(&v, f64::NAN), None);
+}

@@ -1,0 +1,36 @@
+//! Monte Carlo campaigns of RLV reentry attitude scenarios: designs run on the same dispersed cases, in parallel and in order,
+//! with portable seeds, results as tables, requirements with confidence intervals, and the
+//! rerun of any run bit for bit.
+//!
+//! - [`spec`]: the campaign file ([`Campaign`]) and its checked preparation ([`Prepared`]):
+//!   every dispersion's field path is resolved in every design and tried at both ends of its
+//!   distribution, every requirement's metric pattern matched, before anything runs.
+//! - [`sample`]: the distributions (uniform, normal, truncated normal, log-uniform, choice,
+//!   seed) by their inverse CDF, one portable uniform number per (master seed, run,
+//!   dispersion), and Latin-hypercube strata.
+//! - [`table`]: the summary flattened into named metrics, and the `runs` (CSV and Parquet) and
+//!   `series` (Parquet) writers.
+//! - [`run`](mod@run): the runner ([`run_campaign`]), the manifest, and [`rerun`].
+//! - [`shard`]: a campaign split into shards (Slurm array tasks), their [`merge`] into the
+//!   single-process results byte for byte, and the [`resume`] of missing runs.
+//!
+//! Determinism: run *i* is a function of the campaign file, the scenario files and *i*
+//! alone. The runs are computed on `jobs` threads in chunks of [`CHUNK_RUNS`] and written in
+//! run order, so the tables are the same bytes whatever the thread count.
+
+mod error;
+pub mod run;
+pub mod sample;
+pub mod shard;
+pub mod spec;
+pub mod table;
+
+pub use cascade_core::fmt::chain;
+pub use error::CampaignError;
+pub use run::{
+    read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, ShardEntry,
+    Tally, CHUNK_RUNS, MAX_JOBS,
+};
+pub use sample::{Distribution, Sampling};
+pub use shard::{merge, resume, Merged, Shard};
+pub use spec::{is_campaign_text, Campaign, Dispersion, Prepared, Requirement, Retention};

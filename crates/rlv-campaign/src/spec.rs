@@ -1,0 +1,587 @@
+//! The campaign file (RON) and its checked preparation.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::CampaignError;
+use crate::sample::{Distribution, Sampler, Sampling};
+use crate::table::{self, MetricPattern};
+use rlv_scenario::{FieldPath, OverrideError, Scenario, Seconds};
+
+/// The most runs one campaign may plan.
+pub const MAX_RUNS: u32 = 10_000_000;
+
+/// A Monte Carlo campaign: designs (scenario files) run on the same dispersed cases.
+///
+/// ```ron
+/// Campaign(
+///     name: "realistic-dispersed",
+///     scenarios: ["../realistic/proposed.ron", "../realistic/ndi.ron"],
+///     runs: 200,
+///     seed: 2026,
+///     dispersions: [
+///         (name: "beta0", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+///         (name: "noise", path: "devices.seed", distribution: Seed),
+///     ],
+///     requirements: [
+///         Completes(name: "no departure"),
+///         AtMost(name: "settles within 5 s", metric: "channels.*.settle_time_s", limit: 5.0),
+///     ],
+/// )
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Campaign {
+    /// The campaign's name (the report's title).
+    pub name: String,
+    /// What it asks.
+    #[serde(default)]
+    pub description: String,
+    /// The designs: scenario files, relative to the campaign file's folder. Every design runs
+    /// every run's dispersed values (a paired comparison); their scenario names must differ.
+    pub scenarios: Vec<String>,
+    /// The planned run count (1 to 10,000,000); `--runs N` runs the first N of them.
+    pub runs: RunCount,
+    /// The master seed of every dispersion's stream.
+    pub seed: u64,
+    /// Plain draws or a Latin hypercube over the planned runs.
+    #[serde(default)]
+    pub sampling: Sampling,
+    /// The dispersed fields.
+    #[serde(default)]
+    pub dispersions: Vec<Dispersion>,
+    /// What a run must meet.
+    #[serde(default)]
+    pub requirements: Vec<Requirement>,
+    /// What is kept of each run besides its row.
+    #[serde(default)]
+    pub retention: Retention,
+}
+
+/// A planned run count, 1 to [`MAX_RUNS`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "u64", into = "u32")]
+pub struct RunCount(u32);
+
+impl TryFrom<u64> for RunCount {
+    type Error = String;
+    fn try_from(v: u64) -> Result<Self, String> {
+        match u32::try_from(v) {
+            Ok(n) if (1..=MAX_RUNS).contains(&n) => Ok(Self(n)),
+            _ => Err(format!(
+                "{v} runs: a campaign plans 1 to {MAX_RUNS} runs (split a larger study into campaigns with different seeds)"
+            )),
+        }
+    }
+}
+
+impl From<RunCount> for u32 {
+    fn from(r: RunCount) -> u32 {
+        r.0
+    }
+}
+
+impl RunCount {
+    /// The count.
+    pub fn get(self) -> u32 {
+        self.0
+    }
+}
+
+/// One dispersed field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dispersion {
+    /// The column name (`d.<name>` in the results) and the key of its random stream: renaming a
+    /// dispersion changes its values.
+    pub name: String,
+    /// The scenario field, by path (`initial.beta_deg`, `disturbances.aero_scale[2]`,
+    /// `controller.outer_surface.l0`); see [`FieldPath`].
+    pub path: String,
+    /// Its distribution.
+    pub distribution: Distribution,
+    /// The designs (scenario names) it applies to; empty: every design. In a campaign file,
+    /// leaving `only` out means every design, and `only: []` is refused (it would select
+    /// none).
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "designs_named"
+    )]
+    pub only: Vec<String>,
+}
+
+/// A dispersion's `only` as written: at least one design (an empty list is not "every
+/// design", which is written by leaving `only` out).
+fn designs_named<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<String>, D::Error> {
+    let names = Vec::<String>::deserialize(d)?;
+    if names.is_empty() {
+        return Err(serde::de::Error::custom(
+            "`only: []` selects no design: name the designs the dispersion applies to, or leave `only` out to apply it to every design",
+        ));
+    }
+    Ok(names)
+}
+
+/// A requirement on each run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Requirement {
+    /// The run reaches its end (no departure from the model's domain, no stop).
+    Completes {
+        /// Its name (`req.<name>` in the results).
+        name: String,
+    },
+    /// Every summary metric matching `metric` has a value and it is at most `limit`. A pattern
+    /// names the flattened summary (`channels.alpha.rms_error_deg`); `*` matches one part
+    /// (`channels.*.settle_time_s`: the three channels).
+    AtMost {
+        /// Its name.
+        name: String,
+        /// The metric pattern.
+        metric: String,
+        /// The limit, in the metric's unit.
+        limit: f64,
+    },
+    /// Every matching metric has a value and it is at least `limit`.
+    AtLeast {
+        /// Its name.
+        name: String,
+        /// The metric pattern.
+        metric: String,
+        /// The limit.
+        limit: f64,
+    },
+}
+
+impl Requirement {
+    /// Its name.
+    pub fn name(&self) -> &str {
+        match self {
+            Requirement::Completes { name }
+            | Requirement::AtMost { name, .. }
+            | Requirement::AtLeast { name, .. } => name,
+        }
+    }
+
+    /// What it asks, in words (`channels.*.settle_time_s ≤ 5`).
+    pub fn describe(&self) -> String {
+        match self {
+            Requirement::Completes { .. } => "the run completes".into(),
+            Requirement::AtMost { metric, limit, .. } => format!("{metric} ≤ {limit}"),
+            Requirement::AtLeast { metric, limit, .. } => format!("{metric} ≥ {limit}"),
+        }
+    }
+}
+
+/// What is kept of each run besides its row in `runs.parquet`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Retention {
+    /// The period of the coarse series kept for every run (tracking errors, moments, η), s.
+    pub series_every_s: Seconds,
+    /// Full-rate trajectories of the worst runs of each design by `worst_by`.
+    pub worst: u32,
+    /// The metric pattern ranking the worst runs (the largest value over its matches; a run
+    /// without a value ranks worst).
+    pub worst_by: String,
+    /// Full-rate trajectories of at most this many failed runs per design (first failures).
+    pub failures: u32,
+}
+
+impl Default for Retention {
+    fn default() -> Self {
+        Self {
+            series_every_s: Seconds::new(0.1).expect("0.1 s is a valid period"),
+            worst: 3,
+            worst_by: "channels.*.rms_error_deg".into(),
+            failures: 10,
+        }
+    }
+}
+
+/// A design of a prepared campaign.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// Its scenario's name.
+    pub name: String,
+    /// The scenario file as the campaign names it, and resolved.
+    pub file: PathBuf,
+    /// The scenario as loaded.
+    pub scenario: Scenario,
+    /// The dispersions (indices into the campaign's) that apply to it.
+    pub dispersions: Vec<usize>,
+    /// The coarse-series decimation: samples per series row.
+    pub series_every: u64,
+}
+
+/// A campaign checked against its designs: every path exists and accepts the values its
+/// distribution can give, every metric pattern matches.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The campaign as read.
+    pub campaign: Campaign,
+    /// The campaign file.
+    pub file: PathBuf,
+    /// The designs, in the campaign's order.
+    pub designs: Vec<Design>,
+    /// Each dispersion's field path.
+    pub paths: Vec<FieldPath>,
+    /// The summary metrics, in column order (the union over designs).
+    pub metrics: Vec<String>,
+    /// Each metric's column, by name.
+    pub metric_columns: std::collections::HashMap<String, usize>,
+    /// Each requirement's metric pattern (`None` for `Completes`).
+    pub patterns: Vec<Option<MetricPattern>>,
+    /// The pattern ranking the worst runs.
+    pub worst_by: MetricPattern,
+    /// The uniform numbers.
+    pub sampler: Sampler,
+    /// SHA-256 of the campaign file and of each scenario file, in that order (hex).
+    pub hashes: Vec<(String, String)>,
+}
+
+/// Whether a name may be a column: letters, digits, `_`, `-`, `.`, ` ` (not empty).
+fn valid_name(name: &str) -> bool {
+    !name.trim().is_empty()
+        && name.len() <= 80
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | ' '))
+}
+
+/// Whether the file's first item (after comments and blanks) is a `Campaign(...)`: how
+/// `rlv-sim check` tells a campaign from a scenario.
+pub fn is_campaign_text(text: &str) -> bool {
+    let mut rest = text.strip_prefix('\u{feff}').unwrap_or(text);
+    loop {
+        rest = rest.trim_start();
+        if let Some(r) = rest.strip_prefix("//") {
+            rest = r.split_once('\n').map_or("", |(_, r)| r);
+        } else if let Some(r) = rest.strip_prefix("/*") {
+            rest = r.split_once("*/").map_or("", |(_, r)| r);
+        } else if let Some(r) = rest.strip_prefix("#![") {
+            rest = r.split_once(']').map_or("", |(_, r)| r);
+        } else {
+            break;
+        }
+    }
+    rest.strip_prefix("Campaign")
+        .is_some_and(|r| r.trim_start().starts_with('('))
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    let digest = sha2::Sha256::digest(bytes);
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+impl Campaign {
+    /// Parses a campaign from RON text; `file` names it in errors (line, column, field).
+    pub fn from_ron(file: &str, text: &str) -> Result<Self, CampaignError> {
+        rlv_aero::ron_text::from_str(text).map_err(|error| CampaignError::Parse {
+            file: file.to_owned(),
+            error,
+        })
+    }
+
+    /// The dispersions' names, in order.
+    pub fn dispersion_names(&self) -> Vec<String> {
+        self.dispersions.iter().map(|d| d.name.clone()).collect()
+    }
+}
+
+/// Reads a file within the input limits, as text.
+fn read_input(path: &Path) -> Result<(String, Vec<u8>), CampaignError> {
+    let bytes = rlv_files::read_bytes(path).map_err(|source| CampaignError::Input {
+        file: path.display().to_string(),
+        source,
+    })?;
+    let text = rlv_aero::ron_text::utf8(&bytes)
+        .map_err(|error| CampaignError::Parse {
+            file: path.display().to_string(),
+            error,
+        })?
+        .to_owned();
+    Ok((text, bytes))
+}
+
+impl Prepared {
+    /// Reads the campaign file and its scenarios and checks everything that can be checked
+    /// before a run: names, paths (each dispersion's field exists in each design it applies to
+    /// and accepts both ends of its distribution, built), the requirements' metric patterns.
+    pub fn load(path: &Path) -> Result<Self, CampaignError> {
+        let file = path.display().to_string();
+        let (text, bytes) = read_input(path)?;
+        let campaign = Campaign::from_ron(&file, &text)?;
+        let mut hashes = vec![(file.clone(), sha256_hex(&bytes))];
+        let invalid = |field: String, problem: String| CampaignError::Invalid {
+            file: file.clone(),
+            field,
+            problem,
+        };
+        if !valid_name(&campaign.name) {
+            return Err(invalid(
+                "name".into(),
+                "must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`".into(),
+            ));
+        }
+        if campaign.scenarios.is_empty() {
+            return Err(invalid(
+                "scenarios".into(),
+                "is empty: name at least one scenario file".into(),
+            ));
+        }
+        if campaign.dispersions.is_empty() {
+            return Err(invalid(
+                "dispersions".into(),
+                "is empty: every run would be the same case; disperse at least one field (a sensor-noise `Seed` for repeated noise realisations)".into(),
+            ));
+        }
+        let base = path.parent().unwrap_or(Path::new("."));
+        let mut designs: Vec<Design> = Vec::new();
+        for (i, s) in campaign.scenarios.iter().enumerate() {
+            let sfile = base.join(s);
+            let (stext, sbytes) = read_input(&sfile).map_err(|e| CampaignError::Scenario {
+                file: file.clone(),
+                index: i,
+                source: Box::new(e),
+            })?;
+            let scenario =
+                Scenario::from_ron(&sfile.display().to_string(), &stext).map_err(|source| {
+                    CampaignError::ScenarioFile {
+                        file: file.clone(),
+                        index: i,
+                        source: Box::new(source),
+                    }
+                })?;
+            if designs.iter().any(|d| d.name == scenario.name) {
+                return Err(invalid(
+                    format!("scenarios[{i}]"),
+                    format!(
+                        "names the scenario `{}` a second time: each design must have its own scenario name",
+                        scenario.name
+                    ),
+                ));
+            }
+            // Each design must build and be within the size limits of one run as it stands.
+            let sname = sfile.display().to_string();
+            let built = scenario
+                .build(&sname, sfile.parent().unwrap_or(Path::new(".")))
+                .and_then(|b| {
+                    rlv_sim::budget::estimate(&scenario, &b).check(&scenario, &sname, false)
+                })
+                .map_err(|source| CampaignError::ScenarioFile {
+                    file: file.clone(),
+                    index: i,
+                    source: Box::new(source),
+                });
+            built?;
+            hashes.push((sfile.display().to_string(), sha256_hex(&sbytes)));
+            let every = (campaign.retention.series_every_s.get() / scenario.sample_time_s.get())
+                .round()
+                .max(1.0) as u64;
+            designs.push(Design {
+                name: scenario.name.clone(),
+                file: sfile,
+                scenario,
+                dispersions: Vec::new(),
+                series_every: every,
+            });
+        }
+        let mut paths = Vec::new();
+        for (k, d) in campaign.dispersions.iter().enumerate() {
+            let field = |f: &str| format!("dispersions[{k}].{f}");
+            if !valid_name(&d.name) {
+                return Err(invalid(
+                    field("name"),
+                    format!(
+                        "`{}`: must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`",
+                        d.name
+                    ),
+                ));
+            }
+            if campaign.dispersions[..k].iter().any(|e| e.name == d.name) {
+                return Err(invalid(
+                    field("name"),
+                    format!("`{}` is used twice: each dispersion needs its own name (it keys its random stream)", d.name),
+                ));
+            }
+            let fp: FieldPath = d
+                .path
+                .parse()
+                .map_err(|e| invalid(field("path"), format!("{e}")))?;
+            for o in &d.only {
+                if !designs.iter().any(|x| &x.name == o) {
+                    let names: Vec<&str> = designs.iter().map(|x| x.name.as_str()).collect();
+                    return Err(invalid(
+                        field("only"),
+                        format!(
+                            "`{o}` is not a design of this campaign ({})",
+                            names.join(", ")
+                        ),
+                    ));
+                }
+            }
+            for design in designs.iter_mut() {
+                if !d.only.is_empty() && !d.only.contains(&design.name) {
+                    continue;
+                }
+                // Two dispersions of one field in one design: the later would overwrite the
+                // earlier, whose column would record values never applied.
+                if let Some(&j) = design.dispersions.iter().find(|&&j| paths[j] == fp) {
+                    return Err(invalid(
+                        field("path"),
+                        format!(
+                            "`{}` is dispersed by `{}` too in design `{}`: give each field one dispersion (or split them between designs with `only`)",
+                            d.path, campaign.dispersions[j].name, design.name
+                        ),
+                    ));
+                }
+                // A continuous distribution on a whole-number field: its ends may be whole
+                // numbers, the values between them are not.
+                if !d.distribution.is_integral() {
+                    if let Err(e @ OverrideError::NotAnInteger { .. }) =
+                        design.scenario.with_overrides(&[(fp.clone(), 0.5)])
+                    {
+                        return Err(CampaignError::Dispersion {
+                            file: file.clone(),
+                            dispersion: d.name.clone(),
+                            design: design.name.clone(),
+                            value: 0.5,
+                            problem: format!(
+                                "{e}; a continuous distribution gives fractions: disperse a whole-number field with Choice of whole numbers, or Seed"
+                            ),
+                        });
+                    }
+                }
+                design.dispersions.push(k);
+                for v in d.distribution.extremes() {
+                    let s = design
+                        .scenario
+                        .with_overrides(&[(fp.clone(), v)])
+                        .map_err(|e| CampaignError::Dispersion {
+                            file: file.clone(),
+                            dispersion: d.name.clone(),
+                            design: design.name.clone(),
+                            value: v,
+                            problem: e.to_string(),
+                        })?;
+                    let sfile = design.file.display().to_string();
+                    s.build(&sfile, design.file.parent().unwrap_or(Path::new(".")))
+                        .map_err(|e| CampaignError::Dispersion {
+                            file: file.clone(),
+                            dispersion: d.name.clone(),
+                            design: design.name.clone(),
+                            value: v,
+                            problem: crate::chain(&e),
+                        })?;
+                }
+            }
+            paths.push(fp);
+        }
+        // The metric columns: the union of the designs' flattened summaries, from a run of a
+        // few samples each.
+        let mut metrics: Vec<String> = Vec::new();
+        for design in &designs {
+            let keys = table::probe_metrics(&design.scenario, &design.file).map_err(|e| {
+                CampaignError::ScenarioFile {
+                    file: file.clone(),
+                    index: designs
+                        .iter()
+                        .position(|d| d.name == design.name)
+                        .unwrap_or(0),
+                    source: Box::new(e),
+                }
+            })?;
+            for k in keys {
+                if !metrics.contains(&k) {
+                    metrics.push(k);
+                }
+            }
+        }
+        let mut patterns = Vec::new();
+        for (k, r) in campaign.requirements.iter().enumerate() {
+            if !valid_name(r.name()) {
+                return Err(invalid(
+                    format!("requirements[{k}].name"),
+                    "must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`".into(),
+                ));
+            }
+            if campaign.requirements[..k]
+                .iter()
+                .any(|e| e.name() == r.name())
+            {
+                return Err(invalid(
+                    format!("requirements[{k}].name"),
+                    format!("`{}` is used twice", r.name()),
+                ));
+            }
+            patterns.push(match r {
+                Requirement::Completes { .. } => None,
+                Requirement::AtMost { metric, limit, .. }
+                | Requirement::AtLeast { metric, limit, .. } => {
+                    if !limit.is_finite() {
+                        return Err(invalid(
+                            format!("requirements[{k}].limit"),
+                            "must be a finite number".into(),
+                        ));
+                    }
+                    Some(
+                        MetricPattern::new(metric, &metrics)
+                            .map_err(|p| invalid(format!("requirements[{k}].metric"), p))?,
+                    )
+                }
+            });
+        }
+        let worst_by = MetricPattern::new(&campaign.retention.worst_by, &metrics)
+            .map_err(|p| invalid("retention.worst_by".into(), p))?;
+        let sampler = Sampler::new(
+            campaign.seed,
+            &campaign.dispersion_names(),
+            campaign.sampling,
+            campaign.runs.get(),
+        );
+        Ok(Self {
+            campaign,
+            file: path.to_path_buf(),
+            designs,
+            paths,
+            metric_columns: metrics
+                .iter()
+                .enumerate()
+                .map(|(i, m)| (m.clone(), i))
+                .collect(),
+            metrics,
+            patterns,
+            worst_by,
+            sampler,
+            hashes,
+        })
+    }
+
+    /// The dispersed values of run `run`, one per dispersion, in the campaign's order (a
+    /// dispersion restricted by `only` still has its value in every run).
+    pub fn values(&self, run: u64) -> Vec<f64> {
+        self.campaign
+            .dispersions
+            .iter()
+            .enumerate()
+            .map(|(k, d)| d.distribution.at(self.sampler.unit(k, run)))
+            .collect()
+    }
+
+    /// The scenario of `design` in run `run`: the base with the run's values applied.
+    pub fn scenario(&self, design: usize, values: &[f64]) -> Result<Scenario, String> {
+        let d = &self.designs[design];
+        let overrides: Vec<(FieldPath, f64)> = d
+            .dispersions
+            .iter()
+            .map(|&k| (self.paths[k].clone(), values[k]))
+            .collect();
+        d.scenario
+            .with_overrides(&overrides)
+            .map_err(|e| e.to_string())
+    }
+}

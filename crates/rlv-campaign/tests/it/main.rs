@@ -1,0 +1,3 @@
+//! The integration tests of `rlv-campaign`, one binary.
+
+mod sampling;

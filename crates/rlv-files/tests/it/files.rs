@@ -1,0 +1,88 @@
+//! Bounded input files and atomic outputs.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use rlv_files::{self as files, AtomicFile, FileError};
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rlv-sim-files-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// An uncommitted output leaves nothing behind; a committed one appears whole under its name,
+/// replacing the old file only then.
+#[test]
+fn an_output_appears_only_when_committed() {
+    let dir = temp("atomic");
+    let target = dir.join("out.csv");
+    std::fs::write(&target, "old\n").unwrap();
+    {
+        let mut f = AtomicFile::create(&target).unwrap();
+        f.write_all(b"half a ro").unwrap();
+        assert!(f.temp().exists());
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "old\n");
+    }
+    assert_eq!(names(&dir), ["out.csv"], "the temporary file is removed");
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "old\n");
+    let mut f = AtomicFile::create(&target).unwrap();
+    f.write_all(b"a,b\n1,2\n").unwrap();
+    assert_eq!(f.commit().unwrap(), target);
+    assert_eq!(names(&dir), ["out.csv"]);
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "a,b\n1,2\n");
+    files::remove_stale(&target).unwrap();
+    files::remove_stale(&target).unwrap();
+    assert!(names(&dir).is_empty());
+}
+
+/// The size cap is exact, whatever the file says of itself; invalid UTF-8 is located.
+#[test]
+fn reading_is_bounded_and_locates_invalid_text() {
+    let dir = temp("read");
+    let p = dir.join("f.ron");
+    for (bytes, limit, expected) in [
+        (&b"12345"[..], 5, Ok("12345")),
+        (b"123456", 5, Err("it has more than 5 bytes")),
+        (
+            b"ab\ncd\xff",
+            100,
+            Err("byte 5 (line 2, column 3) is not UTF-8 text"),
+        ),
+        (b"\xc3", 100, Err("byte 0 (line 1, column 1)")),
+        ("é\nàb\u{80}".as_bytes(), 100, Ok("é\nàb\u{80}")),
+    ] {
+        std::fs::write(&p, bytes).unwrap();
+        match (files::read_text_capped(&p, limit), expected) {
+            (Ok(t), Ok(e)) => assert_eq!(t, e),
+            (Err(e), Err(words)) => {
+                assert!(e.to_string().starts_with(words), "{e}");
+                assert_eq!(e.path(), p);
+            }
+            (got, want) => panic!("{bytes:?}: {got:?}, expected {want:?}"),
+        }
+    }
+    let e = files::read_text(&dir).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            FileError::NotRegular {
+                kind: "directory",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = files::read_text(&dir.join("missing")).unwrap_err();
+    assert!(matches!(e, FileError::Io { .. }), "{e}");
+}

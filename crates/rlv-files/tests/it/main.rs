@@ -1,0 +1,3 @@
+//! The integration tests of `rlv-files`, one binary.
+
+mod files;

@@ -1,0 +1,3 @@
+//! The integration tests of `rlv-output`, one binary.
+
+mod output;

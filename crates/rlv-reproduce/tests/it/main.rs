@@ -1,0 +1,4 @@
+//! The integration tests of `rlv-reproduce`, one binary.
+
+mod claims;
+mod common;

@@ -1,0 +1,116 @@
+//! Scenario files (RON) of the aeroservoelastic RLV's reentry attitude loop: the schema, the
+//! checked loader, fields read and overridden by path, and the builder of runtime objects.
+//!
+//! One job: from a file (or text) to the objects a run needs — the plant, the observer, filter
+//! and controller the scenario chooses ([`blocks`]: enum dispatch, no trait objects), the
+//! commands, the devices and the timing — every value checked where it is written. It runs
+//! nothing and writes nothing; `rlv-sim` runs what it builds.
+//!
+//! - The schema ([`Scenario`] and the `*Spec` types): what a file may say. Every number has
+//!   a type that states its range ([`Seconds`], [`Count`], [`Positive`], [`SurfaceLimitDeg`],
+//!   …), so the parser refuses a value out of range at its own line and column; a value that
+//!   belongs to one loop of the observer or controller, or one stage of the filter, says which
+//!   ([`Loop`]).
+//! - [`build`](Scenario::build): the checks between fields and the runtime objects
+//!   ([`Built`]), through the checked constructors of the crates that own them. Angles are
+//!   converted to radians there, once.
+//! - [`SineCommands`]: the attitude commands at run time.
+//!
+//! Errors ([`ScenarioError`]) name the file, the line and column when the value is in the
+//! file, the field's path in the schema, and what the value must be.
+
+use std::path::Path;
+
+use rlv_aero::ron_text;
+
+pub mod audit;
+pub mod blocks;
+mod build;
+mod commands;
+pub mod domain;
+mod error;
+pub mod limits;
+mod overrides;
+mod schema;
+mod simulation;
+mod values;
+
+pub use build::Built;
+pub use commands::SineCommands;
+pub use error::ScenarioError;
+pub use overrides::{FieldPath, OverrideError};
+pub use schema::{
+    ActuationSpec, ActuatorDynamicsSpec, AeroSource, AtmosphereSpec, AttitudeSensorSpec,
+    BoundsSpec, CommandSpec, ControllerSpec, DevicesSpec, DisturbanceSpec, FilterSchemeSpec,
+    FilterSpec, FtsmdoLoopSpec, Initial, MetricsSpec, NdiLoopSpec, ObserverSpec, RateSensorSpec,
+    ReachingSpec, Scenario, SmcDesignLoopSpec, SmcLoopSpec, SoundSpec, StageSpec,
+    SurfaceActuatorSpec, SurfaceLimit, SurfaceSpec, VehicleSource,
+};
+pub use simulation::{OwnedSimulation, ScenarioSimulation};
+pub use values::{
+    AltitudeM, AttackDeg, Count, DelaySamples, Finite, Loop, NonNegative, NonSingularDeg, Positive,
+    Seconds, SpeedMps, SurfaceLimitDeg, ValueError,
+};
+
+/// The file's name (for errors) and its text, read within the input-file limits
+/// ([`rlv_files::read_bytes`]).
+fn read(path: &Path) -> Result<(String, String), ScenarioError> {
+    let file = path.display().to_string();
+    match rlv_files::read_bytes(path) {
+        Ok(bytes) => {
+            // The RON reader locates a byte that is not UTF-8 and names the field it is in.
+            let text = ron_text::utf8(&bytes).map_err(|e| ScenarioError::parse(&file, e))?;
+            Ok((file, text.to_owned()))
+        }
+        Err(rlv_files::FileError::Io { error, .. }) => Err(ScenarioError::Io {
+            file,
+            source: error,
+        }),
+        Err(source) => Err(ScenarioError::Input {
+            path: file.clone(),
+            file,
+            field: None,
+            source,
+        }),
+    }
+}
+
+impl Scenario {
+    /// Parses a scenario from RON text; `file` names it in errors. Every value is checked
+    /// here, as it is read; an error names the line, the column, the field and what to write.
+    pub fn from_ron(file: &str, text: &str) -> Result<Self, ScenarioError> {
+        ron_text::from_str(text).map_err(|e| ScenarioError::parse(file, e))
+    }
+
+    /// Reads and parses a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let (file, text) = read(path)?;
+        Self::from_ron(&file, &text)
+    }
+
+    /// Reads, parses, checks and builds a scenario file. Relative vehicle and aero paths are
+    /// resolved against the file's folder.
+    pub fn load_and_build(path: &Path) -> Result<(Self, Built), ScenarioError> {
+        let (file, text) = read(path)?;
+        let s = Self::from_ron(&file, &text)?;
+        let built = s.build(&file, path.parent().unwrap_or(Path::new(".")))?;
+        Ok((s, built))
+    }
+
+    /// Scales the disturbance inputs (`disturbances.f_omega_fraction` and
+    /// `disturbances.d_w_amplitude_ftlbf`) by `factor`: the probe of a scenario's sensitivity
+    /// (`1 + 1e-12` must leave its results within their rules; `1.01` must not, for a smooth
+    /// run).
+    pub fn scale_disturbances(&mut self, factor: f64) -> Result<(), ValueError> {
+        let d = &mut self.disturbances;
+        d.f_omega_fraction = Finite::new(d.f_omega_fraction.get() * factor)?;
+        d.d_w_amplitude_ftlbf = Finite::new(d.d_w_amplitude_ftlbf.get() * factor)?;
+        Ok(())
+    }
+}
+
+/// The block option types a scenario names, re-exported for tools that edit scenarios.
+pub mod st_reexports {
+    pub use sm_observers::Discretization;
+    pub use st_control::{AlgebraicLoop, FilterStart, SurfaceDerivative};
+}

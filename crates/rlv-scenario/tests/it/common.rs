@@ -1,0 +1,47 @@
+//! Helpers shared by this crate's integration tests.
+
+use std::path::{Path, PathBuf};
+
+pub use cascade_core::fmt::chain;
+
+/// The workspace's `scenarios/` folder.
+pub fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
+}
+
+/// The text of `scenarios/paper.ron`.
+pub fn paper() -> String {
+    std::fs::read_to_string(scenarios().join("paper.ron")).unwrap()
+}
+
+/// Every scenario file under `dir` (campaign files, under `campaigns/`, left out), sorted.
+pub fn ron_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_dir() {
+            if p.file_name().is_some_and(|n| n != "campaigns") {
+                out.extend(ron_files(&p));
+            }
+        } else if p.extension().is_some_and(|e| e == "ron") {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Line and column (1-based, in characters) of byte `offset`.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+    (line, column)
+}
+
+/// A temporary folder of this test process for files that must be read from disk.
+pub fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rlv-scenario-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}

@@ -1,0 +1,10 @@
+//! The integration tests of `rlv-scenario`, one binary: the dispatch over the blocks, the
+//! model's domain, the messages a user reads, overrides by path and the scenario files.
+
+mod blocks;
+mod common;
+mod domain;
+mod limits;
+mod messages;
+mod overrides;
+mod scenario;

@@ -1,0 +1,58 @@
+//! The full-rate metrics need memory independent of the run's length: building a monitor for
+//! 10⁸ planned samples allocates nothing, and observing 10⁵ samples allocates nothing either (a
+//! counting global allocator, in its own test binary so that no other test allocates
+//! meanwhile).
+
+use std::alloc::System;
+
+use cascade_sim::{Flow, Probe};
+use rlv_sim::metrics::RlvMetrics;
+use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+
+#[path = "it/common.rs"]
+mod common;
+
+/// The system allocator, counting allocations.
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+#[test]
+fn observing_samples_allocates_nothing() {
+    const SAMPLES: u64 = 100_000;
+    let (r0, h) = (common::first_record().0, 1e-3);
+    let mut records = [r0; 64];
+    for (i, r) in records.iter_mut().enumerate() {
+        let e = 1e-3 * (i as f64 * 0.7).sin();
+        r.reference.omega_d = r.sample.omega.map(|w| w - e);
+        r.control.u[0] += i as f64;
+    }
+    let region = Region::new(GLOBAL);
+    let largest = RlvMetrics::new(100_000_000, h, 0.1f64.to_radians(), 1.0);
+    let built = region.change();
+    assert_eq!(
+        (built.allocations, built.bytes_allocated),
+        (0, 0),
+        "a monitor for 10⁸ samples allocated: {built:?}"
+    );
+    std::hint::black_box(&largest);
+    let mut metrics = RlvMetrics::new(SAMPLES, h, 0.1f64.to_radians(), 1.0);
+    let region = Region::new(GLOBAL);
+    for k in 0..SAMPLES {
+        let mut r = records[(k % 64) as usize];
+        r.k = k;
+        r.t = k as f64 * h;
+        assert!(matches!(metrics.observe(&r), Ok(Flow::Continue)));
+    }
+    let during = region.change();
+    assert_eq!(
+        (during.allocations, during.reallocations),
+        (0, 0),
+        "allocations while observing {SAMPLES} samples: {during:?}"
+    );
+    let summary = metrics.finish::<std::io::Error>("allocations", None);
+    assert_eq!(summary.samples, SAMPLES);
+    assert!(summary
+        .channels
+        .iter()
+        .all(|c| c.rms_error_deg.value().is_some()));
+}

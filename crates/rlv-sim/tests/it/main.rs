@@ -1,0 +1,6 @@
+//! The integration tests of `rlv-sim`, one binary (the allocation test, which installs a
+//! counting global allocator, is a binary of its own: `tests/alloc.rs`).
+
+mod budget;
+mod common;
+mod metrics;
