@@ -1,12 +1,12 @@
 //! Helpers for the workspace-level tests: load and run a scenario by name, and the snapshots of
-//! its results, compared by the rules of `rlv_sim::regression` (the same as
+//! its results, compared by the rules of `result-compare` (the same as
 //! `cargo xtask reproduce --check`) rather than as text.
 
 use std::path::{Path, PathBuf};
 
 use result_compare::{compare, Difference, Results};
 use rlv_output::{MemoryRecorder, COLUMNS};
-use rlv_sim::metrics::Summary;
+use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Scenario};
 
 /// The workspace root.
@@ -66,8 +66,7 @@ pub fn results(s: &Scenario, t: &Traced, columns: &[&str], every_s: f64) -> Resu
         })
         .collect();
     let borrowed: Vec<(&str, &[f64])> = data.iter().map(|(c, v)| (*c, v.as_slice())).collect();
-    let summary = serde_json::to_value(&t.summary).expect("a summary serializes");
-    Results::new(s.sensitivity, &summary, &borrowed)
+    rlv_sim::summary::results(s.sensitivity, &t.summary, &borrowed)
 }
 
 /// The text of the committed insta snapshot `tests/snapshots/<test file>__<name>.snap` (the
@@ -84,7 +83,8 @@ pub fn committed_snapshot(test_file: &str, name: &str) -> Option<String> {
 /// What `now` differs in from the committed snapshot (a snapshot that is missing or cannot be
 /// read differs in everything).
 pub fn snapshot_differences(test_file: &str, name: &str, now: &Results) -> Vec<Difference> {
-    let committed = committed_snapshot(test_file, name).and_then(|t| Results::parse(&t).ok());
+    let committed = committed_snapshot(test_file, name)
+        .and_then(|t| Results::parse(&t, rlv_sim::summary::quantity).ok());
     match committed {
         Some(c) => compare(&c, now),
         None => vec![Difference {

@@ -47,7 +47,7 @@ fn check(name: &str) {
         .find(|(_, n)| *n == name)
         .expect("a scenario with a snapshot");
     let now = results_of(&scenario(file));
-    insta::assert_snapshot!(name, snapshot_text("reproduction", name, &now));
+    insta::assert_snapshot!(name, snapshot_text("workspace__reproduction", name, &now));
 }
 
 #[test]
@@ -106,7 +106,7 @@ fn snapshots_hold_when_the_disturbances_move_by_1e_12() {
     for (file, name) in SNAPSHOTS {
         let mut s = scenario(file);
         s.scale_disturbances(1.0 + 1e-12).unwrap();
-        let d = snapshot_differences("reproduction", name, &results_of(&s));
+        let d = snapshot_differences("workspace__reproduction", name, &results_of(&s));
         assert!(d.is_empty(), "{name} moved beyond its rules: {d:#?}");
     }
 }
@@ -115,7 +115,7 @@ fn snapshots_hold_when_the_disturbances_move_by_1e_12() {
 fn snapshots_fail_when_the_paper_disturbances_move_by_1_percent() {
     let mut s = scenario("paper");
     s.scale_disturbances(1.01).unwrap();
-    let d = snapshot_differences("reproduction", "paper", &results_of(&s));
+    let d = snapshot_differences("workspace__reproduction", "paper", &results_of(&s));
     assert!(
         d.iter().any(|d| d.path.starts_with("summary.")),
         "a 1 % change of the disturbances passed the summary snapshot: {d:#?}"

@@ -40,7 +40,8 @@ use rlv_output::{MemoryRecorder, TrajectoryRow, COLUMNS, UNITS};
 use rlv_scenario::audit;
 use rlv_scenario::domain::{DomainPolicy, GridCount};
 use rlv_scenario::FieldPath;
-use rlv_sim::metrics::{RlvMetrics, StopSummary};
+use rlv_sim::metrics::RlvMetrics;
+use rlv_sim::summary::StopSummary;
 use rlv_sim::{budget, metrics_for, run_scenario_watched, Built, OwnedSimulation, Scenario};
 use serde::Serialize;
 
@@ -649,10 +650,7 @@ impl NativeSimulation {
     /// The summary of the samples done so far (JSON text): `completed` once the last sample is
     /// done, when it is the one `run` gives for the built-in controller.
     fn summary(&self) -> PyResult<String> {
-        let completed = self.sim.status() == Status::Finished;
-        let mut summary = self
-            .metrics
-            .finish_so_far(&self.name, self.sim.stop(), completed);
+        let mut summary = self.metrics.summary(&self.name);
         summary.domain = self.grid.report(self.domain);
         json(&summary)
     }

@@ -207,8 +207,12 @@ fn check_one(root: &Path, target: &Path, name: &str) -> Result<()> {
 /// the stop's kind, a smooth run's verdicts) exactly.
 fn agrees(s: result_compare::Sensitivity, column: &str, then: &str, now: &str) -> bool {
     use result_compare::{rule, Sensitivity};
-    let number = |path: &str| match (then.parse::<f64>(), now.parse::<f64>()) {
-        (Ok(a), Ok(b)) => rule(s, path).accepts(a, 0.0, b),
+    let number = |path: &str| match (
+        then.parse::<f64>(),
+        now.parse::<f64>(),
+        rlv_sim::summary::quantity(path),
+    ) {
+        (Ok(a), Ok(b), Some(q)) => rule(s, q).accepts(a, 0.0, b),
         _ => then == now,
     };
     if let Some(metric) = column.strip_prefix("m.") {

@@ -17,6 +17,8 @@
 //! - `cargo xtask python`: build the Python package with maturin into a fresh virtual
 //!   environment (`pip install ./python`), run its pytest suite and its examples (see
 //!   `python.rs`).
+//! - `cargo xtask proptest [--cases N] [--seed S]`: the tests with fresh random property cases,
+//!   the seed printed (CI fixes the seed; see [`CI_PROPTEST_SEED`]).
 //! - `cargo xtask fuzz [--inputs N] [--seed S] [--failures DIR]`: mutate scenario, vehicle and
 //!   aero files and check that every parse either accepts or refuses with a located message,
 //!   never panics (see `fuzz.rs`); failing inputs are written to DIR.
@@ -93,6 +95,20 @@ enum Task {
     /// Build the Python package into a fresh virtual environment (pip install ./python, dev
     /// profile), run its pytest suite against the tested rlv-sim, and run its examples.
     Python,
+    /// Run the property tests with fresh random cases (CI runs them with a fixed seed): every
+    /// test of the workspace, each property with `--cases` cases.
+    Proptest(ProptestArgs),
+}
+
+/// How many cases each property draws, and from which seed.
+#[derive(Debug, PartialEq, Eq, Args)]
+struct ProptestArgs {
+    /// Cases per property (default: each test's own count).
+    #[arg(long)]
+    cases: Option<u32>,
+    /// The seed (default: a fresh one each run, as proptest draws it).
+    #[arg(long)]
+    seed: Option<u64>,
 }
 
 /// Print the campaign measurements, or also write them.
@@ -173,7 +189,29 @@ fn main() -> Result<()> {
         Task::Bench(m) => bench::run(&root(), &target_dir()?, m.write, m.binary.as_deref()),
         Task::BenchCampaign(m) => campaigns::bench(&root(), &target_dir()?, m.write, m.runs),
         Task::Python => python::run(&root(), &target_dir()?, &tested_rlv_sim()?),
+        Task::Proptest(a) => proptest(&a),
     }
+}
+
+/// `cargo test --workspace` with proptest's seed and case count from `a`: a fresh seed (from
+/// the clock, printed so that a failure can be run again with `--seed`) unless one is given.
+fn proptest(a: &ProptestArgs) -> Result<()> {
+    let cases = a.cases.map(|c| c.to_string());
+    let fresh = || {
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos() as u64)
+    };
+    let seed = a.seed.unwrap_or_else(fresh).to_string();
+    let mut env = vec![("PROPTEST_RNG_SEED", seed.as_str())];
+    if let Some(c) = &cases {
+        env.push(("PROPTEST_CASES", c.as_str()));
+    }
+    println!(
+        "property tests: seed {seed}, cases {}",
+        cases.as_deref().unwrap_or("as set")
+    );
+    run_cargo("property tests", &["test", "--workspace", "--locked"], &env)
 }
 
 /// One step of `ci`: what it checks, the cargo arguments, and extra environment variables.
@@ -182,6 +220,13 @@ type CiStep = (
     Vec<&'static str>,
     &'static [(&'static str, &'static str)],
 );
+
+/// The seed of every property test in `ci`: CI draws the same cases on every run, so that two
+/// runs of one commit give the same verdict. `cargo test` alone draws fresh cases (proptest's
+/// default), and `cargo xtask proptest` explores with fresh seeds and more cases; a failing case
+/// found either way is kept in the test's `proptest-regressions` file, which is committed and
+/// tried first by every later run, CI's included.
+const CI_PROPTEST_SEED: &str = "20261224";
 
 /// The crates that build without their default features (`serde` off).
 const MINIMAL: [&str; 3] = ["sm-observers", "sm-filters", "st-control"];
@@ -213,7 +258,11 @@ fn ci() -> Result<()> {
             &[("RUSTDOCFLAGS", "-D warnings")],
         ),
         ("block crates without default features", minimal, &[]),
-        ("tests", vec!["test", "--workspace", "--locked"], &[]),
+        (
+            "tests",
+            vec!["test", "--workspace", "--locked"],
+            &[("PROPTEST_RNG_SEED", CI_PROPTEST_SEED)],
+        ),
     ];
     for (what, args, env) in steps {
         run_cargo(what, &args, env)?;

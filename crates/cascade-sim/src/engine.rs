@@ -3,105 +3,15 @@
 
 use cascade_core::integrate::{rk4_step, rk4_step_from};
 use cascade_core::{
-    BlockError, CascadeSample, ControlOutput, Controller, DisturbanceEstimate, Observer, Plant,
-    Reference, SharedPoint, Vec3,
+    CascadeSample, ControlOutput, Controller, DisturbanceEstimate, Observer, Plant, Reference,
+    SharedPoint, Vec3,
 };
 use cascade_devices::delay::DelayLine;
-use cascade_devices::sensor::{Sensor, SensorState, MAX_DELAY_SAMPLES};
+use cascade_devices::sensor::{SensorState, MAX_DELAY_SAMPLES};
 
-use crate::probe::{Flow, Measurement, Probe, ProbeError, Record};
-
-/// Timing of a run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Timing {
-    /// Sample period h of the observer, filter, controller and actuation, s.
-    pub sample_time: f64,
-    /// RK4 steps of the plant per sample (0 is taken as 1).
-    pub substeps: u32,
-    /// Duration, s.
-    pub duration: f64,
-}
-
-impl Timing {
-    /// Number of samples in the run: duration / h, rounded.
-    pub fn samples(&self) -> u64 {
-        (self.duration / self.sample_time).round() as u64
-    }
-
-    /// Checks that the timing describes a run: h finite and > 0, the duration finite and ≥ 0,
-    /// and the sample count representable.
-    pub fn check(&self) -> Result<(), TimingError> {
-        let (h, d) = (self.sample_time, self.duration);
-        if !(h.is_finite() && h > 0.0) {
-            return Err(TimingError::SampleTime(h));
-        }
-        if !(d.is_finite() && d >= 0.0) {
-            return Err(TimingError::Duration(d));
-        }
-        let n = (d / h).round();
-        if !(n < u64::MAX as f64) {
-            return Err(TimingError::TooManySamples { samples: n });
-        }
-        Ok(())
-    }
-}
-
-/// The devices between the plant and the sampled blocks: the sensors the observer and the
-/// controller read, and the delay of the computation. The default is none: the blocks see the
-/// plant's Ω and w exactly and the input acts at its own sample.
-///
-/// At sample k the attitude sensor reads Ω and the rate sensor reads w (noise, bias,
-/// quantization, delay: [`Sensor`]); the observer and the controller see those readings in
-/// place of Ω and w (the model terms of the sample stay those of the true state: the
-/// navigation quantities other than Ω and w, air data and mass properties, are taken as known).
-/// The input computed at sample k is applied at sample k + `computation_delay` (until then, the
-/// first sample's input: the loop is taken as running before t = 0), and the observer's
-/// prediction uses the input actually applied, which the flight computer knows.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Devices {
-    /// The sensor of Ω.
-    pub attitude: Sensor,
-    /// The sensor of w.
-    pub rate: Sensor,
-    /// Whole samples between a control output and its application (0: at its own sample).
-    pub computation_delay: u32,
-    /// Seed of the noise: the attitude channels draw from streams 0–2 of it, the rate channels
-    /// from streams 3–5 ([`cascade_devices::sensor::NoiseStream`]).
-    pub seed: u64,
-}
-
-/// The noise stream of the first attitude channel ([`Devices::seed`]).
-pub const ATTITUDE_STREAM: u64 = 0;
-/// The noise stream of the first rate channel ([`Devices::seed`]).
-pub const RATE_STREAM: u64 = 3;
-
-/// The sensors' states during a run (absent when both are exact).
-#[derive(Debug, Clone)]
-struct Sensing {
-    attitude: SensorState,
-    rate: SensorState,
-}
-
-/// Why a [`Timing`] describes no run.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum TimingError {
-    /// The sample time is not finite and positive.
-    #[error("sample time h = {0} s must be finite and > 0")]
-    SampleTime(f64),
-    /// The duration is not finite and non-negative.
-    #[error("duration = {0} s must be finite and ≥ 0")]
-    Duration(f64),
-    /// The computation delay is longer than a run may hold.
-    #[error("computation delay = {0} samples is more than the {MAX_DELAY_SAMPLES} a run holds; shorten it")]
-    ComputationDelay(u32),
-    /// duration / h does not fit a sample counter.
-    #[error("duration / h = {samples:e} samples is more than a run can count; lengthen h or shorten the run")]
-    TooManySamples {
-        /// duration / h.
-        samples: f64,
-    },
-}
+use crate::probe::{Flow, Measurement, Probe, Record};
+use crate::stop::{Outcome, Stage, Status, Stop, StopReason};
+use crate::timing::{Devices, Timing, TimingError, ATTITUDE_STREAM, RATE_STREAM};
 
 /// The commands Ω_d(t), Ω̇_d(t).
 pub trait Commands {
@@ -116,80 +26,11 @@ impl<R: Commands + ?Sized> Commands for &R {
     }
 }
 
-/// Where in the sample a run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Stage {
-    /// Sampling the plant (the state left the model's domain).
-    Sample,
-    /// Computing the control law.
-    Control,
-    /// Actuating the input.
-    Actuation,
-    /// Integrating the plant.
-    Integration,
-    /// Observing the sample (a probe failed, or asked to stop).
-    Recording,
-}
-
-/// Why a run stopped before its end.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum StopReason<E: std::error::Error + 'static> {
-    /// The plant could not be evaluated: its error names the quantity (a variable outside its
-    /// domain with the limit, a non-finite value, …).
-    #[error(transparent)]
-    Plant(E),
-    /// The control law could not be evaluated (a singular matrix, a non-finite value).
-    #[error(transparent)]
-    Control(BlockError),
-    /// A probe failed (for instance, writing the log).
-    #[error(transparent)]
-    Probe(ProbeError),
-    /// The timing describes no run (the simulation could not start).
-    #[error(transparent)]
-    Timing(TimingError),
-    /// A probe asked the run to end here.
-    #[error("a probe asked the run to stop")]
-    Requested,
-    /// The run was interrupted (a probe reported an interrupt signal).
-    #[error("interrupted")]
-    Interrupted,
-}
-
-/// A run's early end: when, where and why. Everything observed before it is kept.
-#[derive(Debug, thiserror::Error)]
-#[error("run stopped at t = {:.4} s (sample {k}, during {stage:?}): {reason}", cascade_core::fmt::Num(*.t))]
-pub struct Stop<E: std::error::Error + 'static> {
-    /// Time of the sample, s.
-    pub t: f64,
-    /// Its index.
-    pub k: u64,
-    /// Where.
-    pub stage: Stage,
-    /// Why.
-    pub reason: StopReason<E>,
-}
-
-/// Where a simulation is after a call.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    /// More samples remain.
-    Running,
-    /// Every sample of the run's duration is done.
-    Finished,
-    /// The run stopped early; [`Simulation::stop`] says why.
-    Stopped,
-}
-
-/// What a whole run produced.
-#[derive(Debug)]
-pub struct Outcome<S, E: std::error::Error + 'static> {
-    /// Samples completed.
-    pub samples: u64,
-    /// The final plant state (at the end, or at the last sample when the run stopped).
-    pub final_state: S,
-    /// Why the run stopped early, if it did.
-    pub stop: Option<Stop<E>>,
+/// The sensors' states during a run (absent when both are exact).
+#[derive(Debug, Clone)]
+struct Sensing {
+    attitude: SensorState,
+    rate: SensorState,
 }
 
 /// The record of a sample of plant `P`.
@@ -244,25 +85,30 @@ where
     C: Controller,
     R: Commands,
 {
-    /// A simulation at t = 0 from `x0`, its observer and controller initialized at the first
-    /// sample. Fails (at sample 0) when the plant cannot be sampled at `x0` or the controller
-    /// cannot start there.
-    pub fn new(
+    /// The builder of a simulation at t = 0 from `x0`: add [`Devices`] with
+    /// [`SimulationBuilder::devices`], then [`build`](SimulationBuilder::build) it to step it, or
+    /// [`run`](SimulationBuilder::run) it whole.
+    pub fn builder(
         parts: ClosedLoop<P, O, C, R>,
         timing: Timing,
         x0: P::State,
-    ) -> Result<Self, Stop<P::Error>> {
-        Self::with_devices(parts, timing, x0, Devices::default())
+    ) -> SimulationBuilder<P, O, C, R> {
+        SimulationBuilder {
+            parts,
+            timing,
+            x0,
+            devices: Devices::default(),
+        }
     }
 
-    /// [`Simulation::new`] with sensors and a computation delay between the plant and the
-    /// blocks ([`Devices`]): the observer and the controller start from the first measurement.
-    pub fn with_devices(
-        parts: ClosedLoop<P, O, C, R>,
-        timing: Timing,
-        x0: P::State,
-        devices: Devices,
-    ) -> Result<Self, Stop<P::Error>> {
+    /// The simulation the builder describes (see [`SimulationBuilder::build`]).
+    fn start(b: SimulationBuilder<P, O, C, R>) -> Result<Self, Stop<P::Error>> {
+        let SimulationBuilder {
+            parts,
+            timing,
+            x0,
+            devices,
+        } = b;
         let ClosedLoop {
             plant,
             observer,
@@ -325,37 +171,6 @@ where
         })
     }
 
-    /// Runs a whole simulation from `x0`, showing every sample to `probe`.
-    pub fn run(
-        parts: ClosedLoop<P, O, C, R>,
-        timing: Timing,
-        x0: P::State,
-        probe: &mut impl Probe<P::State, P::Input>,
-    ) -> Outcome<P::State, P::Error> {
-        Self::run_with_devices(parts, timing, x0, Devices::default(), probe)
-    }
-
-    /// [`Simulation::run`] with sensors and a computation delay ([`Devices`]).
-    pub fn run_with_devices(
-        parts: ClosedLoop<P, O, C, R>,
-        timing: Timing,
-        x0: P::State,
-        devices: Devices,
-        probe: &mut impl Probe<P::State, P::Input>,
-    ) -> Outcome<P::State, P::Error> {
-        match Self::with_devices(parts, timing, x0, devices) {
-            Ok(mut sim) => {
-                sim.run_to_end(probe);
-                sim.into_outcome()
-            }
-            Err(stop) => Outcome {
-                samples: 0,
-                final_state: x0,
-                stop: Some(stop),
-            },
-        }
-    }
-
     /// Steps until the run's end or an early stop.
     pub fn run_to_end(&mut self, probe: &mut impl Probe<P::State, P::Input>) -> Status {
         self.run_to_sample(self.n, probe)
@@ -411,13 +226,20 @@ where
         if status != Status::Running {
             return status;
         }
-        match self.sample_once(probe, external) {
+        if self.k == 0 {
+            probe.start(&self.timing);
+        }
+        let status = match self.sample_once(probe, external) {
             Ok(()) => self.status(),
             Err(stop) => {
                 self.stop = Some(stop);
                 Status::Stopped
             }
+        };
+        if status != Status::Running {
+            probe.finish(self.k, self.stop.as_ref());
         }
+        status
     }
 
     /// Where the simulation is: running, finished, or stopped early.
@@ -600,6 +422,59 @@ where
             Flow::Continue => Ok(()),
             Flow::Stop => Err(stop(Stage::Recording, StopReason::Requested)),
             Flow::Interrupt => Err(stop(Stage::Recording, StopReason::Interrupted)),
+        }
+    }
+}
+
+/// A [`Simulation`] to be: its parts, timing and initial state ([`Simulation::builder`]), and
+/// the devices between the plant and the blocks (none unless [`devices`](Self::devices) sets
+/// them).
+pub struct SimulationBuilder<P: SharedPoint, O, C, R> {
+    parts: ClosedLoop<P, O, C, R>,
+    timing: Timing,
+    x0: P::State,
+    devices: Devices,
+}
+
+impl<P, O, C, R> SimulationBuilder<P, O, C, R>
+where
+    P: SharedPoint,
+    O: Observer,
+    C: Controller,
+    R: Commands,
+{
+    /// Sensors and a computation delay between the plant and the blocks ([`Devices`]): the
+    /// observer and the controller start from the first measurement.
+    pub fn devices(mut self, devices: Devices) -> Self {
+        self.devices = devices;
+        self
+    }
+
+    /// The simulation at t = 0, its observer and controller initialized at the first sample,
+    /// ready to step. Fails (at sample 0) when the timing describes no run, the plant cannot be
+    /// sampled at `x0` or the controller cannot start there.
+    pub fn build(self) -> Result<Simulation<P, O, C, R>, Stop<P::Error>> {
+        Simulation::start(self)
+    }
+
+    /// Runs the whole simulation, showing every sample to `probe`: the simulation of
+    /// [`build`](Self::build) stepped to its end or to an early stop. The probe is started at
+    /// the first sample and finished when the run ends (also when it cannot start).
+    pub fn run(self, probe: &mut impl Probe<P::State, P::Input>) -> Outcome<P::State, P::Error> {
+        let x0 = self.x0;
+        match self.build() {
+            Ok(mut sim) => {
+                sim.run_to_end(probe);
+                sim.into_outcome()
+            }
+            Err(stop) => {
+                probe.finish(0, Some(&stop));
+                Outcome {
+                    samples: 0,
+                    final_state: x0,
+                    stop: Some(stop),
+                }
+            }
         }
     }
 }

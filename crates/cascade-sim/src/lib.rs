@@ -7,16 +7,18 @@
 //! [`CascadeSample`](cascade_core::CascadeSample), the controller's input is actuated and held
 //! (zero-order hold), and the plant is integrated with classical RK4 at a fixed sub-step.
 //!
-//! - [`Simulation`]: the lock-step API — create it, [`step`](Simulation::step) one sample,
-//!   [`run_until`](Simulation::run_until) a time, read the state, the time and the
-//!   [`last sample`](Simulation::last), or supply the input from outside
-//!   ([`step_with_input`](Simulation::step_with_input)). [`Simulation::run`] is a loop over
-//!   the same step.
-//! - [`Probe`]: the one way to observe a run, called at every sample with static dispatch;
-//!   [`Every`] decimates a probe to every n-th sample, a pair `(A, B)` runs two.
+//! - [`Simulation`]: the lock-step API — describe it with [`Simulation::builder`] (the parts,
+//!   the timing, the initial state, and optionally [`Devices`]), [`build`](SimulationBuilder::build)
+//!   it, [`step`](Simulation::step) one sample, [`run_until`](Simulation::run_until) a time,
+//!   read the state, the time and the [`last sample`](Simulation::last), or supply the input
+//!   from outside ([`step_with_input`](Simulation::step_with_input)). A whole run,
+//!   [`SimulationBuilder::run`], is a loop over the same step.
+//! - [`Probe`]: the one way to observe a run, with static dispatch: started before the first
+//!   sample, called at every sample, finished when the run ends; [`Every`] decimates a probe to
+//!   every n-th sample, a pair `(A, B)` runs two.
 //! - [`Stop`]: why a run ended early, typed by the stage and the plant's own error.
-//! - [`testing`]: a double-integrator plant and conformance suites for every trait, for the
-//!   tests of any crate.
+//! - `testing` (the feature `testing`): a double-integrator plant and conformance suites for
+//!   every trait, for the tests of any crate.
 //!
 //! What it does not do: no vehicle, no file format, no IO, no clock. Key design decision: the
 //! engine is generic over the plant, the blocks, the commands and the probe, so the step
@@ -25,7 +27,7 @@
 //!
 //! # Example: a controller of one's own on the double integrator
 //!
-//! A proportional-derivative law on [`testing::DoubleIntegrator`], without an observer,
+//! A proportional-derivative law on `testing::DoubleIntegrator`, without an observer,
 //! run to half its duration with [`Simulation::run_until`] and then one sample at a time.
 //!
 //! ```rust
@@ -79,7 +81,7 @@
 //!     };
 //!     let timing = Timing { sample_time: 1e-3, substeps: 1, duration: 10.0 };
 //!     let x0 = CascadeState { omega: Vec3::new(0.3, -0.2, 0.1), w: Vec3::zeros() };
-//!     let mut sim = Simulation::new(parts, timing, x0)?;
+//!     let mut sim = Simulation::builder(parts, timing, x0).build()?;
 //!     assert_eq!(sim.run_until(5.0, &mut ()), Status::Running); // lock-step: stop half-way
 //!     let halfway = sim.state().omega.norm();
 //!     while sim.step() == Status::Running {}
@@ -91,15 +93,17 @@
 
 mod engine;
 mod probe;
+mod stop;
+#[cfg(feature = "testing")]
 pub mod testing;
+mod timing;
 
 // The README's examples run as doctests too (without being part of the rendered docs).
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
 
-pub use engine::{
-    ClosedLoop, Commands, Devices, Outcome, Sampled, Simulation, Stage, Status, Stop, StopReason,
-    Timing, TimingError, ATTITUDE_STREAM, RATE_STREAM,
-};
+pub use engine::{ClosedLoop, Commands, Sampled, Simulation, SimulationBuilder};
 pub use probe::{Every, Flow, Measurement, Probe, ProbeError, Record};
+pub use stop::{Outcome, Stage, Status, Stop, StopReason};
+pub use timing::{Devices, Timing, TimingError, ATTITUDE_STREAM, RATE_STREAM};

@@ -1,6 +1,10 @@
-//! Observing a run: one [`Probe`] trait, called at every sample, decimated with [`Every`].
+//! Observing a run: one [`Probe`] trait, started before the first sample, called at every
+//! sample and finished when the run ends; decimated with [`Every`], combined as pairs.
 
 use cascade_core::{CascadeSample, ControlOutput, DisturbanceEstimate, Reference, Vec3};
+
+use crate::stop::Stop;
+use crate::timing::Timing;
 
 /// What the sampled blocks read of the cascade states at a sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,14 +94,35 @@ pub enum ProbeError {
     },
 }
 
-/// Observes a run at every sample, with static dispatch (the engine is generic over it).
+/// Observes a run, with static dispatch (the engine is generic over it).
+///
+/// The life of a probe in a run: [`start`](Probe::start) before the first sample, then
+/// [`observe`](Probe::observe) at every sample, then [`finish`](Probe::finish) once when the run
+/// ends, at its last sample or at an early stop. The engine calls them in the calls a probe is
+/// given to: a whole run ([`SimulationBuilder::run`](crate::SimulationBuilder::run)) calls all
+/// three; stepping calls `start` with the first sample and `finish` with the step that ends the
+/// run. `start` and `finish` do nothing unless a probe needs them (metrics that record how the
+/// run ended, a writer that completes its file).
 ///
 /// `observe` returns [`Flow::Continue`] to go on, [`Flow::Stop`] or [`Flow::Interrupt`] to end
 /// the run after this sample, and `Err` when the probe itself failed (the run stops and reports
 /// it). Metrics at the full rate are a probe; a decimated file writer is [`Every`] over one.
 pub trait Probe<S, I> {
+    /// Before the first sample: the run's timing.
+    #[inline]
+    fn start(&mut self, timing: &Timing) {
+        let _ = timing;
+    }
+
     /// Observes one sample.
     fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError>;
+
+    /// The run has ended: `samples` were completed, and `stop` says why it ended early, if it
+    /// did (`None`: every sample of its duration was done).
+    #[inline]
+    fn finish<E: std::error::Error + 'static>(&mut self, samples: u64, stop: Option<&Stop<E>>) {
+        let _ = (samples, stop);
+    }
 }
 
 /// The probe that observes nothing.
@@ -110,14 +135,36 @@ impl<S, I> Probe<S, I> for () {
 
 impl<S, I, T: Probe<S, I> + ?Sized> Probe<S, I> for &mut T {
     #[inline]
+    fn start(&mut self, timing: &Timing) {
+        (**self).start(timing);
+    }
+
+    #[inline]
     fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError> {
         (**self).observe(rec)
+    }
+
+    #[inline]
+    fn finish<E: std::error::Error + 'static>(&mut self, samples: u64, stop: Option<&Stop<E>>) {
+        (**self).finish(samples, stop);
     }
 }
 
 /// Two probes, both called at every sample (the first first); the run goes on only if both
 /// say so.
 impl<S, I, A: Probe<S, I>, B: Probe<S, I>> Probe<S, I> for (A, B) {
+    #[inline]
+    fn start(&mut self, timing: &Timing) {
+        self.0.start(timing);
+        self.1.start(timing);
+    }
+
+    #[inline]
+    fn finish<E: std::error::Error + 'static>(&mut self, samples: u64, stop: Option<&Stop<E>>) {
+        self.0.finish(samples, stop);
+        self.1.finish(samples, stop);
+    }
+
     #[inline]
     fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError> {
         let a = self.0.observe(rec)?;
@@ -154,7 +201,18 @@ impl<T> Every<T> {
     }
 }
 
+/// The inner probe is started and finished with the run, and observes every n-th sample.
 impl<S, I, T: Probe<S, I>> Probe<S, I> for Every<T> {
+    #[inline]
+    fn start(&mut self, timing: &Timing) {
+        self.inner.start(timing);
+    }
+
+    #[inline]
+    fn finish<E: std::error::Error + 'static>(&mut self, samples: u64, stop: Option<&Stop<E>>) {
+        self.inner.finish(samples, stop);
+    }
+
     #[inline]
     fn observe(&mut self, rec: &Record<S, I>) -> Result<Flow, ProbeError> {
         if rec.k.is_multiple_of(self.n) {

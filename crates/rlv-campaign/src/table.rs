@@ -15,77 +15,28 @@ use parquet::file::properties::WriterProperties;
 
 use crate::error::CampaignError;
 use rlv_files::AtomicFile;
+use rlv_scenario::FieldPath;
 use rlv_scenario::{Scenario, ScenarioError};
-use rlv_sim::metrics::Summary;
+use rlv_sim::summary::{quantity_of, Entry, EntryValue, Summary};
 
-/// Summary keys that are not metrics of the run: its name, its outcome (columns of their own),
-/// the machine's timing (not deterministic) and the list of non-finite paths.
-const NOT_METRICS: [&str; 6] = [
-    "scenario",
-    "completed",
-    "stop",
-    "performance",
-    "non_finite",
-    "samples",
-];
-
-/// Names of the elements of the summary's arrays that carry no `name` of their own.
-fn element_names(key: &str) -> Option<&'static [&'static str]> {
-    Some(match key {
-        "moments" => &["roll", "pitch", "yaw"],
-        "elastic" => &["eta1", "eta2", "eta3"],
-        "observer_convergence" => &["attitude", "rate"],
-        "rate_peak_first_2s_radps" | "rate_peak_after_5s_radps" => &["p", "q", "r"],
-        "fraction" | "fraction_rate_limited" => &["delta_a", "delta_f", "delta_t"],
-        _ => return None,
-    })
-}
-
-/// The summary's numbers by flattened path (`channels.alpha.rms_error_deg`,
-/// `moments.roll.total_variation_nm`, `saturation.fraction.delta_a`), in the summary's order.
-/// A metric without a value (unavailable, non-finite) is `None`; strings and flags are left
-/// out.
+/// The summary's metrics by name (`channels.alpha.rms_error_deg`,
+/// `moments.roll.total_variation_nm`, `saturation.fraction.delta_a`), in the order of a JSON
+/// object with sorted keys (the tables' column order), from the summary's schema
+/// ([`rlv_sim::summary::schema`]). A metric without a value (unavailable, non-finite) is `None`.
 pub fn flatten(summary: &Summary) -> Vec<(String, Option<f64>)> {
-    let mut out = Vec::new();
-    // A summary is plain data: serializing it cannot fail.
-    if let Ok(serde_json::Value::Object(map)) = serde_json::to_value(summary) {
-        for (k, v) in &map {
-            if !NOT_METRICS.contains(&k.as_str()) {
-                walk(k, k, v, &mut out);
-            }
-        }
-    }
-    out
-}
-
-fn walk(key: &str, path: &str, v: &serde_json::Value, out: &mut Vec<(String, Option<f64>)>) {
-    use serde_json::Value;
-    match v {
-        Value::Number(n) => out.push((path.to_owned(), n.as_f64())),
-        Value::Object(m)
-            if m.len() == 1 && (m.contains_key("unavailable") || m.contains_key("non_finite")) =>
-        {
-            out.push((path.to_owned(), None));
-        }
-        Value::Object(m) => {
-            for (k, x) in m {
-                walk(k, &format!("{path}.{k}"), x, out);
-            }
-        }
-        Value::Array(items) => {
-            let names = element_names(key);
-            for (i, x) in items.iter().enumerate() {
-                let own = x.get("name").and_then(Value::as_str);
-                let label = match (own, names.and_then(|n| n.get(i))) {
-                    (Some(n), _) => n.to_owned(),
-                    (None, Some(n)) => (*n).to_owned(),
-                    (None, None) => i.to_string(),
-                };
-                walk(key, &format!("{path}.{label}"), x, out);
-            }
-        }
-        Value::Null | Value::Bool(_) | Value::String(_) => {}
-    }
+    let mut entries: Vec<Entry> = summary
+        .entries()
+        .into_iter()
+        .filter(Entry::is_metric)
+        .collect();
+    entries.sort_by(|a, b| a.json_order().cmp(&b.json_order()));
+    entries
+        .into_iter()
+        .map(|e| match e.value {
+            EntryValue::Number(x) => (e.name, Some(x)),
+            _ => (e.name, None),
+        })
+        .collect()
 }
 
 /// The metric keys of a scenario's summary, from a run of its first few samples.
@@ -254,31 +205,6 @@ pub fn csv_fields(row: &RunRow, design_names: &[String]) -> Vec<String> {
     f
 }
 
-/// The unit of a metric or dispersed field, from its name's suffix (`_deg`, `_s`, `_nm`, …);
-/// `None` where the name does not say.
-pub fn unit_of(name: &str) -> Option<&'static str> {
-    const SUFFIXES: [(&str, &str); 12] = [
-        ("_degps_per_rthz", "deg/s/sqrt(Hz)"),
-        ("_deg_per_rthz", "deg/sqrt(Hz)"),
-        ("_degps", "deg/s"),
-        ("_deg", "deg"),
-        ("_radps2", "rad/s^2"),
-        ("_radps", "rad/s"),
-        ("_nmps", "N m/s"),
-        ("_nm", "N m"),
-        ("_ftlbf", "ft lbf"),
-        ("_hz", "Hz"),
-        ("_mps", "m/s"),
-        ("_s", "s"),
-    ];
-    let last = name.rsplit('.').next().unwrap_or(name);
-    SUFFIXES
-        .iter()
-        .find(|(s, _)| last.ends_with(s))
-        .map(|(_, u)| *u)
-        .or_else(|| (last == "altitude_m").then_some("m"))
-}
-
 fn io<'a>(path: &'a Path, what: &'static str) -> impl FnOnce(std::io::Error) -> CampaignError + 'a {
     move |source| CampaignError::Io {
         path: path.display().to_string(),
@@ -311,9 +237,17 @@ fn properties(campaign: &str, schema: &Schema, dictionary: &[&str]) -> WriterPro
     )
 }
 
-fn field(name: &str, data: DataType, nullable: bool, path: Option<&str>) -> Field {
+/// A column: its name, type, whether it may be empty, the scenario field or summary value it
+/// holds, and its unit (in the field metadata).
+fn field(
+    name: &str,
+    data: DataType,
+    nullable: bool,
+    path: Option<&str>,
+    unit: Option<&str>,
+) -> Field {
     let mut meta = std::collections::HashMap::new();
-    if let Some(u) = unit_of(name) {
+    if let Some(u) = unit {
         meta.insert(rlv_output::UNIT_KEY.to_owned(), u.to_owned());
     }
     if let Some(p) = path {
@@ -350,29 +284,44 @@ impl RunsWriter {
         csv.write_record(run_columns(&names, metrics, requirements))
             .map_err(|e| table_error(&csv_path, e))?;
         let mut fields = vec![
-            field("run", DataType::UInt64, false, None),
-            field("design", DataType::Utf8, false, None),
+            field("run", DataType::UInt64, false, None, None),
+            field("design", DataType::Utf8, false, None, None),
         ];
         for (n, p) in dispersions {
-            let mut f = field(&format!("d.{n}"), DataType::Float64, false, Some(p));
-            if let Some(u) = unit_of(p) {
-                let mut m = f.metadata().clone();
-                m.insert(rlv_output::UNIT_KEY.to_owned(), u.to_owned());
-                f = f.with_metadata(m);
-            }
+            let unit = p.parse::<FieldPath>().ok().and_then(|p| p.unit());
+            let f = field(&format!("d.{n}"), DataType::Float64, false, Some(p), unit);
             fields.push(f);
         }
-        fields.push(field("completed", DataType::Boolean, false, None));
-        fields.push(field("stop_kind", DataType::Utf8, true, None));
-        fields.push(field("stop_time_s", DataType::Float64, true, None));
-        fields.push(field("stop_message", DataType::Utf8, true, None));
+        fields.push(field("completed", DataType::Boolean, false, None, None));
+        fields.push(field("stop_kind", DataType::Utf8, true, None, None));
+        fields.push(field(
+            "stop_time_s",
+            DataType::Float64,
+            true,
+            None,
+            Some("s"),
+        ));
+        fields.push(field("stop_message", DataType::Utf8, true, None, None));
         for m in metrics {
-            fields.push(field(&format!("m.{m}"), DataType::Float64, true, Some(m)));
+            let unit = quantity_of(m).map(|(u, _)| u.text());
+            fields.push(field(
+                &format!("m.{m}"),
+                DataType::Float64,
+                true,
+                Some(m),
+                unit,
+            ));
         }
         for r in requirements {
-            fields.push(field(&format!("req.{r}"), DataType::Boolean, false, None));
+            fields.push(field(
+                &format!("req.{r}"),
+                DataType::Boolean,
+                false,
+                None,
+                None,
+            ));
         }
-        fields.push(field("pass", DataType::Boolean, false, None));
+        fields.push(field("pass", DataType::Boolean, false, None, None));
         let schema = Arc::new(Schema::new(fields));
         let file = AtomicFile::create(&pq_path).map_err(io(&pq_path, "creating the runs table"))?;
         let props = properties(campaign, &schema, &["design", "stop_kind"]);
@@ -499,7 +448,7 @@ impl SeriesWriter {
         let mut fields = vec![
             Field::new("run", DataType::UInt64, false),
             Field::new("design", DataType::Utf8, false),
-            field("t_s", DataType::Float64, false, None),
+            field("t_s", DataType::Float64, false, None, Some("s")),
         ];
         for (n, u) in SERIES_COLUMNS {
             fields.push(Field::new(n, DataType::Float32, false).with_metadata(

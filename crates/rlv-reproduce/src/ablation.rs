@@ -3,7 +3,7 @@
 
 use anyhow::{ensure, Context, Result};
 use rlv_scenario::{ControllerSpec, ObserverSpec};
-use rlv_sim::metrics::Summary;
+use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Scenario};
 use sm_observers::Discretization;
 use st_control::{AlgebraicLoop, FilterStart, SurfaceDerivative};

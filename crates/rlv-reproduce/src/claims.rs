@@ -5,7 +5,8 @@
 
 use serde::Serialize;
 
-use rlv_sim::metrics::{ConvergenceMetrics, Metric, Summary, BALL_FRACTION};
+use rlv_sim::metrics::BALL_FRACTION;
+use rlv_sim::summary::{ConvergenceMetrics, Metric, Summary};
 
 /// Whether a claim holds on the measured run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -1,11 +1,12 @@
 //! The committed results (`docs/data/<name>.json`, `docs/reproduction.md`) and the `--check`
-//! comparison of a fresh reproduction with them, by the rules of [`rlv_sim::regression`]: each
+//! comparison of a fresh reproduction with them, by the rules of `result-compare`: each
 //! quantity with a tolerance that fits it and its scenario's `sensitivity`.
 
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use result_compare::{compare, compare_document, Difference, Results, Sensitivity};
+use rlv_sim::Summary;
 use serde_json::{json, Value};
 
 use super::runs::{Run, Runs};
@@ -81,7 +82,19 @@ fn results_of(data: &Value) -> Result<Results> {
         })
         .collect();
     let borrowed: Vec<(&str, &[f64])> = columns.iter().map(|(k, v)| (*k, v.as_slice())).collect();
-    Ok(Results::new(sensitivity, &data["summary"], &borrowed))
+    let summary: Summary = serde_json::from_value(data["summary"].clone())
+        .context("the data file's `summary` is not a run's summary")?;
+    // The summary is read through its schema: a file with values the schema does not hold (or
+    // without some it holds) is one of another version, and is regenerated rather than read
+    // in part.
+    let mut again = serde_json::to_value(&summary)?;
+    if let Some(o) = again.as_object_mut() {
+        o.remove("performance");
+    }
+    if again != data["summary"] {
+        bail!("the data file's `summary` is not one of this version's summaries: run `cargo xtask reproduce`");
+    }
+    Ok(rlv_sim::summary::results(sensitivity, &summary, &borrowed))
 }
 
 /// Writes `docs/data/<name>.json` for every run.
@@ -161,26 +174,39 @@ fn stale_data_files(dir: &Path, runs: &Runs, diffs: &mut Vec<String>) -> Result<
 mod tests {
     use super::*;
 
+    /// A summary as `docs/data` keeps it: the summary of a monitor that saw no sample, without
+    /// its performance.
+    fn summary_json() -> Value {
+        let metrics = rlv_sim::metrics::RlvMetrics::new(40_000, 1e-3, 1e-3, 1.0);
+        let mut v = serde_json::to_value(metrics.summary("x")).unwrap();
+        v.as_object_mut().unwrap().remove("performance");
+        v
+    }
+
     #[test]
     fn a_data_file_reads_back_as_the_results_it_was_written_from() {
         let data = json!({
             "scenario_file": "scenarios/x.ron",
             "sensitivity": "Smooth",
-            "summary": {"samples": 40000, "completed": true},
+            "summary": summary_json(),
             "trajectory_every_1s": {"t_s": [0.0, 1.0], "alpha_rad": [0.1, 0.2]},
         });
         let r = results_of(&data).unwrap();
         assert_eq!(r.sensitivity(), Sensitivity::Smooth);
         let paths: Vec<&str> = r.items().keys().map(String::as_str).collect();
-        assert_eq!(
-            paths,
-            [
-                "summary.completed",
-                "summary.samples",
-                "trajectory.alpha_rad",
-                "trajectory.t_s"
-            ]
-        );
+        for path in [
+            "summary.completed",
+            "summary.samples",
+            "summary.channels.alpha.rms_error_deg.unavailable",
+            "trajectory.alpha_rad",
+            "trajectory.t_s",
+        ] {
+            assert!(paths.contains(&path), "{path} in {paths:?}");
+        }
+        // A summary of another version (a value the schema does not hold) is refused.
+        let mut other = data.clone();
+        other["summary"]["retired_metric"] = json!(1.0);
+        assert!(results_of(&other).is_err());
         let mut moved = data.clone();
         moved["trajectory_every_1s"]["alpha_rad"] = json!([0.1, 0.21]);
         let d = compare(&r, &results_of(&moved).unwrap());

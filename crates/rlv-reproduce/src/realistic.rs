@@ -11,7 +11,7 @@
 
 use anyhow::{Context, Result};
 use rlv_scenario::{Count, DevicesSpec, Seconds};
-use rlv_sim::metrics::Summary;
+use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Scenario};
 
 use super::report::{ms, plain};

@@ -11,7 +11,7 @@ use crate::claims::{self, Verdict};
 use anyhow::{bail, ensure, Context, Result};
 use rlv_dynamics::idx;
 use rlv_scenario::{ControllerSpec, ObserverSpec};
-use rlv_sim::metrics::{Metric, Summary};
+use rlv_sim::summary::{Metric, Summary};
 use serde::Serialize;
 use sm_observers::Discretization;
 use st_control::{
@@ -1046,7 +1046,7 @@ fn implicit_spread(variants: &[&Run]) -> String {
 }
 
 /// The RMS Euler defect against the RMS estimate error.
-fn defect_share(e: &rlv_sim::metrics::EstimateMetrics) -> String {
+fn defect_share(e: &rlv_sim::summary::EstimateMetrics) -> String {
     match (e.rms_error.value(), e.rms_euler_defect.value()) {
         (Some(err), Some(d)) if (err - d).abs() <= SAME_WITHIN * err => format!(
             "equal within {} %: the residual is the Euler defect",
@@ -1060,7 +1060,7 @@ fn defect_share(e: &rlv_sim::metrics::EstimateMetrics) -> String {
 }
 
 /// Whether pairing with the previous truth explains the error.
-fn lag_verdict(e: &rlv_sim::metrics::EstimateMetrics) -> String {
+fn lag_verdict(e: &rlv_sim::summary::EstimateMetrics) -> String {
     match (e.relative.value(), e.relative_previous_sample.value()) {
         (Some(now), Some(prev)) if prev >= (1.0 - SAME_WITHIN) * now => {
             "a one-sample lag is not the cause".into()
@@ -1454,8 +1454,13 @@ mod tests {
             stage: cascade_sim::Stage::Recording,
             reason: cascade_sim::StopReason::Requested,
         };
-        let m = rlv_sim::metrics::RlvMetrics::new(40_000, 1e-3, 1e-3, 1.0)
-            .finish("stopped", Some(&stop));
+        let mut metrics = rlv_sim::metrics::RlvMetrics::new(40_000, 1e-3, 1e-3, 1.0);
+        cascade_sim::Probe::<rlv_dynamics::State, rlv_dynamics::RlvInput>::finish(
+            &mut metrics,
+            0,
+            Some(&stop),
+        );
+        let m = metrics.summary("stopped");
         let row = metrics_row("stopped", &m);
         let cells: Vec<&str> = row.split('|').map(str::trim).collect();
         // The d̂_Ω and d̂_w columns, then the moment peaks and variations.

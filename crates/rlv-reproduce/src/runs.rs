@@ -17,7 +17,7 @@ use anyhow::{Context, Result};
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use rlv_dynamics::{RlvInput, RlvPlant, State};
 use rlv_output::{CsvRecorder, MemoryRecorder, TrajectoryRow, COLUMNS};
-use rlv_sim::metrics::Summary;
+use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Built, Scenario};
 
 /// The scenarios in the reproduction, besides every file in `scenarios/gain-study/` and

@@ -53,7 +53,41 @@ enum Segment {
     Index(usize),
 }
 
+/// The units the schema's field names end with (every field that has a unit carries it in its
+/// name: `*_deg`, `*_s`, `*_mps`, …), longest first, as the tables' metadata write them.
+const UNIT_SUFFIXES: [(&str, &str); 15] = [
+    ("_degps_per_rthz", "deg/s/sqrt(Hz)"),
+    ("_deg_per_rthz", "deg/sqrt(Hz)"),
+    ("_degps", "deg/s"),
+    ("_deg", "deg"),
+    ("_radps2", "rad/s^2"),
+    ("_radps", "rad/s"),
+    ("_kgpm3", "kg/m^3"),
+    ("_nmps", "N m/s"),
+    ("_nm", "N m"),
+    ("_ftlbf", "ft lbf"),
+    ("_hz", "Hz"),
+    ("_mps", "m/s"),
+    ("_m", "m"),
+    ("_s", "s"),
+    ("_samples", "samples"),
+];
+
 impl FieldPath {
+    /// The unit of the field the path names, as its name states it (the schema's convention:
+    /// `initial.alpha_deg` is in degrees, `devices.moment_lag_s` in seconds); `None` for a
+    /// dimensionless field (a scale, a gain, a seed, a count).
+    pub fn unit(&self) -> Option<&'static str> {
+        let last = self.segments.iter().rev().find_map(|s| match s {
+            Segment::Field(name) => Some(name.as_str()),
+            Segment::Index(_) => None,
+        })?;
+        UNIT_SUFFIXES
+            .iter()
+            .find(|(suffix, _)| last.ends_with(suffix))
+            .map(|(_, unit)| *unit)
+    }
+
     /// The canonical text of the first `n` segments; "the scenario" for none.
     fn prefix(&self, n: usize) -> String {
         if n == 0 {

@@ -34,7 +34,9 @@ impl Built {
             controller: self.controller,
             commands: self.commands,
         };
-        Simulation::with_devices(parts, self.timing, self.x0, self.devices)
+        Simulation::builder(parts, self.timing, self.x0)
+            .devices(self.devices)
+            .build()
     }
 
     /// [`Built::simulation`], the plant moved into the simulation: the same run, bit for bit.
@@ -45,6 +47,8 @@ impl Built {
             controller: self.controller,
             commands: self.commands,
         };
-        Simulation::with_devices(parts, self.timing, self.x0, self.devices)
+        Simulation::builder(parts, self.timing, self.x0)
+            .devices(self.devices)
+            .build()
     }
 }

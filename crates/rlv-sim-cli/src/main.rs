@@ -48,7 +48,7 @@ use rlv_dynamics::{RlvInput, State};
 use rlv_files::{remove_stale, AtomicFile};
 use rlv_output::{CsvRecorder, Format, ParquetRecorder, TrajectoryRecorders};
 use rlv_scenario::audit;
-use rlv_sim::metrics::{StopKind, StopStage, StopSummary, Summary};
+use rlv_sim::summary::{StopKind, StopStage, StopSummary, Summary};
 use rlv_sim::{budget, run_scenario_watched, Built, RunReport, Scenario};
 
 /// Closed-loop reentry attitude simulation of the aeroservoelastic RLV.

@@ -139,7 +139,7 @@ fn benches(c: &mut Criterion) {
         });
     }
     let mut short = s.clone();
-    short.duration_s = rlv_sim::scenario::Seconds::new(1.0).unwrap();
+    short.duration_s = rlv_scenario::Seconds::new(1.0).unwrap();
     let bs = short.build("paper.ron", Path::new(".")).expect("builds");
     let mut g = c.benchmark_group("closed loop");
     g.sample_size(20);

@@ -7,7 +7,9 @@
 //!
 //! - [`run`](mod@run): [`run_scenario`] and [`run_scenario_watched`], the run of a built
 //!   scenario with its metrics, the samples off the aerodynamic grid and a recorder.
-//! - [`metrics`]: the full-rate metrics (a probe) and the [`Summary`] they produce.
+//! - [`metrics`]: the full-rate metrics, a probe whose result is the run's [`Summary`].
+//! - [`summary`]: the summary and its schema: every value's name, unit and behaviour, and the
+//!   one flattening of a summary that the tables, the comparison and the reports read.
 //! - [`trajectory`]: the trajectory's column schema (names and units), the rows the recorders
 //!   of `rlv-output` write.
 //! - [`budget`]: what a run asks of the machine, estimated before it, and the soft limits.
@@ -65,11 +67,12 @@
 pub mod budget;
 pub mod metrics;
 pub mod run;
+pub mod summary;
 pub mod trajectory;
 
-pub use metrics::Summary;
 pub use rlv_scenario::{Built, OwnedSimulation, Scenario, ScenarioError, ScenarioSimulation};
 pub use run::{metrics_for, run_scenario, run_scenario_watched, RunReport};
+pub use summary::Summary;
 
 // The README's examples run as doctests too (without being part of the rendered docs).
 #[cfg(doctest)]

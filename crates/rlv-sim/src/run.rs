@@ -1,9 +1,10 @@
 //! Running a built scenario.
 
-use cascade_sim::{ClosedLoop, Every, Probe, Simulation, Stop};
+use cascade_sim::{ClosedLoop, Every, Flow, Probe, ProbeError, Record, Simulation, Stop, Timing};
 use rlv_dynamics::{DynamicsError, RlvInput, State};
 
-use crate::metrics::{ObserverLoop, RlvMetrics, Summary};
+use crate::metrics::{ObserverLoop, RlvMetrics};
+use crate::Summary;
 use rlv_scenario::blocks::AnyObserver;
 use rlv_scenario::domain::GridProbe;
 use rlv_scenario::{Built, Scenario};
@@ -61,30 +62,70 @@ pub fn run_scenario_watched(
     recorder: &mut impl Probe<State, RlvInput>,
     watch: &mut impl Probe<State, RlvInput>,
 ) -> RunReport {
-    let mut probe = (
-        metrics_for(scenario, built),
-        (
-            GridProbe::new(&built.plant),
-            (Every::new(built.log_every.into(), recorder), watch),
-        ),
-    );
-    let outcome = Simulation::run_with_devices(
-        ClosedLoop {
-            plant: &built.plant,
-            observer: built.observer,
-            controller: built.controller,
-            commands: built.commands,
-        },
-        built.timing,
-        built.x0,
-        built.devices,
-        &mut probe,
-    );
-    let mut summary = probe.0.finish(&scenario.name, outcome.stop.as_ref());
-    summary.domain = probe.1 .0.report(scenario.domain);
+    let mut probes = RunProbes {
+        metrics: metrics_for(scenario, built),
+        grid: GridProbe::new(&built.plant),
+        recorder: Every::new(built.log_every.into(), recorder),
+        watch,
+    };
+    let parts = ClosedLoop {
+        plant: &built.plant,
+        observer: built.observer,
+        controller: built.controller,
+        commands: built.commands,
+    };
+    let outcome = Simulation::builder(parts, built.timing, built.x0)
+        .devices(built.devices)
+        .run(&mut probes);
+    let mut summary = probes.metrics.summary(&scenario.name);
+    summary.domain = probes.grid.report(scenario.domain);
     RunReport {
         summary,
         final_state: outcome.final_state,
         stop: outcome.stop,
+    }
+}
+
+/// The probes of a run, in the order they see each sample: the metrics, the count of samples
+/// off the aerodynamic grid, the (decimated) recorder, and the caller's watch.
+struct RunProbes<'a, T, W> {
+    metrics: RlvMetrics,
+    grid: GridProbe<'a>,
+    recorder: Every<T>,
+    watch: W,
+}
+
+impl<T: Probe<State, RlvInput>, W: Probe<State, RlvInput>> Probe<State, RlvInput>
+    for RunProbes<'_, T, W>
+{
+    fn start(&mut self, timing: &Timing) {
+        self.metrics.start(timing);
+        self.grid.start(timing);
+        self.recorder.start(timing);
+        self.watch.start(timing);
+    }
+
+    #[inline]
+    fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
+        let flows = [
+            self.metrics.observe(r)?,
+            self.grid.observe(r)?,
+            self.recorder.observe(r)?,
+            self.watch.observe(r)?,
+        ];
+        Ok(if flows.contains(&Flow::Interrupt) {
+            Flow::Interrupt
+        } else if flows.contains(&Flow::Stop) {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        })
+    }
+
+    fn finish<E: std::error::Error + 'static>(&mut self, samples: u64, stop: Option<&Stop<E>>) {
+        self.metrics.finish(samples, stop);
+        self.grid.finish(samples, stop);
+        self.recorder.finish(samples, stop);
+        self.watch.finish(samples, stop);
     }
 }

@@ -1,12 +1,15 @@
-//! The full-rate metrics need memory independent of the run's length: building a monitor for
-//! 10⁸ planned samples allocates nothing, and observing 10⁵ samples allocates nothing either (a
-//! counting global allocator, in its own test binary so that no other test allocates
-//! meanwhile).
+//! Memory independent of the run's length: building a monitor for 10⁸ planned samples
+//! allocates nothing, observing 10⁵ samples allocates nothing either, and a step of the
+//! realistic loop (the RLV plant with its allocation, sensors, actuators and delays, the
+//! observer, the filter, the controller, measured by the metrics) allocates nothing. A counting
+//! global allocator counts every thread's allocations, so this binary has one test (the test
+//! harness's own thread would allocate while a second test ran).
 
 use std::alloc::System;
 
-use cascade_sim::{Flow, Probe};
+use cascade_sim::{Flow, Probe, Status};
 use rlv_sim::metrics::RlvMetrics;
+use rlv_sim::{metrics_for, Scenario};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[path = "it/common.rs"]
@@ -17,6 +20,11 @@ mod common;
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
 #[test]
+fn metrics_and_steps_allocate_nothing() {
+    observing_samples_allocates_nothing();
+    a_step_of_the_realistic_loop_allocates_nothing();
+}
+
 fn observing_samples_allocates_nothing() {
     const SAMPLES: u64 = 100_000;
     let (r0, h) = (common::first_record().0, 1e-3);
@@ -49,10 +57,37 @@ fn observing_samples_allocates_nothing() {
         (0, 0),
         "allocations while observing {SAMPLES} samples: {during:?}"
     );
-    let summary = metrics.finish::<std::io::Error>("allocations", None);
+    metrics.finish::<std::io::Error>(SAMPLES, None);
+    let summary = metrics.summary("allocations");
     assert_eq!(summary.samples, SAMPLES);
     assert!(summary
         .channels
         .iter()
         .all(|c| c.rms_error_deg.value().is_some()));
+}
+
+fn a_step_of_the_realistic_loop_allocates_nothing() {
+    const SAMPLES: u64 = 3_000;
+    let file = common::scenarios().join("realistic/proposed.ron");
+    let (scenario, built) = Scenario::load_and_build(&file).unwrap();
+    assert!(!scenario.devices.is_ideal());
+    let mut metrics = metrics_for(&scenario, &built);
+    let mut sim = built.simulation().expect("starts");
+    let region = Region::new(GLOBAL);
+    for _ in 0..SAMPLES {
+        assert_eq!(sim.step_observed(&mut metrics), Status::Running);
+    }
+    let during = region.change();
+    assert_eq!(
+        (
+            during.allocations,
+            during.reallocations,
+            during.bytes_allocated
+        ),
+        (0, 0, 0),
+        "allocations in {SAMPLES} samples: {during:?}"
+    );
+    assert_eq!(sim.sample_index(), SAMPLES);
+    let summary = metrics.summary(&scenario.name);
+    assert_eq!(summary.samples, SAMPLES);
 }

@@ -83,7 +83,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         controller,
         commands: CommandFn(reference),
     };
-    let mut sim = Simulation::new(parts, timing, x0)?;
+    let mut sim = Simulation::builder(parts, timing, x0).build()?;
     // Lock-step: one sample per call; read the record of the sample just done.
     while sim.step() == Status::Running {
         let Some(last) = sim.last() else { continue };

@@ -86,7 +86,7 @@
 //!     };
 //!     let timing = Timing { sample_time: 1e-3, substeps: 1, duration: 3.0 };
 //!     let x0 = CascadeState { omega: Vec3::new(0.3, -0.2, 0.1), w: Vec3::zeros() };
-//!     let mut sim = Simulation::new(parts, timing, x0)?;
+//!     let mut sim = Simulation::builder(parts, timing, x0).build()?;
 //!     sim.run_to_end(&mut ());
 //!     let last = sim.last().ok_or("no sample")?;
 //!     assert!((last.sample.omega - last.reference.omega_d).norm() < 1e-4); // tracking error E

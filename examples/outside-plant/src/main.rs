@@ -233,7 +233,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         omega: Vec3::new(0.1, -0.1, 0.05),
         w: Vec3::zeros(),
     };
-    let mut sim = Simulation::new(parts, timing, x0).map_err(|s| s.to_string())?;
+    let mut sim = Simulation::builder(parts, timing, x0).build().map_err(|s| s.to_string())?;
     let (mut worst_late, mut estimate_error) = (0.0_f64, f64::INFINITY);
     while sim.step() == Status::Running {
         let Some(last) = sim.last() else { continue };

@@ -12,7 +12,7 @@ use cascade_core::{
 };
 
 use super::{CascadeState, CommandFn, DoubleIntegrator, OpenLoop, Trace};
-use crate::engine::{ClosedLoop, Simulation, Timing};
+use crate::{ClosedLoop, Simulation, Timing};
 
 /// A contract that an implementation broke.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -128,7 +128,7 @@ pub fn observer_trace<O: Observer>(
         },
         commands: super::ZERO_COMMAND,
     };
-    let outcome = Simulation::run(
+    let outcome = Simulation::builder(
         parts,
         Timing {
             sample_time: h,
@@ -139,8 +139,8 @@ pub fn observer_trace<O: Observer>(
             omega: Vec3::new(0.1, -0.2, 0.3),
             w: Vec3::new(0.0, 0.1, -0.1),
         },
-        &mut trace,
-    );
+    )
+    .run(&mut trace);
     match outcome.stop {
         Some(stop) => Err(violation("run", stop.to_string())),
         None => Ok(trace),
@@ -238,7 +238,7 @@ pub fn tracking_rms<C: Controller, O: Observer>(
         controller: ctl,
         commands: CommandFn(controller_test_reference),
     };
-    let outcome = Simulation::run(
+    let outcome = Simulation::builder(
         parts,
         Timing {
             sample_time: 1e-3,
@@ -249,8 +249,8 @@ pub fn tracking_rms<C: Controller, O: Observer>(
             omega: Vec3::new(0.3, -0.1, 0.2),
             w: Vec3::zeros(),
         },
-        &mut trace,
-    );
+    )
+    .run(&mut trace);
     if let Some(stop) = outcome.stop {
         return Err(stop);
     }

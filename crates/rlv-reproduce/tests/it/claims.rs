@@ -7,13 +7,20 @@ use std::path::Path;
 use cascade_core::Vec3;
 use cascade_sim::Probe;
 use rlv_reproduce::claims::{evaluate, Verdict};
-use rlv_sim::metrics::{ObserverLoop, RlvMetrics, Summary, BALL_FRACTION};
+use rlv_sim::metrics::{ObserverLoop, RlvMetrics, BALL_FRACTION};
+use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Scenario};
 use sm_observers::FtsmdoGains;
 
 use crate::common;
 
 const H: f64 = 0.001;
+
+/// The summary of `m` for a run that reached its last sample.
+fn completed(mut m: RlvMetrics, name: &str) -> Summary {
+    m.finish::<std::io::Error>(0, None);
+    m.summary(name)
+}
 
 /// A monitor with d̄ = 1 in both loops and the published gains.
 fn monitor(samples: u64) -> RlvMetrics {
@@ -37,7 +44,7 @@ fn run(samples: u64, truth: f64, error: impl Fn(u64) -> f64) -> Summary {
         r.estimate.d_omega = Vec3::new(truth + error(k), 0.0, 0.0);
         m.observe(&r).unwrap();
     }
-    m.finish::<std::io::Error>("synthetic", None)
+    completed(m, "synthetic")
 }
 
 /// The two-pass reference: the first sample after the last one outside `radius`, s.
@@ -113,7 +120,7 @@ fn a_one_sample_lag_is_measured_as_such() {
         r.estimate.d_omega = Vec3::new(d(k.saturating_sub(1)), 0.0, 0.0);
         m.observe(&r).unwrap();
     }
-    let s = m.finish::<std::io::Error>("lag", None);
+    let s = completed(m, "lag");
     let e = &s.d_omega_estimate;
     assert!(e.relative_previous_sample.value().unwrap() < 1e-12);
     assert!(e.relative.value().unwrap() > 1e-3);
@@ -125,7 +132,7 @@ fn a_one_sample_lag_is_measured_as_such() {
 /// prints as 0.
 #[test]
 fn claims_without_data_do_not_hold() {
-    let s = monitor(40_000).finish::<std::io::Error>("empty", None);
+    let s = completed(monitor(40_000), "empty");
     let claims = evaluate(&s, &s);
     for figures in ["Theorem 1", "Fig. 8", "Figs. 7, 8 (cause)"] {
         let c = claims.iter().find(|c| c.figures == figures).unwrap();
@@ -152,10 +159,10 @@ fn elastic_rate_and_deflection_verdicts() {
     for (first, last, expected) in cases {
         let mut s = base.clone();
         for i in 0..3 {
-            s.elastic[i].rate_peak_first_5s = rlv_sim::metrics::Metric::of(first[i]);
-            s.elastic[i].rate_peak_last_5s = rlv_sim::metrics::Metric::of(last[i]);
-            s.deflections[i].rms_rate_first_5s_radps = rlv_sim::metrics::Metric::of(first[i]);
-            s.deflections[i].rms_rate_last_5s_radps = rlv_sim::metrics::Metric::of(last[i]);
+            s.elastic[i].rate_peak_first_5s = rlv_sim::summary::Metric::of(first[i]);
+            s.elastic[i].rate_peak_last_5s = rlv_sim::summary::Metric::of(last[i]);
+            s.deflections[i].rms_rate_first_5s_radps = rlv_sim::summary::Metric::of(first[i]);
+            s.deflections[i].rms_rate_last_5s_radps = rlv_sim::summary::Metric::of(last[i]);
         }
         let claims = evaluate(&s, &s);
         for figures in ["Fig. 8", "Figs. 7, 8 (cause)"] {
@@ -189,7 +196,7 @@ fn paper_run_has_the_new_metrics() {
 /// truncate it to nothing at `{:.0}`), within the width when one is given.
 #[test]
 fn an_unavailable_metric_prints_a_dash_at_any_precision() {
-    let m = rlv_sim::metrics::Metric::Unavailable("no samples".into());
+    let m = rlv_sim::summary::Metric::Unavailable("no samples".into());
     for (text, expected) in [
         (format!("{m:.0}"), "—"),
         (format!("{m:.3}"), "—"),

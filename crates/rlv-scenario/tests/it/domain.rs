@@ -404,6 +404,6 @@ fn older_summaries_read_without_a_domain() {
     let summary = run_scenario(&s, &b, &mut ()).summary;
     let mut json = serde_json::to_value(&summary).unwrap();
     json.as_object_mut().unwrap().remove("domain");
-    let back: rlv_sim::metrics::Summary = serde_json::from_value(json).unwrap();
+    let back: rlv_sim::summary::Summary = serde_json::from_value(json).unwrap();
     assert_eq!(back.domain, rlv_scenario::domain::DomainReport::default());
 }

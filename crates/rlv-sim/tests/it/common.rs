@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use rlv_dynamics::{RlvInput, State};
-use rlv_sim::metrics::Summary;
+use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Scenario};
 
 /// The workspace's `scenarios/` folder.

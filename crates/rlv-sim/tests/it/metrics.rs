@@ -4,7 +4,8 @@
 
 use cascade_sim::{Probe, ProbeError, Record, Stage, Stop, StopReason};
 use rlv_dynamics::{RlvInput, State};
-use rlv_sim::metrics::{Metric, RlvMetrics, StopKind, StopStage, Summary, TrackingError};
+use rlv_sim::metrics::{RlvMetrics, TrackingError};
+use rlv_sim::summary::{Entry, EntryValue, Metric, StopKind, StopStage, Summary};
 use rlv_sim::{run_scenario, Scenario, ScenarioError};
 
 use crate::common::{first_record, scenarios};
@@ -125,7 +126,7 @@ fn signals(n: usize) -> Vec<(&'static str, Vec<f64>, f64, bool)> {
     ]
 }
 
-fn streamed(e: &[f64], band: f64) -> rlv_sim::metrics::ChannelMetrics {
+fn streamed(e: &[f64], band: f64) -> rlv_sim::summary::ChannelMetrics {
     let mut m = TrackingError::new(e.len() as u64, H, band);
     for x in e {
         m.observe(*x);
@@ -236,24 +237,53 @@ fn requested(k: u64) -> Stop<std::io::Error> {
     }
 }
 
+/// The summary of `m` for a run that ended at `stop` after `samples` samples.
+fn ended<E: std::error::Error + 'static>(
+    mut m: RlvMetrics,
+    samples: u64,
+    stop: &Stop<E>,
+    name: &str,
+) -> Summary {
+    m.finish(samples, Some(stop));
+    m.summary(name)
+}
+
+/// The summary of `m` for a run that reached its last sample.
+fn completed(mut m: RlvMetrics, name: &str) -> Summary {
+    let samples = 0;
+    m.finish::<std::io::Error>(samples, None);
+    m.summary(name)
+}
+
 /// A run that stopped at its first sample has no metric at all: each is unavailable with the
 /// reason, none is 0.
 #[test]
 fn a_run_stopped_at_sample_0_reports_no_metric() {
     let m = RlvMetrics::new(40_000, H, 0.1f64.to_radians(), 1.0);
-    let s = m.finish("empty", Some(&requested(0)));
+    let s = ended(m, 0, &requested(0), "empty");
     assert!(!s.completed);
-    let metrics = s.metrics();
+    let entries: Vec<Entry> = s.entries().into_iter().filter(Entry::is_metric).collect();
+    let (unavailable, numbers): (Vec<&Entry>, Vec<&Entry>) = entries
+        .iter()
+        .partition(|e| matches!(e.value, EntryValue::Unavailable(_)));
     // Channels, estimates, observer convergence, moments, modes, deflections, rates,
     // saturation (at a limit, at a rate limit, any, allocation error).
     assert_eq!(
-        metrics.len(),
+        unavailable.len(),
         3 * 5 + 2 * 6 + 2 * 5 + 3 * 5 + 3 * 6 + 3 * 4 + 3 + 3 + 3 + 3 + 2
     );
-    for (path, metric) in metrics {
-        let reason = metric.reason().unwrap_or_default();
-        assert!(reason.contains("no samples"), "{path}: {metric:?}");
+    for e in unavailable {
+        let EntryValue::Unavailable(reason) = &e.value else {
+            unreachable!()
+        };
+        assert!(reason.contains("no samples"), "{}: {reason}", e.name);
     }
+    // The numbers that are not metrics of the samples: the run's extent and settings.
+    let names: Vec<&str> = numbers.iter().map(|e| e.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["simulated_time_s", "settle_band_deg", "saturation.time_s"]
+    );
     assert!(s.non_finite.is_empty());
     let json = serde_json::to_value(&s).unwrap();
     assert_eq!(
@@ -269,7 +299,7 @@ fn windows_beyond_a_stop_are_unavailable_with_their_reason() {
     let (r0, _) = first_record();
     let mut m = RlvMetrics::new(40_000, H, 0.1f64.to_radians(), 0.5);
     observe(&mut m, &r0, 300, |_| 1e-5);
-    let s = m.finish("stopped", Some(&requested(300)));
+    let s = ended(m, 300, &requested(300), "stopped");
     let unavailable = |metric: &Metric, words: &str| {
         let reason = metric.reason().unwrap_or_default();
         assert!(
@@ -325,7 +355,7 @@ fn a_zero_true_disturbance_leaves_the_relative_error_undefined() {
     r0.true_disturbance.d_omega *= 0.0;
     let mut m = RlvMetrics::new(2_000, H, 0.1f64.to_radians(), 1.0);
     observe(&mut m, &r0, 2_000, |_| 0.0);
-    let s = m.finish::<std::io::Error>("calm", None);
+    let s = completed(m, "calm");
     assert!(s.d_omega_estimate.rms_truth.value() == Some(0.0));
     let reason = s.d_omega_estimate.relative.reason().unwrap_or_default();
     assert!(reason.contains("true disturbance is zero"), "{reason}");
@@ -339,7 +369,7 @@ fn non_finite_metrics_are_flagged() {
     r0.control.u[0] = f64::INFINITY;
     let mut m = RlvMetrics::new(100, H, 0.1f64.to_radians(), 0.0);
     observe(&mut m, &r0, 100, |_| 0.0);
-    let s = m.finish::<std::io::Error>("overflow", None);
+    let s = completed(m, "overflow");
     assert!(
         s.non_finite.contains(&"moments[0].peak_nm".to_owned()),
         "{:?}",
@@ -364,7 +394,7 @@ fn the_summary_round_trips_through_json() {
     let (r0, _) = first_record();
     let mut m = RlvMetrics::new(1_000, H, 0.1f64.to_radians(), 0.2);
     observe(&mut m, &r0, 600, |k| 1e-3 / (1.0 + k as f64));
-    let s = m.finish("round trip", Some(&requested(600)));
+    let s = ended(m, 600, &requested(600), "round trip");
     let text = serde_json::to_string(&s).unwrap();
     let back: Summary = serde_json::from_str(&text).unwrap();
     assert_eq!(back, s);
@@ -407,7 +437,7 @@ fn the_stop_is_typed() {
             reason,
         };
         let message = stop.to_string();
-        let s = RlvMetrics::new(1_000, H, 0.01, 0.0).finish("s", Some(&stop));
+        let s = ended(RlvMetrics::new(1_000, H, 0.01, 0.0), 250, &stop, "s");
         let typed = s.stop.clone().unwrap();
         assert_eq!(
             (typed.kind, typed.sample, typed.stage),

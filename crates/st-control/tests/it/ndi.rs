@@ -78,7 +78,7 @@ fn run<C: Controller, O: Observer>(ctl: &C, obs: O, commands: fn(f64) -> Referen
         w: Vec3::zeros(),
     };
     let mut trace = Trace::default();
-    let outcome = Simulation::run(parts, timing, x0, &mut trace);
+    let outcome = Simulation::builder(parts, timing, x0).run(&mut trace);
     assert!(outcome.stop.is_none(), "{:?}", outcome.stop);
     trace.records
 }

@@ -257,7 +257,7 @@ fn designed_smc_keeps_sigma_within_the_layer_bound() {
         w: Vec3::zeros(),
     };
     let mut trace = Trace::default();
-    let outcome = Simulation::run(parts, timing, x0, &mut trace);
+    let outcome = Simulation::builder(parts, timing, x0).run(&mut trace);
     assert!(outcome.stop.is_none(), "{:?}", outcome.stop);
     let (bound_w, bound_omega) = (inner.layer_bound(BOUND_W), outer.layer_bound(outer_bound));
     let gain = |g: &SmcLoopGains| g.k + g.rho / g.phi;

@@ -76,8 +76,10 @@ fn run(devices: Devices) -> Records {
 /// The loop on `plant` for `duration` s.
 fn run_on(plant: DoubleIntegrator, devices: Devices, duration: f64) -> Records {
     let mut trace = Trace::default();
-    let mut sim =
-        Simulation::with_devices(parts(plant), timing(duration), x0(), devices).expect("starts");
+    let mut sim = Simulation::builder(parts(plant), timing(duration), x0())
+        .devices(devices)
+        .build()
+        .expect("starts");
     sim.run_to_end(&mut trace);
     assert!(sim.stop().is_none());
     trace.records
@@ -86,12 +88,7 @@ fn run_on(plant: DoubleIntegrator, devices: Devices, duration: f64) -> Records {
 /// The same loop through `Simulation::run`, which has no devices.
 fn plain() -> Records {
     let mut trace = Trace::default();
-    Simulation::run(
-        parts(DoubleIntegrator::SMOOTH),
-        timing(2.0),
-        x0(),
-        &mut trace,
-    );
+    Simulation::builder(parts(DoubleIntegrator::SMOOTH), timing(2.0), x0()).run(&mut trace);
     trace.records
 }
 
@@ -209,8 +206,9 @@ fn a_computation_delay_beyond_the_limit_is_refused() {
         computation_delay: 10_001,
         ..Devices::default()
     };
-    let Err(stop) =
-        Simulation::with_devices(parts(DoubleIntegrator::SMOOTH), timing(1.0), x0(), devices)
+    let Err(stop) = Simulation::builder(parts(DoubleIntegrator::SMOOTH), timing(1.0), x0())
+        .devices(devices)
+        .build()
     else {
         panic!("a delay of 10001 samples must be refused");
     };

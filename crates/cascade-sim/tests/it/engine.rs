@@ -78,7 +78,9 @@ fn parts<C: Controller>(
 }
 
 fn sim(duration: f64) -> Sim {
-    Simulation::new(parts(DoubleIntegrator::SMOOTH, Pd), timing(duration), x0()).expect("starts")
+    Simulation::builder(parts(DoubleIntegrator::SMOOTH, Pd), timing(duration), x0())
+        .build()
+        .expect("starts")
 }
 
 fn bits(x: &CascadeState) -> Vec<u64> {
@@ -92,12 +94,8 @@ fn bits(x: &CascadeState) -> Vec<u64> {
 #[test]
 fn run_is_a_loop_over_step() {
     let mut trace = Trace::default();
-    let outcome = Simulation::run(
-        parts(DoubleIntegrator::SMOOTH, Pd),
-        timing(2.0),
-        x0(),
-        &mut trace,
-    );
+    let outcome =
+        Simulation::builder(parts(DoubleIntegrator::SMOOTH, Pd), timing(2.0), x0()).run(&mut trace);
     let mut s = sim(2.0);
     let mut n = 0;
     while s.step() == Status::Running {
@@ -228,7 +226,7 @@ fn a_plant_error_stops_the_run_where_it_happened_and_keeps_the_log() {
     let plant = DoubleIntegrator {
         disturbance: blows_up,
     };
-    let outcome = Simulation::run(parts(plant, Pd), timing(1.0), x0(), &mut trace);
+    let outcome = Simulation::builder(parts(plant, Pd), timing(1.0), x0()).run(&mut trace);
     let stop = outcome.stop.expect("stops");
     assert_eq!(stop.stage, Stage::Sample);
     assert!(matches!(
@@ -270,7 +268,8 @@ fn a_controller_that_cannot_start_fails_at_sample_zero() {
             unreachable!("never started")
         }
     }
-    let stop = Simulation::new(parts(DoubleIntegrator::SMOOTH, Refuses), timing(1.0), x0())
+    let stop = Simulation::builder(parts(DoubleIntegrator::SMOOTH, Refuses), timing(1.0), x0())
+        .build()
         .err()
         .expect("refused");
     assert_eq!((stop.k, stop.stage), (0, Stage::Control));
@@ -317,7 +316,8 @@ fn a_timing_that_describes_no_run_is_refused_before_it_starts() {
             substeps: 1,
             duration,
         };
-        let stop = Simulation::new(parts(DoubleIntegrator::SMOOTH, Pd), timing, x0())
+        let stop = Simulation::builder(parts(DoubleIntegrator::SMOOTH, Pd), timing, x0())
+            .build()
             .err()
             .expect("refused");
         assert!(matches!(stop.reason, StopReason::Timing(_)), "{stop}");

@@ -1,0 +1,4 @@
+//! The integration tests of `cascade-devices`, one binary.
+
+mod actuator;
+mod sensor;

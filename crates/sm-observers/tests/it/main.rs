@@ -1,0 +1,4 @@
+//! The integration tests of `sm-observers`, one binary.
+
+mod conformance;
+mod theorem1;
