@@ -47,6 +47,38 @@ impl fmt::Display for Num {
     }
 }
 
+/// An error and its causes on one line, joined by `": "` (what `anyhow` prints for `{:#}`):
+/// `paper.ron: field `vehicle`: cannot load the vehicle: v.ron:3:5: …`. The one formatter of
+/// error chains in the workspace, for libraries and tests that print or compare a whole error.
+///
+/// ```
+/// use std::io;
+/// #[derive(Debug)]
+/// struct Outer(io::Error);
+/// impl std::fmt::Display for Outer {
+///     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+///         f.write_str("cannot load the vehicle")
+///     }
+/// }
+/// impl std::error::Error for Outer {
+///     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+///         Some(&self.0)
+///     }
+/// }
+/// let e = Outer(io::Error::other("disk full"));
+/// assert_eq!(cascade_core::fmt::chain(&e), "cannot load the vehicle: disk full");
+/// ```
+pub fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}
+
 #[cfg(test)]
 mod tests {
     use super::Num;
@@ -89,36 +121,4 @@ mod tests {
             }
         }
     }
-}
-
-/// An error and its causes on one line, joined by `": "` (what `anyhow` prints for `{:#}`):
-/// `paper.ron: field `vehicle`: cannot load the vehicle: v.ron:3:5: …`. The one formatter of
-/// error chains in the workspace, for libraries and tests that print or compare a whole error.
-///
-/// ```
-/// use std::io;
-/// #[derive(Debug)]
-/// struct Outer(io::Error);
-/// impl std::fmt::Display for Outer {
-///     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-///         f.write_str("cannot load the vehicle")
-///     }
-/// }
-/// impl std::error::Error for Outer {
-///     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-///         Some(&self.0)
-///     }
-/// }
-/// let e = Outer(io::Error::other("disk full"));
-/// assert_eq!(cascade_core::fmt::chain(&e), "cannot load the vehicle: disk full");
-/// ```
-pub fn chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
 }

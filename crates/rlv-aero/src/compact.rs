@@ -25,6 +25,8 @@
 //!
 //! A string is a `u32` byte length and UTF-8 bytes. Nothing may follow the last table.
 
+use core::fmt;
+
 use crate::database::{AeroDatabaseFile, AxisFile, DatabaseError, TableFile};
 use crate::table::OutOfRange;
 
@@ -40,6 +42,41 @@ pub fn ron_hash(text: &str) -> u64 {
     text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
+}
+
+/// What is wrong with a compact database (see [`DatabaseError::Compact`], which gives the
+/// offset).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum CompactProblem {
+    /// The data end in the middle of an item.
+    EndsEarly,
+    /// The data do not start with [`MAGIC`]: they are not a compact database.
+    NotCompact,
+    /// The layout version is not [`FORMAT_VERSION`].
+    UnsupportedVersion,
+    /// A count asks for more items than the rest of the data can hold.
+    CountTooLarge,
+    /// A string's bytes are not UTF-8.
+    StringNotUtf8,
+    /// Data follow the last table.
+    TrailingBytes,
+    /// A table's out-of-range policy code is none of 0, 1, 2.
+    UnknownPolicy,
+}
+
+impl fmt::Display for CompactProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            CompactProblem::EndsEarly => "the data end early",
+            CompactProblem::NotCompact => "not a compact aerodynamic database (wrong magic bytes)",
+            CompactProblem::UnsupportedVersion => "unsupported layout version",
+            CompactProblem::CountTooLarge => "a count exceeds the data that follow",
+            CompactProblem::StringNotUtf8 => "a string is not UTF-8",
+            CompactProblem::TrailingBytes => "bytes follow the last table",
+            CompactProblem::UnknownPolicy => "unknown out-of-range policy code",
+        })
+    }
 }
 
 /// The compact form of parsed database file data, stamped with the hash of its RON text
@@ -87,7 +124,7 @@ pub fn decode(file: &str, bytes: &[u8]) -> Result<AeroDatabaseFile, DatabaseErro
         .map(|_| r.table())
         .collect::<Result<_, _>>()?;
     if r.pos != bytes.len() {
-        return Err(r.error("bytes follow the last table"));
+        return Err(r.error(CompactProblem::TrailingBytes));
     }
     Ok(AeroDatabaseFile {
         name,
@@ -157,7 +194,7 @@ impl<'a> Reader<'a> {
         }
     }
 
-    fn error(&self, problem: &'static str) -> DatabaseError {
+    fn error(&self, problem: CompactProblem) -> DatabaseError {
         DatabaseError::Compact {
             file: self.file.to_owned(),
             offset: self.pos,
@@ -170,7 +207,7 @@ impl<'a> Reader<'a> {
             .pos
             .checked_add(n)
             .filter(|end| *end <= self.bytes.len())
-            .ok_or_else(|| self.error("the data end early"))?;
+            .ok_or_else(|| self.error(CompactProblem::EndsEarly))?;
         let s = &self.bytes[self.pos..end];
         self.pos = end;
         Ok(s)
@@ -186,11 +223,11 @@ impl<'a> Reader<'a> {
     fn header(&mut self) -> Result<u64, DatabaseError> {
         if self.array::<8>()? != MAGIC {
             self.pos = 0;
-            return Err(self.error("not a compact aerodynamic database (wrong magic bytes)"));
+            return Err(self.error(CompactProblem::NotCompact));
         }
         if u32::from_le_bytes(self.array()?) != FORMAT_VERSION {
             self.pos -= 4;
-            return Err(self.error("unsupported layout version"));
+            return Err(self.error(CompactProblem::UnsupportedVersion));
         }
         Ok(u64::from_le_bytes(self.array()?))
     }
@@ -201,7 +238,7 @@ impl<'a> Reader<'a> {
         let n = u32::from_le_bytes(self.array()?) as usize;
         if n.saturating_mul(min_size) > self.bytes.len() - self.pos {
             self.pos -= 4;
-            return Err(self.error("a count exceeds the data that follow"));
+            return Err(self.error(CompactProblem::CountTooLarge));
         }
         Ok(n)
     }
@@ -211,7 +248,7 @@ impl<'a> Reader<'a> {
         let start = self.pos;
         let s = std::str::from_utf8(self.take(n)?).map_err(|_| {
             self.pos = start;
-            self.error("a string is not UTF-8")
+            self.error(CompactProblem::StringNotUtf8)
         });
         s.map(str::to_owned)
     }
@@ -238,7 +275,7 @@ impl<'a> Reader<'a> {
             2 => OutOfRange::Error,
             _ => {
                 self.pos -= 1;
-                return Err(self.error("unknown out-of-range policy code"));
+                return Err(self.error(CompactProblem::UnknownPolicy));
             }
         };
         let axes = (0..self.count(12)?)

@@ -28,7 +28,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::ron_text::{self, RonError};
+use crate::compact::CompactProblem;
+use crate::ron_text::{self, ParseError};
 use crate::table::{Axis, OutOfRange, Stack, Table, TableError};
 use crate::Term;
 
@@ -90,20 +91,10 @@ pub enum DatabaseError {
         /// The IO error.
         source: std::io::Error,
     },
-    /// The file is not valid RON for this format (or not UTF-8 text).
-    #[error("{file}:{line}:{column}: {}{message}", field_prefix(.field))]
-    Parse {
-        /// File name.
-        file: String,
-        /// Line (1-based).
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// Path of the field the error is in (`tables[3].axes[0].points`), when it is in one.
-        field: Option<String>,
-        /// What is wrong and what to write instead.
-        message: String,
-    },
+    /// The file is not valid RON for this format (or not UTF-8 text): the file, the line and
+    /// column, the field (`tables[3].axes[0].points`) and what to write instead.
+    #[error(transparent)]
+    Parse(#[from] ParseError),
     /// A table is malformed.
     #[error("{file}: malformed table")]
     Table {
@@ -112,15 +103,14 @@ pub enum DatabaseError {
         /// The table problem.
         source: TableError,
     },
-    /// A table names an unknown coefficient, repeats one, or has the wrong axes or units.
-    #[error("{file}: table `{table}`: {problem}")]
+    /// A table names an unknown coefficient, repeats one, or has the wrong axes or units; or
+    /// terms have no table.
+    #[error("{file}: {problem}")]
     Schema {
         /// File name.
         file: String,
-        /// Table (coefficient) name.
-        table: String,
-        /// What is wrong and what is expected.
-        problem: String,
+        /// Which table, what is wrong and what is expected.
+        problem: SchemaProblem,
     },
     /// A compact (binary) database is malformed: truncated, of another layout version, or not
     /// one at all (see [`crate::compact`]).
@@ -133,28 +123,88 @@ pub enum DatabaseError {
         /// Where in the data the problem was found.
         offset: usize,
         /// What is wrong.
-        problem: &'static str,
+        problem: CompactProblem,
     },
 }
 
-impl DatabaseError {
-    /// A parse error of `file`, where the reader located it.
-    fn parse(file: &str, e: RonError) -> Self {
-        DatabaseError::Parse {
-            file: file.to_owned(),
-            line: e.line,
-            column: e.column,
-            field: e.field,
-            message: e.message,
-        }
-    }
+/// What is wrong with the tables of a database (see [`DatabaseError::Schema`]). Each names
+/// the table (or the missing terms) and says what is expected.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SchemaProblem {
+    /// A table's `coefficient` is none of the terms' names ([`Term::name`]).
+    UnknownCoefficient {
+        /// The name as written, cut to [`ron_text::ECHO_MAX`] characters.
+        coefficient: String,
+    },
+    /// A second table of a term.
+    Repeated {
+        /// The term.
+        term: Term,
+    },
+    /// A table's axes are not the quantities its term needs, in order.
+    WrongAxes {
+        /// The table's term.
+        term: Term,
+        /// The quantities of its axes as written, each cut to [`ron_text::ECHO_MAX`]
+        /// characters.
+        got: Vec<String>,
+        /// The quantities the term needs: `mach`, `alpha` and, for a control increment,
+        /// `delta`.
+        expected: &'static [&'static str],
+    },
+    /// An axis is in a unit its quantity cannot be in.
+    WrongUnit {
+        /// The table's term.
+        term: Term,
+        /// The axis's quantity (`mach`, `alpha` or `delta`).
+        quantity: String,
+        /// The unit as written, cut to [`ron_text::ECHO_MAX`] characters.
+        unit: String,
+    },
+    /// Terms have no table (a database needs every one of [`Term::ALL`]).
+    Missing {
+        /// The terms without a table, in [`Term::ALL`] order.
+        terms: Vec<Term>,
+    },
 }
 
-/// "field `path`: " when the error is inside a field.
-fn field_prefix(field: &Option<String>) -> String {
-    field
-        .as_ref()
-        .map_or(String::new(), |f| format!("field `{f}`: "))
+impl core::fmt::Display for SchemaProblem {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            SchemaProblem::UnknownCoefficient { coefficient } => write!(
+                f,
+                "table `{coefficient}`: unknown coefficient; expected one of {}",
+                Term::ALL.map(|t| t.name()).join(", ")
+            ),
+            SchemaProblem::Repeated { term } => {
+                write!(f, "table `{}`: appears twice; keep one", term.name())
+            }
+            SchemaProblem::WrongAxes {
+                term,
+                got,
+                expected,
+            } => write!(
+                f,
+                "table `{}`: axes are {got:?}; this term needs {expected:?}",
+                term.name()
+            ),
+            SchemaProblem::WrongUnit {
+                term,
+                quantity,
+                unit,
+            } => write!(
+                f,
+                "table `{}`: axis `{quantity}` has unit `{unit}`; use \"1\" for mach, \"deg\" or \"rad\" for angles",
+                term.name()
+            ),
+            SchemaProblem::Missing { terms } => write!(
+                f,
+                "table `{}`: missing; a database needs every term",
+                terms.iter().map(|t| t.name()).collect::<Vec<_>>().join(", ")
+            ),
+        }
+    }
 }
 
 /// A loaded database: one checked table per [`Term`], axes in radians.
@@ -249,8 +299,7 @@ impl ZeroSlices {
 impl TableSet {
     /// Parses and checks a database from RON text; `file` names it in errors.
     pub fn from_ron(file: &str, text: &str) -> Result<Self, DatabaseError> {
-        let parsed: AeroDatabaseFile =
-            ron_text::from_str(text).map_err(|e| DatabaseError::parse(file, e))?;
+        let parsed: AeroDatabaseFile = ron_text::from_str(text).map_err(|e| e.in_file(file))?;
         Self::from_file_data(file, parsed)
     }
 
@@ -268,7 +317,7 @@ impl TableSet {
             file: file.clone(),
             source,
         })?;
-        let text = ron_text::utf8(&bytes).map_err(|e| DatabaseError::parse(&file, e))?;
+        let text = ron_text::utf8(&bytes).map_err(|e| e.in_file(file.as_str()))?;
         Self::from_ron(&file, text)
     }
 
@@ -276,21 +325,19 @@ impl TableSet {
     pub fn from_file_data(file: &str, data: AeroDatabaseFile) -> Result<Self, DatabaseError> {
         let mut slots: Vec<Option<Table>> = vec![None; Term::ALL.len()];
         for tf in data.tables {
-            let schema = |problem: String| DatabaseError::Schema {
+            let schema = |problem: SchemaProblem| DatabaseError::Schema {
                 file: file.to_owned(),
-                table: ron_text::shorten(&tf.coefficient),
                 problem,
             };
             let term = Term::from_name(&tf.coefficient).ok_or_else(|| {
-                schema(format!(
-                    "unknown coefficient; expected one of {}",
-                    Term::ALL.map(|t| t.name()).join(", ")
-                ))
+                schema(SchemaProblem::UnknownCoefficient {
+                    coefficient: ron_text::shorten(&tf.coefficient),
+                })
             })?;
             if slots[term as usize].is_some() {
-                return Err(schema("appears twice; keep one".into()));
+                return Err(schema(SchemaProblem::Repeated { term }));
             }
-            let expected: &[&str] = if term.has_delta() {
+            let expected: &'static [&'static str] = if term.has_delta() {
                 &["mach", "alpha", "delta"]
             } else {
                 &["mach", "alpha"]
@@ -301,9 +348,11 @@ impl TableSet {
                 .map(|a| ron_text::shorten(&a.quantity))
                 .collect();
             if got != expected {
-                return Err(schema(format!(
-                    "axes are {got:?}; this term needs {expected:?}"
-                )));
+                return Err(schema(SchemaProblem::WrongAxes {
+                    term,
+                    got,
+                    expected,
+                }));
             }
             let mut axes = Vec::with_capacity(tf.axes.len());
             for a in &tf.axes {
@@ -312,10 +361,11 @@ impl TableSet {
                     ("alpha" | "delta", "deg") => core::f64::consts::PI / 180.0,
                     ("alpha" | "delta", "rad") => 1.0,
                     (q, u) => {
-                        return Err(schema(format!(
-                            "axis `{q}` has unit `{}`; use \"1\" for mach, \"deg\" or \"rad\" for angles",
-                            ron_text::shorten(u)
-                        )))
+                        return Err(schema(SchemaProblem::WrongUnit {
+                            term,
+                            quantity: q.to_owned(),
+                            unit: ron_text::shorten(u),
+                        }))
                     }
                 };
                 let points = a.points.iter().map(|p| p * scale).collect();
@@ -336,16 +386,14 @@ impl TableSet {
             )?;
             slots[term as usize] = Some(table);
         }
-        let missing: Vec<&str> = Term::ALL
-            .iter()
-            .filter(|t| slots[**t as usize].is_none())
-            .map(|t| t.name())
+        let missing: Vec<Term> = Term::ALL
+            .into_iter()
+            .filter(|t| slots[*t as usize].is_none())
             .collect();
         if !missing.is_empty() {
             return Err(DatabaseError::Schema {
                 file: file.to_owned(),
-                table: missing.join(", "),
-                problem: "missing; a database needs every term".into(),
+                problem: SchemaProblem::Missing { terms: missing },
             });
         }
         let tables: Vec<Table> = slots.into_iter().flatten().collect();

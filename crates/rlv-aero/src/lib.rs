@@ -82,7 +82,7 @@ mod sources;
 mod values;
 
 pub use buildup::AeroPoint;
-pub use database::{DatabaseError, TableSet, ZeroSlices};
+pub use database::{DatabaseError, SchemaProblem, TableSet, ZeroSlices};
 pub use error::AeroError;
 pub use sources::{AeroData, SLOPE_FD_STEP};
 pub use values::{Coefficients, Deflections, FlightCondition, Geometry, Term, Want};

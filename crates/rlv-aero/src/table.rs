@@ -5,6 +5,14 @@
 
 use serde::{Deserialize, Serialize};
 
+mod error;
+mod stack;
+#[cfg(test)]
+mod tests;
+
+pub use error::{AxisProblem, TableError};
+pub use stack::Stack;
+
 /// The most axes a table may have (e.g. Mach × α × β × δ).
 pub const MAX_AXES: usize = 4;
 
@@ -19,93 +27,6 @@ pub enum OutOfRange {
     Error,
 }
 
-/// A problem with a table or a query, naming the table and the axis.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum TableError {
-    /// The table has no axis or more than [`MAX_AXES`].
-    #[error("table `{table}` has {count} axes; a table needs 1 to {MAX_AXES}")]
-    AxisCount {
-        /// Table name.
-        table: String,
-        /// Number of axes given.
-        count: usize,
-    },
-    /// An axis is shorter than two points, not finite, or not strictly increasing.
-    #[error("table `{table}`, axis `{axis}`: {problem}; give at least two finite, strictly increasing breakpoints")]
-    BadAxis {
-        /// Table name.
-        table: String,
-        /// Axis name.
-        axis: String,
-        /// What is wrong.
-        problem: String,
-    },
-    /// The number of values does not match the product of the axis lengths.
-    #[error("table `{table}` has {got} values but its axes need {expected} (row-major, last axis fastest)")]
-    ValueCount {
-        /// Table name.
-        table: String,
-        /// Product of the axis lengths.
-        expected: usize,
-        /// Number of values given.
-        got: usize,
-    },
-    /// The axes' lengths multiply to more nodes than an index can count.
-    #[error("table `{table}`'s axes have {lengths:?} breakpoints, more nodes than this machine can index; use fewer breakpoints")]
-    TooLarge {
-        /// Table name.
-        table: String,
-        /// Number of breakpoints of each axis.
-        lengths: Vec<usize>,
-    },
-    /// A value is NaN or infinite.
-    #[error("table `{table}` value #{index} is not finite")]
-    NonFiniteValue {
-        /// Table name.
-        table: String,
-        /// Index in the value list.
-        index: usize,
-    },
-    /// A query was outside the grid of a table whose policy is `Error`.
-    #[error(
-        "table `{table}`: {axis} = {} is outside [{}, {}] and the table's policy is Error",
-        cascade_core::fmt::Num(*.value),
-        cascade_core::fmt::Num(*.lo),
-        cascade_core::fmt::Num(*.hi)
-    )]
-    OutOfRange {
-        /// Table name.
-        table: String,
-        /// Axis name.
-        axis: String,
-        /// The query value (in the table's internal units).
-        value: f64,
-        /// Lowest breakpoint.
-        lo: f64,
-        /// Highest breakpoint.
-        hi: f64,
-    },
-    /// A query was NaN or infinite.
-    #[error("table `{table}`: the query for axis `{axis}` is not finite")]
-    NonFiniteQuery {
-        /// Table name.
-        table: String,
-        /// Axis name.
-        axis: String,
-    },
-    /// The query has the wrong number of coordinates.
-    #[error("table `{table}` has {expected} axes but was queried with {got} coordinates")]
-    Arity {
-        /// Table name.
-        table: String,
-        /// Number of axes.
-        expected: usize,
-        /// Number of coordinates.
-        got: usize,
-    },
-}
-
 /// One breakpoint axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
@@ -118,24 +39,25 @@ pub struct Axis {
 impl Axis {
     /// A checked axis: at least two finite, strictly increasing points.
     pub fn new(table: &str, name: &str, points: Vec<f64>) -> Result<Self, TableError> {
-        let bad = |problem: String| TableError::BadAxis {
+        let bad = |problem: AxisProblem| TableError::BadAxis {
             table: table.to_owned(),
             axis: name.to_owned(),
             problem,
         };
         if points.len() < 2 {
-            return Err(bad(format!("it has {} point(s)", points.len())));
+            return Err(bad(AxisProblem::TooFewPoints {
+                count: points.len(),
+            }));
         }
-        if let Some(i) = points.iter().position(|p| !p.is_finite()) {
-            return Err(bad(format!("breakpoint #{i} is not finite")));
+        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+            return Err(bad(AxisProblem::NonFinite { index }));
         }
-        if let Some(i) = points.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(bad(format!(
-                "breakpoints #{i} and #{} ({} and {}) are not strictly increasing",
-                i + 1,
-                points[i],
-                points[i + 1]
-            )));
+        if let Some(index) = points.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(bad(AxisProblem::NotIncreasing {
+                index,
+                value: points[index],
+                next: points[index + 1],
+            }));
         }
         let step = (points[points.len() - 1] - points[0]) / (points.len() - 1) as f64;
         let uniform = points
@@ -474,276 +396,5 @@ impl Table {
             value,
             out_of_range,
         })
-    }
-}
-
-/// `K` tables on one grid (two or three axes) with their values interleaved node by node, so
-/// that one located cell, one flat index and one range check per corner serve all `K`.
-/// [`Stack::interpolate2`] and [`Stack::interpolate3`] make, for each table, the same
-/// operations in the same order as [`Table::interpolate2`] and [`Table::interpolate3`]: the
-/// same bits.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Stack<const K: usize> {
-    strides: [usize; 2],
-    axes: usize,
-    values: Vec<[f64; K]>,
-}
-
-/// lo + f·(hi − lo), lane by lane.
-#[inline(always)]
-fn lerp<const K: usize>(lo: &[f64; K], hi: &[f64; K], f: f64) -> [f64; K] {
-    let mut out = [0.0; K];
-    for ((o, l), h) in out.iter_mut().zip(lo).zip(hi) {
-        *o = l + f * (h - l);
-    }
-    out
-}
-
-impl<const K: usize> Stack<K> {
-    /// The stack of `tables`, in this order; None unless they all have the grid (breakpoints
-    /// and policy) of the first, with two or three axes.
-    pub fn of(tables: [&Table; K]) -> Option<Self> {
-        let first = tables.first()?;
-        let axes = first.axes.len();
-        if !(2..=3).contains(&axes) || tables.iter().any(|t| !t.same_grid(first)) {
-            return None;
-        }
-        let values = (0..first.values.len())
-            .map(|n| core::array::from_fn(|k| tables[k].values[n]))
-            .collect();
-        Some(Self {
-            strides: [first.strides[0], first.strides[1]],
-            axes,
-            values,
-        })
-    }
-
-    /// The number of axes (2 or 3).
-    pub fn axes(&self) -> usize {
-        self.axes
-    }
-
-    /// Bilinear interpolation of every table of a two-axis stack (see [`Table::interpolate2`]).
-    #[inline(always)]
-    pub fn interpolate2(&self, [a, b]: &[Located; 2]) -> [f64; K] {
-        let s0 = self.strides[0];
-        let i = a.index * s0 + b.index;
-        let lo = self.line(i, b.frac);
-        let hi = self.line(i + s0, b.frac);
-        lerp(&lo, &hi, a.frac)
-    }
-
-    /// Trilinear interpolation of every table of a three-axis stack (see
-    /// [`Table::interpolate3`]).
-    #[inline(always)]
-    pub fn interpolate3(&self, [a, b, c]: &[Located; 3]) -> [f64; K] {
-        let (s0, s1) = (self.strides[0], self.strides[1]);
-        let i = a.index * s0 + b.index * s1 + c.index;
-        let lo = self.plane(i, s1, b.frac, c.frac);
-        let hi = self.plane(i + s0, s1, b.frac, c.frac);
-        lerp(&lo, &hi, a.frac)
-    }
-
-    /// Along the last axis from node `j`.
-    #[inline(always)]
-    fn line(&self, j: usize, f: f64) -> [f64; K] {
-        let p = &self.values[j..j + 2];
-        lerp(&p[0], &p[1], f)
-    }
-
-    /// Along the last two axes from node `j`.
-    #[inline(always)]
-    fn plane(&self, j: usize, s1: usize, fb: f64, fc: f64) -> [f64; K] {
-        let lo = self.line(j, fc);
-        let hi = self.line(j + s1, fc);
-        lerp(&lo, &hi, fb)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use proptest::prelude::*;
-
-    fn axis(name: &str, p: &[f64]) -> Axis {
-        Axis::new("t", name, p.to_vec()).unwrap()
-    }
-
-    /// A function that multilinear interpolation reproduces exactly.
-    fn bilinear(x: f64, y: f64, z: f64) -> f64 {
-        1.0 + 2.0 * x - 3.0 * y + 0.5 * x * y + z * (1.0 - x * y)
-    }
-
-    fn table3(policy: OutOfRange) -> Table {
-        let xs = [0.0, 1.0, 2.5, 4.0];
-        let ys = [-1.0, 0.0, 1.0];
-        let zs = [0.0, 2.0];
-        let mut v = Vec::new();
-        for x in xs {
-            for y in ys {
-                for z in zs {
-                    v.push(bilinear(x, y, z));
-                }
-            }
-        }
-        Table::new(
-            "t",
-            vec![axis("x", &xs), axis("y", &ys), axis("z", &zs)],
-            v,
-            policy,
-        )
-        .unwrap()
-    }
-
-    proptest! {
-        #[test]
-        fn reproduces_multilinear_functions(x in 0.0..4.0f64, y in -1.0..1.0f64, z in 0.0..2.0f64) {
-            let l = table3(OutOfRange::Error).lookup(&[x, y, z]).unwrap();
-            prop_assert!((l.value - bilinear(x, y, z)).abs() < 1e-12);
-            prop_assert!(!l.out_of_range);
-        }
-
-        /// A stack of tables gives, lane by lane, the bits of each table's own interpolation,
-        /// inside, beyond and at the edges of the grid, on three axes and on two.
-        #[test]
-        fn a_stack_gives_each_tables_own_bits(
-            x in -1.0..5.0f64,
-            y in -1.5..1.5f64,
-            z in -0.5..2.5f64,
-            scales in proptest::array::uniform3(-3.0..3.0f64),
-        ) {
-            let base = table3(OutOfRange::Extrapolate);
-            let scaled = |k: f64| {
-                let values = base.values.iter().enumerate().map(|(n, v)| v * k + n as f64 * 0.1).collect();
-                Table::new("t", base.axes.clone(), values, OutOfRange::Extrapolate).unwrap()
-            };
-            let tables = scales.map(scaled);
-            let stack = Stack::of([&tables[0], &tables[1], &tables[2]]).unwrap();
-            let at = |k: usize, v: f64| base.axes[k].locate_point(v, OutOfRange::Extrapolate);
-            let cell = [at(0, x), at(1, y), at(2, z)];
-            let got = stack.interpolate3(&cell);
-            for (t, g) in tables.iter().zip(got) {
-                prop_assert_eq!(t.interpolate3(&cell).to_bits(), g.to_bits());
-            }
-            let (slices, _): (Vec<Table>, Vec<bool>) =
-                tables.iter().map(|t| t.slice_last_axis(z).unwrap()).unzip();
-            let flat = Stack::of([&slices[0], &slices[1], &slices[2]]).unwrap();
-            let got = flat.interpolate2(&[cell[0], cell[1]]);
-            for (t, g) in slices.iter().zip(got) {
-                prop_assert_eq!(t.interpolate2(&[cell[0], cell[1]]).to_bits(), g.to_bits());
-            }
-        }
-
-        #[test]
-        fn extrapolation_continues_the_edge_cell(x in 4.0..6.0f64) {
-            let t = table3(OutOfRange::Extrapolate);
-            let l = t.lookup(&[x, 0.3, 1.0]).unwrap();
-            prop_assert!((l.value - bilinear(x, 0.3, 1.0)).abs() < 1e-9);
-            prop_assert_eq!(l.out_of_range, x > 4.0);
-        }
-    }
-
-    /// Only tables of one grid with two or three axes stack.
-    #[test]
-    fn stacks_need_one_grid() {
-        let t = table3(OutOfRange::Clamp);
-        assert!(Stack::of([&t, &t]).is_some());
-        assert!(Stack::of([&t, &table3(OutOfRange::Error)]).is_none());
-        let (slice, _) = t.slice_last_axis(1.0).unwrap();
-        assert!(Stack::of([&t, &slice]).is_none());
-        assert_eq!(Stack::of([&slice]).map(|s| s.axes()), Some(2));
-        let one = Table::new(
-            "t",
-            vec![axis("x", &[0.0, 1.0])],
-            vec![1.0, 2.0],
-            OutOfRange::Clamp,
-        );
-        assert!(Stack::of([&one.unwrap()]).is_none());
-    }
-
-    #[test]
-    fn clamp_holds_the_edge_and_reports() {
-        let l = table3(OutOfRange::Clamp).lookup(&[9.0, 0.0, 0.0]).unwrap();
-        assert!((l.value - bilinear(4.0, 0.0, 0.0)).abs() < 1e-12);
-        assert!(l.out_of_range);
-    }
-
-    #[test]
-    fn error_policy_names_table_and_axis() {
-        let e = table3(OutOfRange::Error)
-            .lookup(&[1.0, 3.0, 0.0])
-            .unwrap_err();
-        let msg = e.to_string();
-        assert!(msg.contains("table `t`") && msg.contains("y = 3"), "{msg}");
-    }
-
-    #[test]
-    fn bad_axes_and_values_are_refused() {
-        assert!(matches!(
-            Axis::new("t", "x", vec![0.0, 0.0]),
-            Err(TableError::BadAxis { .. })
-        ));
-        assert!(matches!(
-            Axis::new("t", "x", vec![0.0, f64::NAN]),
-            Err(TableError::BadAxis { .. })
-        ));
-        assert!(matches!(
-            Axis::new("t", "x", vec![1.0]),
-            Err(TableError::BadAxis { .. })
-        ));
-        let r = Table::new(
-            "t",
-            vec![axis("x", &[0.0, 1.0])],
-            vec![1.0],
-            OutOfRange::Clamp,
-        );
-        assert!(matches!(
-            r,
-            Err(TableError::ValueCount {
-                expected: 2,
-                got: 1,
-                ..
-            })
-        ));
-        let r = Table::new(
-            "t",
-            vec![axis("x", &[0.0, 1.0])],
-            vec![1.0, f64::INFINITY],
-            OutOfRange::Clamp,
-        );
-        assert!(matches!(
-            r,
-            Err(TableError::NonFiniteValue { index: 1, .. })
-        ));
-        let five = (0..5).map(|i| axis(&i.to_string(), &[0.0, 1.0])).collect();
-        let r = Table::new("t", five, vec![0.0; 32], OutOfRange::Clamp);
-        assert!(matches!(r, Err(TableError::AxisCount { count: 5, .. })));
-        let q = table3(OutOfRange::Clamp).lookup(&[f64::NAN, 0.0, 0.0]);
-        assert!(matches!(q, Err(TableError::NonFiniteQuery { .. })));
-        let q = table3(OutOfRange::Clamp).lookup(&[0.0, 0.0]);
-        assert!(matches!(
-            q,
-            Err(TableError::Arity {
-                expected: 3,
-                got: 2,
-                ..
-            })
-        ));
-    }
-
-    #[test]
-    fn non_uniform_and_four_axes() {
-        let a = [0.0, 0.1, 1.0];
-        let vals: Vec<f64> = (0..81).map(|i| i as f64).collect();
-        let t = Table::new(
-            "t4",
-            vec![axis("a", &a), axis("b", &a), axis("c", &a), axis("d", &a)],
-            vals,
-            OutOfRange::Error,
-        )
-        .unwrap();
-        // At breakpoints the table returns the stored value.
-        let l = t.lookup(&[0.1, 1.0, 0.0, 0.1]).unwrap();
-        assert_eq!(l.value, (27 + 2 * 9 + 1) as f64);
     }
 }

@@ -12,7 +12,7 @@
 //! - Latitude is used consistently (the paper swaps θ and φ between text and Eqs. (4), (7);
 //!   paper notes, item 1). Earth-rotation terms are kept and default to zero.
 //! - The rotational dynamics are written I ẇ = u − w × I w with the full inertia matrix of
-//!   Eq. (24); `matrix_rotational_dynamics_equal_eqs_15_to_17` in `tests/model.rs` checks
+//!   Eq. (24); `matrix_rotational_dynamics_equal_eqs_15_to_17` in `tests/it/model.rs` checks
 //!   that this form, with the default vehicle's inertia, equals the paper's scalar
 //!   Eqs. (15)–(17).
 //! - The *true* plant may differ from the *model* the controller knows
@@ -62,9 +62,10 @@ pub use model::{
     SpeedOfSound, PERTURBATION_SCALE_RANGE,
 };
 pub use state::{idx, State};
-pub use vehicle::Vehicle;
+pub use vehicle::{ReferenceDimension, Vehicle, VehicleOrigin, VehicleProblem};
 
 use cascade_core::fmt::Num;
+use rlv_aero::ron_text::ParseError;
 
 // The README's examples run as doctests too (without being part of the rendered docs).
 #[cfg(doctest)]
@@ -72,7 +73,10 @@ use cascade_core::fmt::Num;
 struct ReadmeDoctests;
 
 /// Why the dynamics could not be evaluated, or a vehicle could not be built.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+///
+/// Not `Clone` nor `PartialEq`: a vehicle file that cannot be read carries the operating
+/// system's [`std::io::Error`]. Match the variant and its fields instead.
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum DynamicsError {
     /// A state component or derivative is NaN or infinite.
@@ -121,27 +125,19 @@ pub enum DynamicsError {
     /// The aerodynamic model refused the flight condition.
     #[error(transparent)]
     Aero(#[from] rlv_aero::AeroError),
-    /// A vehicle file is not valid RON for the vehicle format (or not UTF-8 text).
-    #[error("{file}:{line}:{column}: {}{message}", field_prefix(.field))]
-    VehicleParse {
-        /// File name.
-        file: String,
-        /// Line (1-based).
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// Path of the field the error is in (`inertia.ixx`), when it is in one.
-        field: Option<String>,
-        /// What is wrong and what to write instead.
-        message: String,
-    },
-    /// A vehicle file cannot be read.
-    #[error("{file}: cannot read the vehicle file: {cause}")]
+    /// A vehicle file is not valid RON for the vehicle format (or not UTF-8 text): the file,
+    /// the line and column, the field (`inertia.ixx`) and what to write instead.
+    #[error(transparent)]
+    VehicleParse(#[from] ParseError),
+    /// A vehicle file cannot be read. The operating system's cause is the
+    /// [`source`](std::error::Error::source), not repeated in the message: print the chain
+    /// ([`cascade_core::fmt::chain`]) to show it.
+    #[error("{file}: cannot read the vehicle file")]
     VehicleRead {
         /// File name.
         file: String,
-        /// Why (the operating system's message).
-        cause: String,
+        /// Why (its kind says whether the file is missing, unreadable, …).
+        source: std::io::Error,
     },
     /// An inertia matrix of the plant cannot be inverted.
     #[error("the {matrix} inertia matrix cannot be inverted: {}", .matrix.fix())]
@@ -149,23 +145,16 @@ pub enum DynamicsError {
         /// Which matrix.
         matrix: InertiaMatrix,
     },
-    /// A vehicle file has a physically invalid value.
-    #[error("{file}: field `{field}`: {problem}")]
+    /// A vehicle (from a file, or built in code and given to the plant's builder) has a
+    /// physically invalid value or one outside its sane range. The message names the vehicle,
+    /// the field of the vehicle file ([`VehicleProblem::field`]) and the value.
+    #[error("{vehicle}: field `{}`: {problem}", .problem.field())]
     Vehicle {
-        /// File name.
-        file: String,
-        /// Field.
-        field: &'static str,
-        /// What is wrong.
-        problem: String,
+        /// The file the vehicle was read from, or the vehicle's name.
+        vehicle: VehicleOrigin,
+        /// What is wrong, with the value.
+        problem: VehicleProblem,
     },
-}
-
-/// "field `path`: " when the error is inside a field.
-fn field_prefix(field: &Option<String>) -> String {
-    field
-        .as_ref()
-        .map_or(String::new(), |f| format!("field `{f}`: "))
 }
 
 /// Which inertia matrix of the plant (see [`DynamicsError::SingularInertia`]).
@@ -198,5 +187,21 @@ impl core::fmt::Display for InertiaMatrix {
             InertiaMatrix::Nominal => "nominal",
             InertiaMatrix::True => "true",
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::DynamicsError;
+
+    /// Every failed plant evaluation returns a [`DynamicsError`], and a scenario's error wraps
+    /// one beside its file name: it stays within 88 bytes (the size of a located parse error),
+    /// so that the wrapper stays under clippy's 128-byte `result_large_err` limit. A large and
+    /// rare cause is boxed instead (see [`crate::VehicleProblem::Inertia`]).
+    #[test]
+    #[cfg(target_pointer_width = "64")]
+    fn the_error_stays_small() {
+        let size = core::mem::size_of::<DynamicsError>();
+        assert!(size <= 88, "DynamicsError is {size} bytes");
     }
 }

@@ -4,11 +4,18 @@
 use cascade_core::fmt::Num;
 use cascade_core::Mat3;
 use rlv_aero::elastic::ElasticAero;
-use rlv_aero::ron_text::{self, RonError};
+use rlv_aero::ron_text;
 use rlv_aero::Geometry;
 use serde::{Deserialize, Serialize};
 
 use crate::DynamicsError;
+
+mod checks;
+pub(crate) use checks::sanity;
+pub use checks::{
+    ReferenceDimension, VehicleOrigin, VehicleProblem, GEOMETRY_RANGE, INERTIA_RANGE_KGM2,
+    MASS_RANGE_KG,
+};
 
 /// The default vehicle file (Winged-Cone aerodynamics, X-33 inertia, assumed elasticity).
 pub const WINGED_CONE_VEHICLE: &str = include_str!("../data/winged-cone.vehicle.ron");
@@ -117,78 +124,6 @@ pub struct Vehicle {
 const SLUG_FT2: f64 = 1.355_817_9;
 const SLUG: f64 = 14.593_903;
 
-/// The sane range of a vehicle's mass, kg: from a 1 kg model to 100 000 t (the Saturn V weighed
-/// 2 900 t at lift-off). Outside it the accelerations of Eqs. (5)–(8) are meaningless.
-pub const MASS_RANGE_KG: (f64, f64) = (1.0, 1e8);
-
-/// The sane range of each principal moment of inertia, kg·m² (the default vehicle's are about
-/// 6·10⁵ to 1.5·10⁶). Outside it I⁻¹ of Eq. (24) over- or underflows the rate dynamics.
-pub const INERTIA_RANGE_KGM2: (f64, f64) = (1.0, 1e12);
-
-/// The sane range of the reference area, span and chord, m (m² for the area).
-pub const GEOMETRY_RANGE: (f64, f64) = (1e-3, 1e4);
-
-/// A number as a person reads it: plain between 10⁻³ and 10⁶, in scientific notation beyond.
-fn short(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
-
-/// The field and the problem of the first value of `v` outside its sane range: mass, principal
-/// moments, reference geometry and the surface limit. A vehicle read from a file is checked
-/// here too; a [`Vehicle`] built in code is checked by the plant's builder.
-pub(crate) fn sanity(v: &Vehicle) -> Result<(), (&'static str, String)> {
-    let within = |x: f64, (lo, hi): (f64, f64)| x.is_finite() && (lo..=hi).contains(&x);
-    if !within(v.mass, MASS_RANGE_KG) {
-        let (lo, hi) = MASS_RANGE_KG;
-        return Err((
-            "mass",
-            format!(
-                "{} kg is outside [{lo}, {hi:e}] kg; give the vehicle's mass in `mass_unit`",
-                short(v.mass)
-            ),
-        ));
-    }
-    let principal = v.inertia.symmetric_eigenvalues();
-    if let Some(m) = principal.iter().find(|m| !within(**m, INERTIA_RANGE_KGM2)) {
-        let (lo, hi) = INERTIA_RANGE_KGM2;
-        return Err((
-            "inertia",
-            format!("a principal moment of inertia is {m:e} kg·m², outside [{lo}, {hi:e}] kg·m²; check the entries and `unit`"),
-        ));
-    }
-    let g = v.geometry;
-    for (field, x) in [
-        ("geometry.area_m2", g.area_m2),
-        ("geometry.span_m", g.span_m),
-        ("geometry.chord_m", g.chord_m),
-    ] {
-        if !within(x, GEOMETRY_RANGE) {
-            let (lo, hi) = GEOMETRY_RANGE;
-            return Err((
-                field,
-                format!(
-                    "{} is outside [{lo}, {hi:e}]; give it in metres (m² for the area)",
-                    short(x)
-                ),
-            ));
-        }
-    }
-    if !(v.surface_limit > 0.0 && v.surface_limit <= 45f64.to_radians()) {
-        return Err((
-            "surface_limit_deg",
-            format!(
-                "{}° must be in (0, 45] deg (beyond 45° the aerodynamic data do not apply)",
-                v.surface_limit.to_degrees()
-            ),
-        ));
-    }
-    Ok(())
-}
-
 impl Vehicle {
     /// The default vehicle.
     pub fn winged_cone() -> Result<Self, DynamicsError> {
@@ -197,94 +132,74 @@ impl Vehicle {
 
     /// Parses and checks a vehicle file; `file` names it in errors.
     pub fn from_ron(file: &str, text: &str) -> Result<Self, DynamicsError> {
-        let f: VehicleFile = ron_text::from_str(text).map_err(|e| parse_error(file, e))?;
+        let f: VehicleFile = ron_text::from_str(text).map_err(|e| e.in_file(file))?;
         Self::from_file_data(file, &f)
     }
 
     /// Reads a vehicle file from disk.
     pub fn load(path: &std::path::Path) -> Result<Self, DynamicsError> {
         let file = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| DynamicsError::VehicleRead {
+        let bytes = std::fs::read(path).map_err(|source| DynamicsError::VehicleRead {
             file: file.clone(),
-            cause: e.to_string(),
+            source,
         })?;
-        let text = ron_text::utf8(&bytes).map_err(|e| parse_error(&file, e))?;
+        let text = ron_text::utf8(&bytes).map_err(|e| e.in_file(file.as_str()))?;
         Self::from_ron(&file, text)
     }
 
-    /// Converts units and checks physical validity.
+    /// Converts units and checks physical validity: every value as written (finite, positive,
+    /// a damping ratio below 1, a physical inertia), then the sane ranges of the vehicle in SI.
     pub fn from_file_data(file: &str, f: &VehicleFile) -> Result<Self, DynamicsError> {
-        let bad = |field: &'static str, problem: String| DynamicsError::Vehicle {
-            file: file.to_owned(),
-            field,
+        Self::checked(f).map_err(|problem| DynamicsError::Vehicle {
+            vehicle: VehicleOrigin::File(file.to_owned()),
             problem,
-        };
+        })
+    }
+
+    /// The vehicle of file data in SI, or the first problem of its values.
+    fn checked(f: &VehicleFile) -> Result<Self, VehicleProblem> {
         let mass = f.mass
             * match f.mass_unit {
                 MassUnit::Kg => 1.0,
                 MassUnit::Slug => SLUG,
             };
         if !(mass.is_finite() && mass > 0.0) {
-            return Err(bad(
-                "mass",
-                format!("{} must be finite and positive", Num(f.mass)),
-            ));
+            return Err(VehicleProblem::MassNotPositive { mass: f.mass });
         }
         let g = f.geometry;
-        for (field, v) in [
-            ("geometry.area_m2", g.area_m2),
-            ("geometry.span_m", g.span_m),
-            ("geometry.chord_m", g.chord_m),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(
-                    field,
-                    format!("{} must be finite and positive", Num(v)),
-                ));
+        for (dimension, value) in ReferenceDimension::of(&g) {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(VehicleProblem::GeometryNotPositive { dimension, value });
             }
         }
-        let inertia = inertia_matrix(&f.inertia).map_err(|e| bad("inertia", e.to_string()))?;
+        let inertia =
+            inertia_matrix(&f.inertia).map_err(|e| VehicleProblem::Inertia(Box::new(e)))?;
         // The same bound as a scenario's override: beyond 45° the aerodynamic data do not apply.
         if !(f.surface_limit_deg > 0.0 && f.surface_limit_deg <= 45.0) {
-            return Err(bad(
-                "surface_limit_deg",
-                format!(
-                    "{} must be in (0, 45] deg (beyond 45° the aerodynamic data do not apply)",
-                    Num(f.surface_limit_deg)
-                ),
-            ));
+            return Err(VehicleProblem::SurfaceLimitDeg {
+                limit_deg: f.surface_limit_deg,
+            });
         }
-        for (k, m) in f.modes.iter().enumerate() {
+        for (index, m) in f.modes.iter().enumerate() {
             if !(m.frequency_radps.is_finite() && m.frequency_radps > 0.0) {
-                return Err(bad(
-                    "modes.frequency_radps",
-                    format!(
-                        "mode {} (modes[{k}]): {} must be finite and positive",
-                        k + 1,
-                        Num(m.frequency_radps)
-                    ),
-                ));
+                return Err(VehicleProblem::ModeFrequency {
+                    index,
+                    frequency_radps: m.frequency_radps,
+                });
             }
             if !(m.damping.is_finite() && (0.0..1.0).contains(&m.damping)) {
-                return Err(bad(
-                    "modes.damping",
-                    format!(
-                        "mode {} (modes[{k}]): {} must be in [0, 1)",
-                        k + 1,
-                        Num(m.damping)
-                    ),
-                ));
+                return Err(VehicleProblem::ModeDamping {
+                    index,
+                    damping: m.damping,
+                });
             }
         }
-        if let Some((i, name, v)) = f.elastic.first_not_finite() {
-            return Err(bad(
-                "elastic.modes",
-                format!(
-                    "mode {} (entry {i}): `{name}` = {} must be finite",
-                    i + 1,
-                    Num(v)
-                ),
-            ));
+        if let Some((index, coefficient, value)) = f.elastic.first_not_finite() {
+            return Err(VehicleProblem::ElasticNotFinite {
+                index,
+                coefficient,
+                value,
+            });
         }
         let vehicle = Self {
             name: f.name.clone(),
@@ -298,19 +213,8 @@ impl Vehicle {
             }),
             elastic: f.elastic,
         };
-        sanity(&vehicle).map_err(|(field, problem)| bad(field, problem))?;
+        sanity(&vehicle)?;
         Ok(vehicle)
-    }
-}
-
-/// A parse error of the vehicle file `file`, where the reader located it.
-fn parse_error(file: &str, e: RonError) -> DynamicsError {
-    DynamicsError::VehicleParse {
-        file: file.to_owned(),
-        line: e.line,
-        column: e.column,
-        field: e.field,
-        message: e.message,
     }
 }
 

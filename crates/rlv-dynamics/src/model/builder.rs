@@ -6,7 +6,7 @@ use rlv_aero::atmosphere::Atmosphere;
 use rlv_aero::AeroData;
 
 use super::{Actuation, Earth, Perturbations, RlvPlant, SpeedOfSound};
-use crate::{DynamicsError, InertiaMatrix, Vehicle};
+use crate::{DynamicsError, InertiaMatrix, Vehicle, VehicleOrigin};
 
 /// Builds an [`RlvPlant`]; every setting starts at the paper's default.
 ///
@@ -115,12 +115,9 @@ impl RlvPlantBuilder {
     /// ([`DynamicsError::Aero`]).
     pub fn build(self) -> Result<RlvPlant, DynamicsError> {
         let inertia_inv = inverse(&self.vehicle.inertia, InertiaMatrix::Nominal)?;
-        crate::vehicle::sanity(&self.vehicle).map_err(|(field, problem)| {
-            DynamicsError::Vehicle {
-                file: format!("vehicle `{}`", self.vehicle.name),
-                field,
-                problem,
-            }
+        crate::vehicle::sanity(&self.vehicle).map_err(|problem| DynamicsError::Vehicle {
+            vehicle: VehicleOrigin::Built(self.vehicle.name.clone()),
+            problem,
         })?;
         let (inertia_true, inertia_true_inv) =
             perturbed_inertia(&self.vehicle.inertia, &self.perturbations)?;

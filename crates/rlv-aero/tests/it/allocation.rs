@@ -1,10 +1,10 @@
 //! Control effectiveness and allocation at the reference flight condition.
 
+use crate::common::DEG;
+
 use nalgebra::Vector3;
 use rlv_aero::allocation::{effectiveness, moments, Allocator};
 use rlv_aero::{AeroData, Deflections, FlightCondition, Geometry};
-
-const DEG: f64 = core::f64::consts::PI / 180.0;
 
 fn reference() -> (AeroData, Geometry, FlightCondition, f64) {
     let fc = FlightCondition {

@@ -3,13 +3,13 @@
 //! infinite query, a hand-built exponential atmosphere with bad parameters. None of them may
 //! panic or give `Ok` with a NaN.
 
+use crate::common::{sources, DEG};
+
 use nalgebra::Vector3;
 use rlv_aero::allocation::{effectiveness, moments, Allocator};
-use rlv_aero::atmosphere::Atmosphere;
+use rlv_aero::atmosphere::{Atmosphere, AtmosphereError};
 use rlv_aero::table::{Axis, OutOfRange, Table, TableError};
-use rlv_aero::{AeroData, Deflections, FlightCondition, Geometry, Want};
-
-const DEG: f64 = core::f64::consts::PI / 180.0;
+use rlv_aero::{AeroData, AeroError, Deflections, FlightCondition, Geometry, Want};
 
 fn condition() -> FlightCondition {
     FlightCondition {
@@ -19,14 +19,6 @@ fn condition() -> FlightCondition {
         beta: 0.5 * DEG,
         rates: [0.0; 3],
     }
-}
-
-/// Both sources: the tables on their shared grid and the polynomials.
-fn sources() -> [(&'static str, AeroData); 2] {
-    [
-        ("tables", AeroData::winged_cone().unwrap()),
-        ("polynomials", AeroData::Polynomials),
-    ]
 }
 
 /// Each surface's deflection set to `v`, the others small and finite.
@@ -66,6 +58,10 @@ fn a_deflection_that_is_not_finite_is_an_error_naming_it_in_every_evaluation() {
                 ];
                 for (call, result) in messages {
                     let e = result.expect_err(&format!("{source} {call} {surface} = {v}"));
+                    assert!(
+                        matches!(e, AeroError::Invalid { quantity, .. } if quantity.ends_with(surface)),
+                        "{source} {call} {surface} = {v}: {e:?}"
+                    );
                     let text = e.to_string();
                     assert!(
                         text.contains(surface) && text.contains("finite"),
@@ -93,6 +89,10 @@ fn an_allocator_limit_that_is_not_an_angle_in_range_is_an_error_not_a_panic() {
                 a.allocate(&aero, &g, &fc, 5e4, &command, &start)
                     .unwrap_err(),
             ] {
+                assert!(
+                    matches!(e, AeroError::Invalid { quantity, .. } if quantity.starts_with(&format!("allocator limit on {surface} "))),
+                    "limit {bad} on {surface}: {e:?}"
+                );
                 let text = e.to_string();
                 assert!(
                     text.contains(&format!("limit on {surface}")) && text.contains("π/2"),
@@ -112,6 +112,16 @@ fn an_allocator_limit_that_is_not_an_angle_in_range_is_an_error_not_a_panic() {
             &deflections_with(1, f64::NAN),
         )
         .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            AeroError::Invalid {
+                quantity: "flap deflection δ_f",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("δ_f"), "{e}");
     // And the limits in range still allocate.
     let a = Allocator {
@@ -194,6 +204,10 @@ fn a_hand_built_exponential_atmosphere_with_bad_parameters_is_an_error() {
     for (rho0, scale_height, field) in cases {
         let atm = Atmosphere::Exponential { rho0, scale_height };
         let e = atm.air(30_000.0).unwrap_err();
+        assert!(
+            matches!(e, AtmosphereError::Parameter { name, .. } if name == field),
+            "{rho0} {scale_height}: {e:?}"
+        );
         assert!(e.to_string().contains(field), "{rho0} {scale_height}: {e}");
     }
     let ok = Atmosphere::Exponential {

@@ -1,20 +1,10 @@
 //! The roll authority of the ailerons (Eq. (18)) and the roll moment of the paper's d_w
 //! (Section 4.1): physical scalings, the reference condition, and errors instead of NaN.
 
-use rlv_aero::AeroData;
+use crate::common::{builder, plant};
+
 use rlv_dynamics::state::paper_initial_state;
 use rlv_dynamics::{idx, DynamicsError, Perturbations, RlvPlant, SpeedOfSound, State, Vehicle};
-
-fn builder() -> rlv_dynamics::RlvPlantBuilder {
-    RlvPlant::builder(
-        Vehicle::winged_cone().unwrap(),
-        AeroData::winged_cone().unwrap(),
-    )
-}
-
-fn plant() -> RlvPlant {
-    builder().build().unwrap()
-}
 
 fn with_paper_d_w() -> RlvPlant {
     let mut p = plant();

@@ -1,23 +1,14 @@
-//! The full model against the control-oriented form, and errors for bad states and vehicles.
+//! The full model against the control-oriented form, the perturbed true plant, and errors for
+//! bad states, commands and perturbations.
+
+use crate::common::{builder, plant};
 
 use cascade_core::{Plant, Vec3};
 use proptest::prelude::*;
+use rlv_aero::atmosphere::AtmosphereError;
 use rlv_aero::{AeroData, Deflections};
 use rlv_dynamics::state::paper_initial_state;
-use rlv_dynamics::{
-    idx, Actuation, DynamicsError, RlvInput, RlvPlant, RlvPlantBuilder, State, Vehicle,
-};
-
-fn builder() -> RlvPlantBuilder {
-    RlvPlant::builder(
-        Vehicle::winged_cone().unwrap(),
-        AeroData::winged_cone().unwrap(),
-    )
-}
-
-fn plant() -> RlvPlant {
-    builder().build().unwrap()
-}
+use rlv_dynamics::{idx, Actuation, DynamicsError, RlvInput, RlvPlant, State, Vehicle};
 
 prop_compose! {
     fn random_state()(
@@ -82,19 +73,62 @@ fn err_at(f: impl FnOnce(&mut State)) -> DynamicsError {
 
 #[test]
 fn singular_and_invalid_states_are_named_errors() {
-    type Case = (fn(&mut State), &'static str);
+    type Case = (fn(&mut State), fn(&DynamicsError) -> bool, &'static str);
+    fn singular(e: &DynamicsError, name: &str) -> bool {
+        matches!(e, DynamicsError::Singular { quantity, .. } if *quantity == name)
+    }
+    fn altitude(e: &DynamicsError) -> bool {
+        matches!(
+            e,
+            DynamicsError::Atmosphere(AtmosphereError::OutOfRange { .. })
+        )
+    }
     let cases: [Case; 8] = [
-        (|x| x[idx::ALPHA] = 95f64.to_radians(), "alpha"),
-        (|x| x[idx::BETA] = 89.5f64.to_radians(), "beta"),
-        (|x| x[idx::GAMMA] = -89.5f64.to_radians(), "gamma"),
-        (|x| x[idx::LAT] = 89.5f64.to_radians(), "latitude"),
-        (|x| x[idx::V] = 0.0, "v ="),
-        (|x| x[idx::Q] = f64::NAN, "q ="),
-        (|x| x[idx::H] = 150_000.0, "altitude"),
-        (|x| x[idx::H] = -10.0, "altitude"),
+        (
+            |x| x[idx::ALPHA] = 95f64.to_radians(),
+            |e| {
+                matches!(
+                    e,
+                    DynamicsError::Domain {
+                        quantity: "alpha",
+                        ..
+                    }
+                )
+            },
+            "alpha",
+        ),
+        (
+            |x| x[idx::BETA] = 89.5f64.to_radians(),
+            |e| singular(e, "beta"),
+            "beta",
+        ),
+        (
+            |x| x[idx::GAMMA] = -89.5f64.to_radians(),
+            |e| singular(e, "gamma"),
+            "gamma",
+        ),
+        (
+            |x| x[idx::LAT] = 89.5f64.to_radians(),
+            |e| singular(e, "latitude"),
+            "latitude",
+        ),
+        (
+            |x| x[idx::V] = 0.0,
+            |e| matches!(e, DynamicsError::Domain { quantity: "v", .. }),
+            "v =",
+        ),
+        (
+            |x| x[idx::Q] = f64::NAN,
+            |e| matches!(e, DynamicsError::NonFinite { quantity: "q", .. }),
+            "q =",
+        ),
+        (|x| x[idx::H] = 150_000.0, altitude, "altitude"),
+        (|x| x[idx::H] = -10.0, altitude, "altitude"),
     ];
-    for (f, needle) in cases {
-        let msg = err_at(f).to_string();
+    for (f, expected, needle) in cases {
+        let e = err_at(f);
+        assert!(expected(&e), "{e:?}");
+        let msg = e.to_string();
         assert!(msg.contains(needle), "expected `{needle}` in: {msg}");
     }
 }
@@ -108,73 +142,18 @@ fn non_finite_commands_are_refused_by_the_allocator() {
         &Vec3::new(f64::NAN, 0.0, 0.0),
         &mut Default::default(),
     );
-    assert!(e.unwrap_err().to_string().contains("commanded moment"));
-}
-
-fn vehicle_err(from: &str, to: &str) -> String {
-    let text = rlv_dynamics::vehicle::WINGED_CONE_VEHICLE.replacen(from, to, 1);
-    assert_ne!(
-        text,
-        rlv_dynamics::vehicle::WINGED_CONE_VEHICLE,
-        "pattern `{from}` not found"
+    let e = e.unwrap_err();
+    assert!(
+        matches!(
+            e,
+            DynamicsError::NonFinite {
+                quantity: "commanded moment",
+                ..
+            }
+        ),
+        "{e:?}"
     );
-    Vehicle::from_ron("v.ron", &text).unwrap_err().to_string()
-}
-
-#[test]
-fn invalid_vehicles_are_named_errors() {
-    let cases = [
-        ("ixx: 434270.0", "ixx: -434270.0", "inertia"),
-        ("ixz: 17880.0", "ixz: 9000000.0", "positive definite"),
-        ("ixz: 17880.0", "ixz: 9000000.0", "Ixz = 9000000,"),
-        ("ixz: 17880.0", "ixz: 9000000.0", "smallest eigenvalue is -"),
-        ("area_m2: 334.729", "area_m2: -1.0", "geometry.area_m2"),
-        ("mass: 9375.0", "mass: -1.0", "`mass`"),
-        ("damping: 0.02", "damping: 1.5", "modes.damping"),
-        (
-            "53.92, damping: 0.02",
-            "53.92, damping: 1.5",
-            "mode 2 (modes[1]): 1.5 must be in [0, 1)",
-        ),
-        (
-            "frequency_radps: 109.1",
-            "frequency_radps: -1.0",
-            "mode 3 (modes[2]): -1 must be finite and positive",
-        ),
-        (
-            "surface_limit_deg: 20.0",
-            "surface_limit_deg: 0.0",
-            "surface_limit_deg",
-        ),
-        (
-            "surface_limit_deg: 20.0",
-            "surface_limit_deg: 60.0",
-            "(0, 45] deg",
-        ),
-        ("mass: 9375.0", "mass: 9375.0, wingspan: 3.0", "wingspan"),
-        (
-            "lift_per_eta: 0.03",
-            "lift_per_eta: NaN",
-            "`elastic.modes`: mode 1 (entry 0): `lift_per_eta` = NaN must be finite",
-        ),
-        (
-            "n_delta: (5.7e-6, 1.9e-5, 0.0)",
-            "n_delta: (5.7e-6, inf, 0.0)",
-            "mode 2 (entry 1): `n_delta[1]`",
-        ),
-        (
-            "n_eta: (0.0, 0.0, 0.0),\n             lift_per_eta: 0.05",
-            "n_eta: (0.0, 0.0, -inf),\n             lift_per_eta: 0.05",
-            "mode 2 (entry 1): `n_eta[2]`",
-        ),
-    ];
-    for (from, to, needle) in cases {
-        let msg = vehicle_err(from, to);
-        assert!(
-            msg.contains(needle) && msg.starts_with("v.ron"),
-            "expected `{needle}` in: {msg}"
-        );
-    }
+    assert!(e.to_string().contains("commanded moment"), "{e}");
 }
 
 #[test]
@@ -242,38 +221,6 @@ fn elastic_sizing_matches_the_documented_argument() {
             eta[k]
         );
     }
-}
-
-#[test]
-fn vehicle_units_are_converted_once_at_load() {
-    // vehicle-data.md §1–2: the slug·ft² inertia and slug mass of the file, in SI.
-    let v = Vehicle::winged_cone().unwrap();
-    for (got, want) in [
-        (v.inertia[(0, 0)], 588_791.0),
-        (v.inertia[(1, 1)], 1_303_239.0),
-        (v.inertia[(2, 2)], 1_534_164.0),
-        (-v.inertia[(0, 2)], 24_242.0),
-        (v.mass, 136_820.0),
-    ] {
-        assert!((got / want - 1.0).abs() < 1e-4, "{got} vs {want}");
-    }
-    assert!((v.surface_limit - 20f64.to_radians()).abs() < 1e-15);
-    // The same vehicle in SI units loads to the same numbers.
-    let si = rlv_dynamics::vehicle::WINGED_CONE_VEHICLE
-        .replace("mass_unit: Slug,", "mass_unit: Kg,")
-        .replace("mass: 9375.0,", &format!("mass: {},", v.mass))
-        .replace(
-            "inertia: (unit: SlugFt2, ixx: 434270.0, iyy: 961220.0, izz: 1131541.0, ixz: 17880.0,",
-            &format!(
-                "inertia: (unit: KgM2, ixx: {}, iyy: {}, izz: {}, ixz: {},",
-                v.inertia[(0, 0)],
-                v.inertia[(1, 1)],
-                v.inertia[(2, 2)],
-                -v.inertia[(0, 2)]
-            ),
-        );
-    let w = Vehicle::from_ron("si.ron", &si).unwrap();
-    assert!((w.inertia - v.inertia).norm() < 1e-6 && (w.mass - v.mass).abs() < 1e-9);
 }
 
 proptest! {
@@ -370,8 +317,12 @@ fn d_w_time_shift_moves_the_disturbance_along_time() {
                 d_w_time_shift: bad,
                 ..paper
             })
-            .unwrap_err()
-            .to_string();
+            .unwrap_err();
+        assert!(
+            matches!(err, DynamicsError::Argument { name: "d_w_time_shift", value, .. } if value.to_bits() == bad.to_bits()),
+            "{err:?}"
+        );
+        let err = err.to_string();
         assert!(
             err.contains("d_w_time_shift") && err.contains("[0, 1000]"),
             "{err}"
@@ -387,11 +338,14 @@ fn singular_inertia_is_an_error_naming_the_matrix() {
     let mut flat = Vehicle::winged_cone().unwrap();
     flat.inertia = cascade_core::Mat3::zeros();
     let e = RlvPlant::new(flat, AeroData::Polynomials).unwrap_err();
-    assert_eq!(
-        e,
-        DynamicsError::SingularInertia {
-            matrix: rlv_dynamics::InertiaMatrix::Nominal
-        }
+    assert!(
+        matches!(
+            e,
+            DynamicsError::SingularInertia {
+                matrix: rlv_dynamics::InertiaMatrix::Nominal
+            }
+        ),
+        "{e:?}"
     );
     assert!(e.to_string().contains("nominal inertia"), "{e}");
     for scale in [
@@ -404,12 +358,14 @@ fn singular_inertia_is_an_error_naming_the_matrix() {
             ..rlv_dynamics::Perturbations::NONE
         };
         let e = builder().perturbations(bad).build().unwrap_err();
-        assert_eq!(
-            e,
-            DynamicsError::SingularInertia {
-                matrix: rlv_dynamics::InertiaMatrix::True
-            },
-            "{scale:?}"
+        assert!(
+            matches!(
+                e,
+                DynamicsError::SingularInertia {
+                    matrix: rlv_dynamics::InertiaMatrix::True
+                }
+            ),
+            "{scale:?}: {e:?}"
         );
         assert!(e.to_string().contains("inertia_scale"), "{e}");
         let mut p = plant();
@@ -468,12 +424,19 @@ fn true_mass_follows_the_perturbations_and_the_model_keeps_the_vehicles() {
         mass_scale: 0.0,
         ..rlv_dynamics::Perturbations::NONE
     };
-    let e = builder()
-        .perturbations(bad)
-        .build()
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("mass_scale"), "{e}");
+    let e = builder().perturbations(bad).build().unwrap_err();
+    assert!(
+        matches!(
+            e,
+            DynamicsError::Argument {
+                name: "mass_scale",
+                value: 0.0,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("mass_scale"), "{e}");
 }
 
 /// The true inertia follows the perturbations however they are set: diagonal entries scale by

@@ -2,16 +2,16 @@
 //! for bit, tables agree with the polynomials, and malformed files give errors that name the
 //! file, the place and the problem.
 
-use rlv_aero::compact;
+use crate::common::{chain, DEG};
+
+use rlv_aero::compact::{self, CompactProblem};
 use rlv_aero::database::{AeroDatabaseFile, AxisFile, TableFile};
-use rlv_aero::table::OutOfRange;
+use rlv_aero::table::{AxisProblem, OutOfRange, TableError};
 use rlv_aero::winged_cone::{database_ron, polynomial};
 use rlv_aero::{
-    AeroData, DatabaseError, Deflections, FlightCondition, Geometry, TableSet, Term,
-    WINGED_CONE_COMPACT, WINGED_CONE_DATABASE,
+    AeroData, AeroError, DatabaseError, Deflections, FlightCondition, Geometry, SchemaProblem,
+    TableSet, Term, WINGED_CONE_COMPACT, WINGED_CONE_DATABASE,
 };
-
-const DEG: f64 = core::f64::consts::PI / 180.0;
 
 #[test]
 fn committed_database_matches_the_generator() {
@@ -98,47 +98,69 @@ fn malformed_compact_databases_are_errors_with_the_offset() {
     };
     let mut trailing = good.clone();
     trailing.push(0);
-    let cases: [(&str, Vec<u8>, usize, &str); 7] = [
-        ("empty", vec![], 0, "end early"),
+    let mut not_utf8 = good.clone();
+    not_utf8[24] = 0xFF;
+    let cases: [(&str, Vec<u8>, usize, CompactProblem); 8] = [
+        ("empty", vec![], 0, CompactProblem::EndsEarly),
         (
             "RON text",
             b"AeroDatabase(name: \"x\")".to_vec(),
             0,
-            "wrong magic",
+            CompactProblem::NotCompact,
         ),
         (
             "next version",
             with(8, &2u32.to_le_bytes()),
             8,
-            "layout version",
+            CompactProblem::UnsupportedVersion,
         ),
         (
             "truncated",
             good[..good.len() - 3].to_vec(),
             good.len() - 36,
-            "count exceeds",
+            CompactProblem::CountTooLarge,
         ),
         (
             "trailing byte",
             trailing,
             good.len(),
-            "follow the last table",
+            CompactProblem::TrailingBytes,
         ),
         (
             "huge table count",
             with(33, &u32::MAX.to_le_bytes()),
             33,
-            "count exceeds",
+            CompactProblem::CountTooLarge,
         ),
-        ("policy code", with(54, &[9]), 54, "out-of-range policy"),
+        (
+            "policy code",
+            with(54, &[9]),
+            54,
+            CompactProblem::UnknownPolicy,
+        ),
+        (
+            "name not UTF-8",
+            not_utf8,
+            24,
+            CompactProblem::StringNotUtf8,
+        ),
     ];
     for (what, bytes, offset, problem) in cases {
         match TableSet::from_compact("x.bin", &bytes) {
-            Err(e @ DatabaseError::Compact { offset: at, .. }) => {
+            Err(
+                e @ DatabaseError::Compact {
+                    offset: at,
+                    problem: p,
+                    ..
+                },
+            ) => {
                 let msg = e.to_string();
-                assert_eq!(at, offset, "{what}: {msg}");
-                assert!(msg.starts_with("x.bin: byte "), "{what}: {msg}");
-                assert!(msg.contains(problem), "{what}: {msg}");
+                assert_eq!((at, p), (offset, problem), "{what}: {msg}");
+                // The message says where, what, and how to make the file again.
+                assert!(
+                    msg.starts_with(&format!("x.bin: byte {offset}: {problem}; ")),
+                    "{what}: {msg}"
+                );
                 assert!(msg.contains("cargo xtask gen-aero"), "{what}: {msg}");
             }
             other => panic!("{what}: expected a compact-form error, got {other:?}"),
@@ -150,9 +172,13 @@ fn malformed_compact_databases_are_errors_with_the_offset() {
 fn a_compact_database_goes_through_the_checks_of_a_parsed_one() {
     // The small database lacks 20 terms: the same schema error as from RON text.
     match TableSet::from_compact("small.bin", &small_compact()) {
-        Err(DatabaseError::Schema { file, problem, .. }) => {
+        Err(DatabaseError::Schema {
+            file,
+            problem: SchemaProblem::Missing { terms },
+            ..
+        }) => {
             assert_eq!(file, "small.bin");
-            assert!(problem.contains("missing"), "{problem}");
+            assert_eq!(terms, Term::ALL[1..]);
         }
         other => panic!("expected the missing-terms error, got {other:?}"),
     }
@@ -273,43 +299,61 @@ fn invalid_flight_conditions_are_errors_not_nan() {
     let e = AeroData::winged_cone()
         .unwrap()
         .coefficients(&g, &fc, &Deflections::default());
-    assert!(e.unwrap_err().to_string().contains("mach"));
+    assert!(
+        matches!(
+            e,
+            Err(AeroError::Invalid {
+                quantity: "mach",
+                ..
+            })
+        ),
+        "{e:?}"
+    );
 }
 
-/// An error and its causes, as a reporter prints them (`anyhow`'s `{:#}`).
-fn chain(e: &dyn std::error::Error) -> String {
-    let mut out = e.to_string();
-    let mut cause = e.source();
-    while let Some(c) = cause {
-        out += &format!(": {c}");
-        cause = c.source();
-    }
-    out
-}
-
-fn load_err(text: &str) -> String {
+fn load_err(text: &str) -> DatabaseError {
     match TableSet::from_ron("bad.ron", text) {
-        Err(e) => chain(&e),
+        Err(e) => e,
         Ok(_) => panic!("a malformed database loaded"),
     }
 }
 
+/// What each kind of mistake is, and that its message names the file, the place, the table and
+/// the fix.
 #[test]
 fn malformed_databases_name_file_place_and_problem() {
     // Unknown field: the parser names it, with line and column.
-    let msg = load_err(
+    let e = load_err(
         "AeroDatabase(name: \"x\", description: \"\", provenance: [],\n tables: [], colour: 3)",
     );
+    assert!(
+        matches!(&e, DatabaseError::Parse(p) if p.file() == "bad.ron" && p.line() == 2 && p.field() == Some("colour")),
+        "{e:?}"
+    );
+    let msg = chain(&e);
     assert!(msg.starts_with("bad.ron:2:"), "{msg}");
     assert!(msg.contains("colour"), "{msg}");
 
     // Missing tables are listed.
-    let msg = load_err("AeroDatabase(name: \"x\", description: \"\", provenance: [], tables: [])");
+    let e = load_err("AeroDatabase(name: \"x\", description: \"\", provenance: [], tables: [])");
+    assert!(
+        matches!(&e, DatabaseError::Schema { problem: SchemaProblem::Missing { terms }, .. } if terms[..] == Term::ALL),
+        "{e:?}"
+    );
+    let msg = chain(&e);
     assert!(msg.contains("CL_alpha") && msg.contains("missing"), "{msg}");
 
     // A wrong unit on an axis names the table, the axis and the accepted units.
     let bad_unit = rlv_aero::WINGED_CONE_DATABASE.replacen("unit: \"deg\"", "unit: \"grad\"", 1);
-    let msg = load_err(&bad_unit);
+    let e = load_err(&bad_unit);
+    assert!(
+        matches!(&e, DatabaseError::Schema {
+            problem: SchemaProblem::WrongUnit { term: Term::ClAlpha, quantity, unit },
+            ..
+        } if quantity == "alpha" && unit == "grad"),
+        "{e:?}"
+    );
+    let msg = chain(&e);
     assert!(
         msg.contains("CL_alpha") && msg.contains("grad") && msg.contains("\"deg\" or \"rad\""),
         "{msg}"
@@ -317,11 +361,99 @@ fn malformed_databases_name_file_place_and_problem() {
 
     // A non-increasing axis.
     let bad_axis = rlv_aero::WINGED_CONE_DATABASE.replacen("2.5, 3.0,", "3.0, 2.5,", 1);
-    let msg = load_err(&bad_axis);
+    let e = load_err(&bad_axis);
+    assert!(
+        matches!(&e, DatabaseError::Table {
+            source: TableError::BadAxis {
+                table,
+                axis,
+                problem: AxisProblem::NotIncreasing { index: 0, value: 3.0, next: 2.5 },
+            },
+            ..
+        } if table == "CL_alpha" && axis == "mach"),
+        "{e:?}"
+    );
+    let msg = chain(&e);
     assert!(
         msg.contains("strictly increasing") && msg.contains("mach"),
         "{msg}"
     );
+}
+
+/// Each schema mistake of a parsed database is its own problem, carrying the table's term and
+/// what was found; the messages are those a user reads.
+#[test]
+fn schema_mistakes_are_typed() {
+    let good = compact::decode("x.bin", WINGED_CONE_COMPACT).unwrap();
+    type Edit = fn(&mut AeroDatabaseFile);
+    let cases: [(Edit, SchemaProblem, &str); 5] = [
+        (
+            |d| d.tables[0].coefficient = "CL_alfa".into(),
+            SchemaProblem::UnknownCoefficient {
+                coefficient: "CL_alfa".into(),
+            },
+            "x.bin: table `CL_alfa`: unknown coefficient; expected one of CL_alpha, CD_alpha, ",
+        ),
+        (
+            |d| d.tables[1] = d.tables[0].clone(),
+            SchemaProblem::Repeated {
+                term: Term::ClAlpha,
+            },
+            "x.bin: table `CL_alpha`: appears twice; keep one",
+        ),
+        (
+            |d| d.tables[0].axes[1].quantity = "beta".into(),
+            SchemaProblem::WrongAxes {
+                term: Term::ClAlpha,
+                got: vec!["mach".into(), "beta".into()],
+                expected: &["mach", "alpha"],
+            },
+            "x.bin: table `CL_alpha`: axes are [\"mach\", \"beta\"]; this term needs [\"mach\", \"alpha\"]",
+        ),
+        (
+            |d| d.tables[0].axes[0].unit = "deg".into(),
+            SchemaProblem::WrongUnit {
+                term: Term::ClAlpha,
+                quantity: "mach".into(),
+                unit: "deg".into(),
+            },
+            "x.bin: table `CL_alpha`: axis `mach` has unit `deg`; use \"1\" for mach, \"deg\" or \"rad\" for angles",
+        ),
+        (
+            |d| {
+                d.tables.retain(|t| t.coefficient != "Cl_r" && t.coefficient != "Cn_dr");
+            },
+            SchemaProblem::Missing {
+                terms: vec![Term::CRollR, Term::CnRudder],
+            },
+            "x.bin: table `Cl_r, Cn_dr`: missing; a database needs every term",
+        ),
+    ];
+    for (edit, problem, message) in cases {
+        let mut d = good.clone();
+        edit(&mut d);
+        match TableSet::from_file_data("x.bin", d) {
+            Err(e @ DatabaseError::Schema { .. }) => {
+                let shown = e.to_string();
+                let DatabaseError::Schema { file, problem: p } = e else {
+                    unreachable!()
+                };
+                assert_eq!((file.as_str(), &p), ("x.bin", &problem));
+                assert!(shown.starts_with(message), "{shown}");
+            }
+            other => panic!("{problem:?}: got {other:?}"),
+        }
+    }
+    // A name echoed from the file is cut to 64 characters.
+    let mut d = good;
+    d.tables[3].coefficient = "é".repeat(100);
+    match TableSet::from_file_data("x.bin", d) {
+        Err(DatabaseError::Schema {
+            problem: SchemaProblem::UnknownCoefficient { coefficient },
+            ..
+        }) => assert_eq!(coefficient, format!("{}…", "é".repeat(64))),
+        other => panic!("got {other:?}"),
+    }
 }
 
 #[test]

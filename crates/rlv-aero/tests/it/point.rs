@@ -1,15 +1,11 @@
 //! Evaluation at a precomputed point: the same coefficients as a direct evaluation, to the last
 //! bit, and effectiveness slopes that agree with finite differences of the moments.
 
+use crate::common::{sources, DEG};
+
 use proptest::prelude::*;
 use rlv_aero::allocation::{effectiveness, moments, Effectiveness};
 use rlv_aero::{AeroData, Deflections, FlightCondition, Geometry, Want};
-
-const DEG: f64 = core::f64::consts::PI / 180.0;
-
-fn sources() -> [AeroData; 2] {
-    [AeroData::winged_cone().unwrap(), AeroData::Polynomials]
-}
 
 fn condition(mach: f64, alpha_deg: f64, beta_deg: f64, p: f64, q: f64, r: f64) -> FlightCondition {
     FlightCondition {
@@ -35,7 +31,7 @@ proptest! {
         let fc = condition(mach, alpha, beta, p, q, r);
         let d = Deflections { aileron: da * DEG, flap: df * DEG, tail: dt * DEG };
         let g = Geometry::WINGED_CONE;
-        for aero in sources() {
+        for (_, aero) in sources() {
             let at = aero.point(&fc).unwrap();
             prop_assert_eq!(at.condition(), &fc);
             for want in [Want::Forces, Want::LiftAndSide, Want::Moments, Want::All] {

@@ -1,25 +1,23 @@
 //! Physical reference problems with known answers.
 
+use crate::common::{builder, plant};
+
 use cascade_core::integrate::rk4_step;
 use cascade_core::{Plant, Vec3};
 use rlv_aero::atmosphere::Atmosphere;
-use rlv_aero::AeroData;
 use rlv_dynamics::linearize::{block, jacobian, modes};
 use rlv_dynamics::state::paper_initial_state;
-use rlv_dynamics::{idx, RlvInput, RlvPlant, State, Vehicle};
+use rlv_dynamics::{idx, RlvInput, RlvPlant, State};
 
 /// The default vehicle in vacuum (ρ = 0): no aerodynamic force, moment or generalized force.
 fn vacuum_plant() -> RlvPlant {
-    RlvPlant::builder(
-        Vehicle::winged_cone().unwrap(),
-        AeroData::winged_cone().unwrap(),
-    )
-    .atmosphere(Atmosphere::Exponential {
-        rho0: 0.0,
-        scale_height: 7000.0,
-    })
-    .build()
-    .unwrap()
+    builder()
+        .atmosphere(Atmosphere::Exponential {
+            rho0: 0.0,
+            scale_height: 7000.0,
+        })
+        .build()
+        .unwrap()
 }
 
 fn integrate(p: &RlvPlant, x0: State, h: f64, steps: usize) -> State {
@@ -92,11 +90,7 @@ fn unforced_elastic_modes_decay_as_damped_oscillators() {
 
 #[test]
 fn elastic_block_eigenvalues_are_those_of_the_damped_oscillators() {
-    let p = RlvPlant::new(
-        Vehicle::winged_cone().unwrap(),
-        AeroData::winged_cone().unwrap(),
-    )
-    .unwrap();
+    let p = plant();
     let x = paper_initial_state();
     let a = jacobian(&p, 0.0, &x, &RlvInput::ZERO).unwrap();
     let ix: Vec<usize> = (idx::ETA..idx::ETA + 6).collect();

@@ -1,0 +1,216 @@
+//! What the air does at a state: the air data, the aerodynamic forces and moments with the
+//! elastic increments of Remark 1, and the generalized forces of Eq. (2).
+
+use cascade_core::Vec3;
+use rlv_aero::elastic::ElasticIncrements;
+use rlv_aero::{Coefficients, Deflections, FlightCondition, Geometry, Want};
+
+use super::{Actuation, Angles, RlvInput, RlvPlant, RlvPoint, SpeedOfSound};
+use crate::state::{self, idx, State};
+use crate::DynamicsError;
+
+/// Air data at a state: what the aero model needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirData {
+    /// Density, kg/m³.
+    pub density: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure q̄ = ½ρv², Pa.
+    pub qbar: f64,
+}
+
+/// Everything the model computes on the way to a derivative, for logs and examples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// Air data.
+    pub air: AirData,
+    /// Lift, drag, side force L, D, Y (Eqs. (9)–(11)), N, including elastic increments.
+    pub forces: Vec3,
+    /// The moment applied to the rigid body, N·m.
+    pub moment: Vec3,
+    /// The elastic generalized forces N_i of Eq. (2).
+    pub generalized_forces: [f64; 3],
+    /// F_Ω of Eq. (25) with the true forces.
+    pub f_omega: Vec3,
+    /// True if an aero table was queried outside its grid.
+    pub aero_out_of_range: bool,
+}
+
+impl RlvPlant {
+    /// Air data at altitude `h` and speed `v`.
+    pub fn air_data(&self, h: f64, v: f64) -> Result<AirData, DynamicsError> {
+        let air = self.atmosphere.air(h)?;
+        let a = match self.speed_of_sound {
+            SpeedOfSound::Local => air.speed_of_sound,
+            SpeedOfSound::Constant(c) => c,
+        };
+        Ok(AirData {
+            density: air.density,
+            mach: v / a,
+            qbar: 0.5 * air.density * v * v,
+        })
+    }
+
+    fn flight_condition(x: &State, mach: f64) -> FlightCondition {
+        FlightCondition {
+            mach,
+            speed: x[idx::V],
+            alpha: x[idx::ALPHA],
+            beta: x[idx::BETA],
+            rates: [x[idx::P], x[idx::Q], x[idx::R]],
+        }
+    }
+
+    /// Evaluates forces, moments and generalized forces at a state and input.
+    ///
+    /// With `nominal` the perturbation scales are not applied (the model the controller knows).
+    pub fn evaluate(
+        &self,
+        t: f64,
+        x: &State,
+        input: &RlvInput,
+        nominal: bool,
+    ) -> Result<Evaluation, DynamicsError> {
+        let _ = t;
+        self.evaluate_with(x, input, nominal, &Angles::of(x))
+    }
+
+    /// [`RlvPlant::evaluate`] with the state's sines and cosines already computed.
+    #[inline]
+    pub(super) fn evaluate_with(
+        &self,
+        x: &State,
+        input: &RlvInput,
+        nominal: bool,
+        angles: &Angles,
+    ) -> Result<Evaluation, DynamicsError> {
+        state::check(x)?;
+        let air = self.air_data(x[idx::H], x[idx::V])?;
+        let fc = Self::flight_condition(x, air.mach);
+        let c = self
+            .aero
+            .evaluate(&self.vehicle.geometry, &fc, &input.deflections, self.want())?;
+        Ok(self.evaluation_from(x, input, nominal, angles, air, &c))
+    }
+
+    /// [`RlvPlant::evaluate`] at the state of a [`RlvPoint`] (already checked).
+    #[inline]
+    pub(super) fn evaluate_at(
+        &self,
+        x: &State,
+        at: &RlvPoint,
+        input: &RlvInput,
+        nominal: bool,
+    ) -> Result<Evaluation, DynamicsError> {
+        let c = self.aero.evaluate_at(
+            &self.vehicle.geometry,
+            &at.aero,
+            &input.deflections,
+            self.want(),
+        )?;
+        Ok(self.evaluation_from(x, input, nominal, &at.angles, at.air, &c))
+    }
+
+    /// The moment of the Remark 1 elastic increments at q̄S = `qs`, N·m.
+    #[inline]
+    pub(super) fn elastic_moment(g: &Geometry, qs: f64, inc: &ElasticIncrements) -> Vec3 {
+        Vec3::new(qs * g.span_m * inc.roll, qs * g.chord_m * inc.pitch, 0.0)
+    }
+
+    /// The coefficients the derivative needs: paper actuation applies the commanded moment,
+    /// so the moment coefficients are not evaluated.
+    fn want(&self) -> Want {
+        match self.actuation {
+            Actuation::Paper => Want::Forces,
+            Actuation::Surfaces => Want::All,
+        }
+    }
+
+    /// Forces, moments and generalized forces from the coefficients at a state.
+    #[inline]
+    fn evaluation_from(
+        &self,
+        x: &State,
+        input: &RlvInput,
+        nominal: bool,
+        angles: &Angles,
+        air: AirData,
+        c: &Coefficients,
+    ) -> Evaluation {
+        let g = &self.vehicle.geometry;
+        let eta = [x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]];
+        let inc = self.vehicle.elastic.increments(&eta);
+        let s = if nominal {
+            [1.0; 6]
+        } else {
+            self.perturbations.aero_scale
+        };
+        let qs = air.qbar * g.area_m2;
+        let forces = Vec3::new(
+            qs * s[0] * (c.lift + inc.lift),
+            qs * s[1] * (c.drag + inc.drag),
+            qs * s[2] * c.side,
+        );
+        let elastic_moment = Self::elastic_moment(g, qs, &inc);
+        let moment = match self.actuation {
+            Actuation::Paper => input.moment + elastic_moment,
+            Actuation::Surfaces => {
+                Vec3::new(
+                    qs * g.span_m * s[3] * c.roll,
+                    qs * g.chord_m * s[4] * c.pitch,
+                    qs * g.span_m * s[5] * c.yaw,
+                ) + elastic_moment
+            }
+        };
+        let generalized_forces = self.vehicle.elastic.generalized_forces(
+            g,
+            air.qbar,
+            x[idx::ALPHA],
+            &input.deflections,
+            &eta,
+        );
+        Evaluation {
+            air,
+            forces,
+            moment,
+            generalized_forces,
+            f_omega: self.f_omega_with(x, &forces, angles, self.mass(nominal)),
+            aero_out_of_range: c.out_of_range,
+        }
+    }
+
+    /// Nominal lift and side force (with elastic increments) at a point, N; drag is not needed
+    /// by the model terms and is left at 0.
+    #[inline]
+    pub(super) fn nominal_forces(
+        &self,
+        x: &State,
+        at: &RlvPoint,
+        deflections: &Deflections,
+    ) -> Result<Vec3, DynamicsError> {
+        let g = &self.vehicle.geometry;
+        let c = self
+            .aero
+            .evaluate_at(g, &at.aero, deflections, Want::LiftAndSide)?;
+        let inc = self
+            .vehicle
+            .elastic
+            .increments(&[x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]]);
+        let qs = at.air.qbar * g.area_m2;
+        Ok(Vec3::new(qs * (c.lift + inc.lift), 0.0, qs * c.side))
+    }
+
+    /// The state-only quantities at `x` shared by the sample, the allocation and the first
+    /// integration stage ([`SharedPoint::point`](cascade_core::SharedPoint::point)).
+    pub(super) fn point_at(&self, x: &State) -> Result<RlvPoint, DynamicsError> {
+        state::check(x)?;
+        let air = self.air_data(x[idx::H], x[idx::V])?;
+        let aero = self.aero.point(&Self::flight_condition(x, air.mach))?;
+        Ok(RlvPoint {
+            angles: Angles::of(x),
+            air,
+            aero,
+        })
+    }
+}
