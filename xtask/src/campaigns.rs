@@ -300,9 +300,7 @@ pub(crate) fn bench(root: &Path, target: &Path, write: bool, runs: u32) -> Resul
         let mut c = base.clone();
         c.name = format!("bench-{runs}");
         c.scenarios = vec![scenario.display().to_string()];
-        c.runs = u64::from(runs)
-            .try_into()
-            .map_err(|e: String| anyhow::anyhow!(e))?;
+        c.runs = u64::from(runs).try_into()?;
         let file = scratch.join(format!("bench-{runs}.ron"));
         std::fs::write(
             &file,

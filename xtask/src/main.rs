@@ -17,8 +17,10 @@
 //! - `cargo xtask python`: build the Python package with maturin into a fresh virtual
 //!   environment (`pip install ./python`), run its pytest suite and its examples (see
 //!   `python.rs`).
+//! - `cargo xtask features`: check that `xtask`, the tests and the Python package compile each
+//!   shared dependency with the same features (see `features.rs` and `workspace-hack/`).
 //! - `cargo xtask proptest [--cases N] [--seed S]`: the tests with fresh random property cases,
-//!   the seed printed (CI fixes the seed; see [`CI_PROPTEST_SEED`]).
+//!   the seed printed (CI fixes the seed; see `ci::CI_PROPTEST_SEED`).
 //! - `cargo xtask fuzz [--inputs N] [--seed S] [--failures DIR]`: mutate scenario, vehicle and
 //!   aero files and check that every parse either accepts or refuses with a located message,
 //!   never panics (see `fuzz.rs`); failing inputs are written to DIR.
@@ -38,12 +40,18 @@
 
 use std::path::{Path, PathBuf};
 
+use ci::{ci, fuzz_task, tested_rlv_sim};
+use packaging::{msrv, package};
+
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 
 mod bench;
 mod campaigns;
+mod ci;
+mod features;
 mod fuzz;
+mod packaging;
 mod png;
 mod python;
 mod reproduce;
@@ -73,10 +81,11 @@ enum Task {
     /// Run the campaigns of scenarios/campaigns/ and write docs/campaigns/ and the README's
     /// summary (or, with --check, run the committed rows again and compare).
     Campaigns(CampaignsMode),
-    /// Run every check: fmt, clippy, doc, the block crates without serde, the tests, `fuzz`,
-    /// the Parquet trajectory read by pyarrow, `gen-aero --check`, `reproduce --check` and
-    /// `campaigns --check`,
-    /// `package`, and `msrv`.
+    /// Run every check CI runs, in this order, stopping at the first that fails: formatting,
+    /// clippy and rustdoc with warnings denied, the block crates without their default features,
+    /// the tests (property tests with a fixed seed), `features`, `fuzz` with 10⁵ inputs, a
+    /// Parquet trajectory read by pyarrow, `python`, `gen-aero --check`, `reproduce --check`,
+    /// `campaigns --check`, the one-node Slurm campaign (as root), `package` and `msrv`.
     Ci,
     /// Package the published crates, then build and run examples/outside-plant against them.
     Package(PackageMode),
@@ -95,6 +104,9 @@ enum Task {
     /// Build the Python package into a fresh virtual environment (pip install ./python, dev
     /// profile), run its pytest suite against the tested rlv-sim, and run its examples.
     Python,
+    /// Check that xtask, the tests and the Python package compile each dependency with the same
+    /// features (workspace-hack/Cargo.toml turns them on), so CI compiles each once.
+    Features,
     /// Run the property tests with fresh random cases (CI runs them with a fixed seed): every
     /// test of the workspace, each property with `--cases` cases.
     Proptest(ProptestArgs),
@@ -190,6 +202,7 @@ fn main() -> Result<()> {
         Task::BenchCampaign(m) => campaigns::bench(&root(), &target_dir()?, m.write, m.runs),
         Task::Python => python::run(&root(), &target_dir()?, &tested_rlv_sim()?),
         Task::Proptest(a) => proptest(&a),
+        Task::Features => features::check(),
     }
 }
 
@@ -212,351 +225,6 @@ fn proptest(a: &ProptestArgs) -> Result<()> {
         cases.as_deref().unwrap_or("as set")
     );
     run_cargo("property tests", &["test", "--workspace", "--locked"], &env)
-}
-
-/// One step of `ci`: what it checks, the cargo arguments, and extra environment variables.
-type CiStep = (
-    &'static str,
-    Vec<&'static str>,
-    &'static [(&'static str, &'static str)],
-);
-
-/// The seed of every property test in `ci`: CI draws the same cases on every run, so that two
-/// runs of one commit give the same verdict. `cargo test` alone draws fresh cases (proptest's
-/// default), and `cargo xtask proptest` explores with fresh seeds and more cases; a failing case
-/// found either way is kept in the test's `proptest-regressions` file, which is committed and
-/// tried first by every later run, CI's included.
-const CI_PROPTEST_SEED: &str = "20261224";
-
-/// The crates that build without their default features (`serde` off).
-const MINIMAL: [&str; 3] = ["sm-observers", "sm-filters", "st-control"];
-
-/// Runs every check in order, stopping at the first that fails.
-fn ci() -> Result<()> {
-    let mut minimal = vec!["check", "--locked", "--no-default-features"];
-    for c in MINIMAL {
-        minimal.extend(["-p", c]);
-    }
-    let steps: [CiStep; 5] = [
-        ("formatting", vec!["fmt", "--all", "--", "--check"], &[]),
-        (
-            "clippy",
-            vec![
-                "clippy",
-                "--workspace",
-                "--all-targets",
-                "--locked",
-                "--",
-                "-D",
-                "warnings",
-            ],
-            &[],
-        ),
-        (
-            "documentation",
-            vec!["doc", "--workspace", "--no-deps", "--locked"],
-            &[("RUSTDOCFLAGS", "-D warnings")],
-        ),
-        ("block crates without default features", minimal, &[]),
-        (
-            "tests",
-            vec!["test", "--workspace", "--locked"],
-            &[("PROPTEST_RNG_SEED", CI_PROPTEST_SEED)],
-        ),
-    ];
-    for (what, args, env) in steps {
-        run_cargo(what, &args, env)?;
-    }
-    fuzz_task(&FuzzArgs {
-        inputs: fuzz::CI_INPUTS,
-        seed: 0,
-        failures: None,
-    })?;
-    parquet_with_pyarrow()?;
-    python::run(&root(), &target_dir()?, &tested_rlv_sim()?)?;
-    println!("== generated aerodynamic database");
-    gen_aero(true)?;
-    println!("== reproduction");
-    reproduce::run(&root(), true)?;
-    println!("== campaign reports");
-    campaigns::run(&root(), &target_dir()?, true, false)?;
-    slurm_local()?;
-    package(false)?;
-    msrv()
-}
-
-/// The `rlv-sim` the test step built (`target/debug/rlv-sim`), built now where it is missing.
-fn tested_rlv_sim() -> Result<PathBuf> {
-    let bin = target_dir()?.join("debug/rlv-sim");
-    if !bin.is_file() {
-        run_cargo(
-            "build of rlv-sim",
-            &["build", "--locked", "-p", "rlv-sim", "--bin", "rlv-sim"],
-            &[],
-        )?;
-    }
-    Ok(bin)
-}
-
-/// A campaign sharded on a real one-node Slurm (`scripts/slurm-local-test`: a 4-task array
-/// and its dependent merge equal to the single-process campaign byte for byte; a cancelled
-/// task named by merge and repaired by resume). It needs root (it installs `slurm-wlm` and
-/// `munge` from the distribution where they are missing, and starts and stops its own
-/// daemons); elsewhere, or with `RLV_SIM_SKIP_SLURM=1`, it is skipped and says so.
-fn slurm_local() -> Result<()> {
-    println!("== campaign on a one-node Slurm (scripts/slurm-local-test)");
-    let root_user = std::process::Command::new("id")
-        .arg("-u")
-        .output()
-        .is_ok_and(|o| o.stdout.trim_ascii() == b"0");
-    let can_have_slurm = ["slurmctld", "apt-get"].iter().any(|c| {
-        std::process::Command::new("sh")
-            .args(["-c", &format!("command -v {c}")])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    });
-    if std::env::var_os("RLV_SIM_SKIP_SLURM").is_some() || !root_user || !can_have_slurm {
-        println!(
-            "skipped: the Slurm test runs as root where Slurm is installed or apt-get can install it (and RLV_SIM_SKIP_SLURM is unset); run scripts/slurm-local-test there"
-        );
-        return Ok(());
-    }
-    let bin = tested_rlv_sim()?;
-    let status = std::process::Command::new("bash")
-        .arg("scripts/slurm-local-test")
-        .arg(&bin)
-        .arg("scenarios/campaigns/paper.ron")
-        .env("RUNS", "8")
-        .env("SLURM_TEST_TIMEOUT", "600")
-        .current_dir(root())
-        .status()
-        .context("starting scripts/slurm-local-test")?;
-    if !status.success() {
-        bail!("the Slurm test failed ({status}): its output above says where");
-    }
-    Ok(())
-}
-
-/// `cargo xtask fuzz`.
-fn fuzz_task(a: &FuzzArgs) -> Result<()> {
-    let failures = match &a.failures {
-        Some(dir) => dir.clone(),
-        None => target_dir()?.join("fuzz-failures"),
-    };
-    fuzz::run(&root(), a.inputs, a.seed, &failures)
-}
-
-/// Runs `scenarios/paper.ron` with `rlv-sim run --format both` and checks the Parquet file
-/// with pyarrow against the CSV (`tests/python/check_parquet.py`): columns, types, units, file
-/// metadata and every value. Skipped, with a message, where python3 or pyarrow is missing
-/// (`.ci/run` installs pyarrow when it can).
-fn parquet_with_pyarrow() -> Result<()> {
-    let out = target_dir()?.join("pyarrow-check");
-    let out = out
-        .to_str()
-        .context("the target directory is not valid UTF-8")?;
-    // The binary the test step built: `cargo run` would build it again with other features.
-    let bin = tested_rlv_sim()?;
-    let args = [
-        "run",
-        "scenarios/paper.ron",
-        "--out",
-        out,
-        "--format",
-        "both",
-    ];
-    println!(
-        "== trajectory as CSV and Parquet: rlv-sim {}",
-        args.join(" ")
-    );
-    let status = std::process::Command::new(&bin)
-        .args(args)
-        .current_dir(root())
-        .stdout(std::process::Stdio::null())
-        .status()
-        .with_context(|| format!("starting {}", bin.display()))?;
-    if !status.success() {
-        bail!("rlv-sim run scenarios/paper.ron --format both failed ({status})");
-    }
-    println!("== Parquet trajectory read by pyarrow");
-    let status = std::process::Command::new("python3")
-        .args(["tests/python/check_parquet.py", out, "paper"])
-        .current_dir(root())
-        .status();
-    match status.map(|s| s.code()) {
-        Ok(Some(0)) => Ok(()),
-        // The script's code for "pyarrow is not installed" (it says so itself).
-        Ok(Some(3)) => Ok(()),
-        Ok(code) => bail!("the Parquet trajectory failed the pyarrow check (exit {code:?})"),
-        Err(_) => {
-            println!("skipped: python3 is not installed, so pyarrow cannot read the trajectory");
-            Ok(())
-        }
-    }
-}
-
-/// Builds the published crates' libraries with the toolchain named by the workspace's
-/// `rust-version`. The toolchain comes from rustup; where rustup or the toolchain cannot be had,
-/// the build is skipped and says so (the lock-file test in `tests/workspace.rs` still checks that
-/// the stated version is the oldest the dependencies accept).
-fn msrv() -> Result<()> {
-    let version = env!("CARGO_PKG_RUST_VERSION");
-    println!("== minimum supported Rust version {version}");
-    // Bounded: where the toolchain server cannot be reached, the install gives up in 5 minutes
-    // instead of holding CI.
-    let install_args = ["toolchain", "install", version, "--profile", "minimal"];
-    let install = std::process::Command::new("timeout")
-        .arg("300")
-        .arg("rustup")
-        .args(install_args)
-        .status()
-        .or_else(|_| {
-            std::process::Command::new("rustup")
-                .args(install_args)
-                .status()
-        });
-    match install {
-        Ok(s) if s.success() => {}
-        Ok(_) | Err(_) => {
-            println!("skipped: the {version} toolchain cannot be installed with rustup here");
-            return Ok(());
-        }
-    }
-    let mut args = vec!["run", version, "cargo", "check", "--locked", "--workspace"];
-    for p in UNPUBLISHED {
-        args.extend(["--exclude", p]);
-    }
-    let target = target_dir()?.join("msrv");
-    println!("== rustup {}", args.join(" "));
-    let status = std::process::Command::new("rustup")
-        .args(&args)
-        .env_remove("RUSTUP_TOOLCHAIN")
-        .env_remove("CARGO")
-        .env_remove("RUSTC")
-        .env("CARGO_TARGET_DIR", target)
-        .current_dir(root())
-        .status()
-        .context("starting rustup")?;
-    if !status.success() {
-        bail!("the published crates do not build with Rust {version}, the stated rust-version");
-    }
-    Ok(())
-}
-
-/// The workspace packages that are not published.
-const UNPUBLISHED: [&str; 3] = ["xtask", "workspace-tests", "rlvsim-python"];
-
-/// The crates the outside example depends on, as a user from crates.io would.
-const OUTSIDE_DEPENDENCIES: [&str; 6] = [
-    "cascade-core",
-    "cascade-devices",
-    "cascade-sim",
-    "sm-observers",
-    "sm-filters",
-    "st-control",
-];
-
-/// The manifest of the crate outside the workspace.
-const OUTSIDE_EXAMPLE: &str = "examples/outside-plant/Cargo.toml";
-
-/// Packages every published crate (`cargo package` verifies each by building it from its
-/// tarball), then runs the outside example with its crates.io dependencies patched to the
-/// unpacked packages in `<target-dir>/package/`, so it sees only what a download would contain.
-fn package(update_lock: bool) -> Result<()> {
-    // A working tree with uncommitted changes is packaged as it is: CI checks the contents.
-    let mut args = vec!["package", "--workspace", "--locked", "--allow-dirty"];
-    for p in UNPUBLISHED {
-        args.extend(["--exclude", p]);
-    }
-    remove_stale_unpacks()?;
-    // The packages are verified and the outside example built in the dev profile of a
-    // published manifest (no workspace profile applies): without debug information, which
-    // only costs compile time here.
-    run_cargo("packaging", &args, &[NO_DEBUG_INFO])?;
-    let target = target_dir()?;
-    let unpacked = target.join("package");
-    let mut owned = Vec::new();
-    for c in OUTSIDE_DEPENDENCIES {
-        let dir = unpacked.join(format!("{c}-{}", env!("CARGO_PKG_VERSION")));
-        let dir = dir
-            .to_str()
-            .context("the target directory is not valid UTF-8")?;
-        let quoted = serde_json::to_string(dir)?;
-        owned.push(format!("patch.crates-io.{c}.path={quoted}"));
-    }
-    let mut args = vec!["run", "--manifest-path", OUTSIDE_EXAMPLE];
-    if !update_lock {
-        args.push("--locked");
-    }
-    for p in &owned {
-        args.extend(["--config", p.as_str()]);
-    }
-    let target = target
-        .to_str()
-        .context("the target directory is not valid UTF-8")?;
-    run_cargo(
-        "outside example",
-        &args,
-        &[("CARGO_TARGET_DIR", target), NO_DEBUG_INFO],
-    )
-}
-
-/// Builds of the published packages carry no debug information (compile time).
-const NO_DEBUG_INFO: (&str, &str) = ("CARGO_PROFILE_DEV_DEBUG", "false");
-
-/// Removes earlier unpacked copies of this workspace's own packages from Cargo's source cache.
-///
-/// `cargo package --workspace` verifies each crate against the packages before it through a
-/// temporary local registry in `<target-dir>/package/tmp-registry`, which Cargo unpacks into
-/// `$CARGO_HOME/registry/src/-<hash of that path>/`. The hash depends only on the path, and Cargo
-/// reuses an unpacked copy it finds there, so a second packaging from the same checkout path
-/// (a CI machine that keeps its Cargo home) would verify against the previous run's sources.
-/// Only directories of local registries (their names start with `-`) are touched, and in them
-/// only this workspace's packages at this version.
-fn remove_stale_unpacks() -> Result<()> {
-    let home = match std::env::var_os("CARGO_HOME") {
-        Some(h) => PathBuf::from(h),
-        None => match std::env::var_os("HOME") {
-            Some(h) => PathBuf::from(h).join(".cargo"),
-            None => return Ok(()),
-        },
-    };
-    let Ok(entries) = std::fs::read_dir(home.join("registry/src")) else {
-        return Ok(());
-    };
-    let version = env!("CARGO_PKG_VERSION");
-    for entry in entries {
-        let registry = entry.context("listing Cargo's registry sources")?.path();
-        let local = registry
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(|n| n.starts_with('-'));
-        if !local {
-            continue;
-        }
-        for name in published_packages()? {
-            let stale = registry.join(format!("{name}-{version}"));
-            if stale.is_dir() {
-                std::fs::remove_dir_all(&stale)
-                    .with_context(|| format!("removing {}", stale.display()))?;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The names of the workspace packages that are published (all but [`UNPUBLISHED`]).
-fn published_packages() -> Result<Vec<String>> {
-    let meta = metadata()?;
-    let packages = meta["packages"]
-        .as_array()
-        .context("cargo metadata gives no packages")?;
-    Ok(packages
-        .iter()
-        .filter_map(|p| p["name"].as_str())
-        .filter(|n| !UNPUBLISHED.contains(n))
-        .map(str::to_owned)
-        .collect())
 }
 
 /// Runs cargo with `args` at the workspace root, failing with `what` if it fails.
@@ -615,7 +283,7 @@ fn root() -> PathBuf {
 pub(crate) fn release_rlv_sim(target: &Path) -> Result<PathBuf> {
     run_cargo(
         "release build of rlv-sim",
-        &["build", "--locked", "--release", "-p", "rlv-sim"],
+        &["build", "--locked", "--release", "-p", "rlv-sim-cli"],
         &[],
     )?;
     Ok(target.join("release/rlv-sim"))

@@ -8,17 +8,19 @@
 //! - [`sample`]: the distributions (uniform, normal, truncated normal, log-uniform, choice,
 //!   seed) by their inverse CDF, one portable uniform number per (master seed, run,
 //!   dispersion), and Latin-hypercube strata.
-//! - [`table`]: the summary flattened into named metrics, and the `runs` (CSV and Parquet) and
-//!   `series` (Parquet) writers.
+//! - [`table`]: the summary flattened into named metrics, the `runs` (CSV and Parquet) and
+//!   `series` (Parquet) writers, and the one reader of the runs table ([`table::RunsTable`]),
+//!   which merge, rerun and the report all read through.
 //! - [`run`](mod@run): the runner ([`run_campaign`]), the manifest, and [`rerun`].
 //! - [`shard`]: a campaign split into shards (Slurm array tasks), their [`merge`] into the
 //!   single-process results byte for byte, and the [`resume`] of missing runs.
+//! - [`error`]: [`CampaignError`] and the typed problems its variants carry.
 //!
 //! Determinism: run *i* is a function of the campaign file, the scenario files and *i*
 //! alone. The runs are computed on `jobs` threads in chunks of [`CHUNK_RUNS`] and written in
 //! run order, so the tables are the same bytes whatever the thread count.
 
-mod error;
+pub mod error;
 pub mod run;
 pub mod sample;
 pub mod shard;

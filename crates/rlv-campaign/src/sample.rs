@@ -113,14 +113,43 @@ enum DistributionRepr {
     Seed,
 }
 
+/// Why a distribution as written is not one: the text of the located parse error of the
+/// campaign file.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+enum DistributionError {
+    /// A parameter that is not a finite number.
+    #[error("`{name}` is {value}: it must be a finite number")]
+    NotFinite { name: &'static str, value: f64 },
+    /// An interval whose ends are not in order.
+    #[error("`low` ({low}) must be below `high` ({high}); for a fixed value, set the field in the scenario instead")]
+    Unordered { low: f64, high: f64 },
+    /// A standard deviation that is not above 0.
+    #[error("`std` is {std}: it must be above 0")]
+    NoSpread { std: f64 },
+    /// A truncation interval with no probability in double precision.
+    #[error("[{low}, {high}] holds no probability of the normal ({mean}, {std}) in double precision: bring it within about 37 standard deviations of the mean")]
+    NoProbability {
+        mean: f64,
+        std: f64,
+        low: f64,
+        high: f64,
+    },
+    /// A log-uniform whose lower end is not above 0.
+    #[error("`low` is {low}: a log-uniform needs 0 < low < high")]
+    LogOfNonPositive { low: f64 },
+    /// `Choice([])`.
+    #[error("`Choice` needs at least one value")]
+    EmptyChoice,
+}
+
 impl TryFrom<DistributionRepr> for Distribution {
-    type Error = String;
-    fn try_from(r: DistributionRepr) -> Result<Self, String> {
-        let finite = |name: &str, v: f64| {
-            if v.is_finite() {
+    type Error = DistributionError;
+    fn try_from(r: DistributionRepr) -> Result<Self, DistributionError> {
+        let finite = |name: &'static str, value: f64| {
+            if value.is_finite() {
                 Ok(())
             } else {
-                Err(format!("`{name}` is {v}: it must be a finite number"))
+                Err(DistributionError::NotFinite { name, value })
             }
         };
         let ordered = |low: f64, high: f64| {
@@ -129,9 +158,7 @@ impl TryFrom<DistributionRepr> for Distribution {
             if low < high {
                 Ok(())
             } else {
-                Err(format!(
-                    "`low` ({low}) must be below `high` ({high}); for a fixed value, set the field in the scenario instead"
-                ))
+                Err(DistributionError::Unordered { low, high })
             }
         };
         let spread = |mean: f64, std: f64| {
@@ -140,7 +167,7 @@ impl TryFrom<DistributionRepr> for Distribution {
             if std > 0.0 {
                 Ok(())
             } else {
-                Err(format!("`std` is {std}: it must be above 0"))
+                Err(DistributionError::NoSpread { std })
             }
         };
         Ok(match r {
@@ -162,9 +189,12 @@ impl TryFrom<DistributionRepr> for Distribution {
                 ordered(low, high)?;
                 let (a, b) = ((low - mean) / std, (high - mean) / std);
                 if !(normal_cdf(b) - normal_cdf(a) > 0.0 || normal_sf(a) - normal_sf(b) > 0.0) {
-                    return Err(format!(
-                        "[{low}, {high}] holds no probability of the normal ({mean}, {std}) in double precision: bring it within about 37 standard deviations of the mean"
-                    ));
+                    return Err(DistributionError::NoProbability {
+                        mean,
+                        std,
+                        low,
+                        high,
+                    });
                 }
                 Distribution::TruncatedNormal {
                     mean,
@@ -176,15 +206,13 @@ impl TryFrom<DistributionRepr> for Distribution {
             DistributionRepr::LogUniform { low, high } => {
                 ordered(low, high)?;
                 if low <= 0.0 {
-                    return Err(format!(
-                        "`low` is {low}: a log-uniform needs 0 < low < high"
-                    ));
+                    return Err(DistributionError::LogOfNonPositive { low });
                 }
                 Distribution::LogUniform { low, high }
             }
             DistributionRepr::Choice(values) => {
                 if values.is_empty() {
-                    return Err("`Choice` needs at least one value".into());
+                    return Err(DistributionError::EmptyChoice);
                 }
                 for v in &values {
                     finite("value", *v)?;

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::CampaignError;
+use crate::error::{CampaignError, DispersionProblem, RunCountError, SpecProblem};
 use crate::sample::{Distribution, Sampler, Sampling};
 use crate::table::{self, MetricPattern};
 use rlv_scenario::{FieldPath, OverrideError, Scenario, Seconds};
@@ -65,13 +65,11 @@ pub struct Campaign {
 pub struct RunCount(u32);
 
 impl TryFrom<u64> for RunCount {
-    type Error = String;
-    fn try_from(v: u64) -> Result<Self, String> {
-        match u32::try_from(v) {
+    type Error = RunCountError;
+    fn try_from(runs: u64) -> Result<Self, RunCountError> {
+        match u32::try_from(runs) {
             Ok(n) if (1..=MAX_RUNS).contains(&n) => Ok(Self(n)),
-            _ => Err(format!(
-                "{v} runs: a campaign plans 1 to {MAX_RUNS} runs (split a larger study into campaigns with different seeds)"
-            )),
+            _ => Err(RunCountError { runs }),
         }
     }
 }
@@ -316,28 +314,20 @@ impl Prepared {
         let (text, bytes) = read_input(path)?;
         let campaign = Campaign::from_ron(&file, &text)?;
         let mut hashes = vec![(file.clone(), sha256_hex(&bytes))];
-        let invalid = |field: String, problem: String| CampaignError::Invalid {
+        let invalid = |field: String, problem: SpecProblem| CampaignError::Invalid {
             file: file.clone(),
             field,
-            problem,
+            problem: Box::new(problem),
         };
         if !valid_name(&campaign.name) {
-            return Err(invalid(
-                "name".into(),
-                "must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`".into(),
-            ));
+            let name = campaign.name.clone();
+            return Err(invalid("name".into(), SpecProblem::BadName { name }));
         }
         if campaign.scenarios.is_empty() {
-            return Err(invalid(
-                "scenarios".into(),
-                "is empty: name at least one scenario file".into(),
-            ));
+            return Err(invalid("scenarios".into(), SpecProblem::NoScenarios));
         }
         if campaign.dispersions.is_empty() {
-            return Err(invalid(
-                "dispersions".into(),
-                "is empty: every run would be the same case; disperse at least one field (a sensor-noise `Seed` for repeated noise realisations)".into(),
-            ));
+            return Err(invalid("dispersions".into(), SpecProblem::NoDispersions));
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let mut designs: Vec<Design> = Vec::new();
@@ -357,27 +347,28 @@ impl Prepared {
                     }
                 })?;
             if designs.iter().any(|d| d.name == scenario.name) {
+                let name = scenario.name.clone();
                 return Err(invalid(
                     format!("scenarios[{i}]"),
-                    format!(
-                        "names the scenario `{}` a second time: each design must have its own scenario name",
-                        scenario.name
-                    ),
+                    SpecProblem::DuplicateScenario { name },
                 ));
             }
             // Each design must build and be within the size limits of one run as it stands.
             let sname = sfile.display().to_string();
             let built = scenario
                 .build(&sname, sfile.parent().unwrap_or(Path::new(".")))
-                .and_then(|b| {
-                    rlv_sim::budget::estimate(&scenario, &b).check(&scenario, &sname, false)
-                })
                 .map_err(|source| CampaignError::ScenarioFile {
                     file: file.clone(),
                     index: i,
                     source: Box::new(source),
-                });
-            built?;
+                })?;
+            rlv_sim::budget::estimate(&scenario, &built)
+                .check(&scenario, &sname, false)
+                .map_err(|source| CampaignError::Budget {
+                    file: file.clone(),
+                    index: i,
+                    source: Box::new(source),
+                })?;
             hashes.push((sfile.display().to_string(), sha256_hex(&sbytes)));
             let every = (campaign.retention.series_every_s.get() / scenario.sample_time_s.get())
                 .round()
@@ -394,34 +385,34 @@ impl Prepared {
         for (k, d) in campaign.dispersions.iter().enumerate() {
             let field = |f: &str| format!("dispersions[{k}].{f}");
             if !valid_name(&d.name) {
+                let name = d.name.clone();
                 return Err(invalid(
                     field("name"),
-                    format!(
-                        "`{}`: must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`",
-                        d.name
-                    ),
+                    SpecProblem::BadDispersionName { name },
                 ));
             }
             if campaign.dispersions[..k].iter().any(|e| e.name == d.name) {
+                let name = d.name.clone();
                 return Err(invalid(
                     field("name"),
-                    format!("`{}` is used twice: each dispersion needs its own name (it keys its random stream)", d.name),
+                    SpecProblem::DuplicateDispersion { name },
                 ));
             }
-            let fp: FieldPath = d
-                .path
-                .parse()
-                .map_err(|e| invalid(field("path"), format!("{e}")))?;
+            let fp: FieldPath = d.path.parse().map_err(|error| {
+                invalid(
+                    field("path"),
+                    SpecProblem::Path {
+                        error: Box::new(error),
+                    },
+                )
+            })?;
             for o in &d.only {
                 if !designs.iter().any(|x| &x.name == o) {
-                    let names: Vec<&str> = designs.iter().map(|x| x.name.as_str()).collect();
-                    return Err(invalid(
-                        field("only"),
-                        format!(
-                            "`{o}` is not a design of this campaign ({})",
-                            names.join(", ")
-                        ),
-                    ));
+                    let problem = SpecProblem::UnknownDesign {
+                        name: o.clone(),
+                        designs: designs.iter().map(|x| x.name.clone()).collect(),
+                    };
+                    return Err(invalid(field("only"), problem));
                 }
             }
             for design in designs.iter_mut() {
@@ -431,13 +422,12 @@ impl Prepared {
                 // Two dispersions of one field in one design: the later would overwrite the
                 // earlier, whose column would record values never applied.
                 if let Some(&j) = design.dispersions.iter().find(|&&j| paths[j] == fp) {
-                    return Err(invalid(
-                        field("path"),
-                        format!(
-                            "`{}` is dispersed by `{}` too in design `{}`: give each field one dispersion (or split them between designs with `only`)",
-                            d.path, campaign.dispersions[j].name, design.name
-                        ),
-                    ));
+                    let problem = SpecProblem::DispersedTwice {
+                        path: d.path.clone(),
+                        other: campaign.dispersions[j].name.clone(),
+                        design: design.name.clone(),
+                    };
+                    return Err(invalid(field("path"), problem));
                 }
                 // A continuous distribution on a whole-number field: its ends may be whole
                 // numbers, the values between them are not.
@@ -450,24 +440,25 @@ impl Prepared {
                             dispersion: d.name.clone(),
                             design: design.name.clone(),
                             value: 0.5,
-                            problem: format!(
-                                "{e}; a continuous distribution gives fractions: disperse a whole-number field with Choice of whole numbers, or Seed"
-                            ),
+                            problem: DispersionProblem::Fractional { error: Box::new(e) },
                         });
                     }
                 }
                 design.dispersions.push(k);
                 for v in d.distribution.extremes() {
-                    let s = design
-                        .scenario
-                        .with_overrides(&[(fp.clone(), v)])
-                        .map_err(|e| CampaignError::Dispersion {
-                            file: file.clone(),
-                            dispersion: d.name.clone(),
-                            design: design.name.clone(),
-                            value: v,
-                            problem: e.to_string(),
-                        })?;
+                    let s =
+                        design
+                            .scenario
+                            .with_overrides(&[(fp.clone(), v)])
+                            .map_err(|error| CampaignError::Dispersion {
+                                file: file.clone(),
+                                dispersion: d.name.clone(),
+                                design: design.name.clone(),
+                                value: v,
+                                problem: DispersionProblem::Override {
+                                    error: Box::new(error),
+                                },
+                            })?;
                     let sfile = design.file.display().to_string();
                     s.build(&sfile, design.file.parent().unwrap_or(Path::new(".")))
                         .map_err(|e| CampaignError::Dispersion {
@@ -475,7 +466,7 @@ impl Prepared {
                             dispersion: d.name.clone(),
                             design: design.name.clone(),
                             value: v,
-                            problem: crate::chain(&e),
+                            problem: DispersionProblem::Build { error: Box::new(e) },
                         })?;
                 }
             }
@@ -504,18 +495,20 @@ impl Prepared {
         let mut patterns = Vec::new();
         for (k, r) in campaign.requirements.iter().enumerate() {
             if !valid_name(r.name()) {
+                let name = r.name().to_owned();
                 return Err(invalid(
                     format!("requirements[{k}].name"),
-                    "must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`".into(),
+                    SpecProblem::BadName { name },
                 ));
             }
             if campaign.requirements[..k]
                 .iter()
                 .any(|e| e.name() == r.name())
             {
+                let name = r.name().to_owned();
                 return Err(invalid(
                     format!("requirements[{k}].name"),
-                    format!("`{}` is used twice", r.name()),
+                    SpecProblem::DuplicateRequirement { name },
                 ));
             }
             patterns.push(match r {
@@ -523,20 +516,17 @@ impl Prepared {
                 Requirement::AtMost { metric, limit, .. }
                 | Requirement::AtLeast { metric, limit, .. } => {
                     if !limit.is_finite() {
-                        return Err(invalid(
-                            format!("requirements[{k}].limit"),
-                            "must be a finite number".into(),
-                        ));
+                        let problem = SpecProblem::LimitNotFinite { limit: *limit };
+                        return Err(invalid(format!("requirements[{k}].limit"), problem));
                     }
-                    Some(
-                        MetricPattern::new(metric, &metrics)
-                            .map_err(|p| invalid(format!("requirements[{k}].metric"), p))?,
-                    )
+                    Some(MetricPattern::new(metric, &metrics).map_err(|e| {
+                        invalid(format!("requirements[{k}].metric"), SpecProblem::Pattern(e))
+                    })?)
                 }
             });
         }
         let worst_by = MetricPattern::new(&campaign.retention.worst_by, &metrics)
-            .map_err(|p| invalid("retention.worst_by".into(), p))?;
+            .map_err(|e| invalid("retention.worst_by".into(), SpecProblem::Pattern(e)))?;
         let sampler = Sampler::new(
             campaign.seed,
             &campaign.dispersion_names(),
@@ -572,16 +562,15 @@ impl Prepared {
             .collect()
     }
 
-    /// The scenario of `design` in run `run`: the base with the run's values applied.
-    pub fn scenario(&self, design: usize, values: &[f64]) -> Result<Scenario, String> {
+    /// The scenario of `design` in run `run`: the base with the run's values applied; the
+    /// field's refusal when a value does not fit it.
+    pub fn scenario(&self, design: usize, values: &[f64]) -> Result<Scenario, OverrideError> {
         let d = &self.designs[design];
         let overrides: Vec<(FieldPath, f64)> = d
             .dispersions
             .iter()
             .map(|&k| (self.paths[k].clone(), values[k]))
             .collect();
-        d.scenario
-            .with_overrides(&overrides)
-            .map_err(|e| e.to_string())
+        d.scenario.with_overrides(&overrides)
     }
 }

@@ -2,12 +2,14 @@
 //! construction: 10 runs of two designs, design `b` always worse than `a`, the dispersion
 //! `beta0` increasing with the run index and with every error.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use rlv_campaign::table::{SeriesRow, SeriesWriter};
+use rlv_campaign::error::{Location, ResultsProblem, RunsProblem};
+use rlv_campaign::run::{DispersionEntry, RequirementEntry};
+use rlv_campaign::table::{RunRow, RunsWriter, SeriesRow, SeriesWriter};
+use rlv_campaign::{CampaignError, Manifest};
 use rlv_campaign_report::{
-    nearest_rank, spearman, wilson, write_report, ReportError, ReportFiles, Z95,
+    nearest_rank, spearman, wilson, write_report, ReportError, ReportFiles, SeriesProblem, Z95,
 };
 
 const RUNS: u64 = 10;
@@ -33,24 +35,66 @@ impl Drop for TempDir {
     }
 }
 
-const MANIFEST: &str = r#"{
-  "campaign": "synthetic",
-  "description": "Ten runs, design b always worse.",
-  "version": "0.1.0",
-  "master_seed": 42,
-  "runs": 10,
-  "designs": ["a", "b"],
-  "dispersions": [
-    {"name": "beta0", "path": "initial.beta_deg", "distribution": "Uniform(20, 35)"},
-    {"name": "wobble", "path": "plant.mass_scale", "distribution": "Normal(1, 0.05)"}
-  ],
-  "requirements": [
-    {"name": "settles", "description": "channels.*.settle_time_s ≤ 5"},
-    {"name": "bounded", "description": "elastic.eta1.peak ≤ 1"}
-  ],
-  "series_every_s": 0.1,
-  "extra_key": {"ignored": true}
-}"#;
+/// The manifest of the synthetic campaign, as the campaign writes it, with `runs_done` runs.
+fn manifest(runs_done: u64) -> Manifest {
+    let dispersion = |name: &str, path: &str, distribution: &str| DispersionEntry {
+        name: name.into(),
+        path: path.into(),
+        distribution: distribution.into(),
+        only: Vec::new(),
+    };
+    let requirement = |name: &str, description: &str| RequirementEntry {
+        name: name.into(),
+        description: description.into(),
+    };
+    Manifest {
+        campaign: "synthetic".into(),
+        description: "Ten runs, design b always worse.".into(),
+        version: "0.1.0".into(),
+        campaign_file: "synthetic.ron".into(),
+        hashes: Vec::new(),
+        master_seed: 42,
+        runs: RUNS,
+        runs_done,
+        complete: true,
+        sampling: "Plain".into(),
+        designs: DESIGNS.map(str::to_owned).to_vec(),
+        design_timing: Vec::new(),
+        dispersions: vec![
+            dispersion("beta0", "initial.beta_deg", "Uniform(20, 35)"),
+            dispersion("wobble", "plant.mass_scale", "Normal(1, 0.05)"),
+        ],
+        requirements: vec![
+            requirement("settles", "channels.*.settle_time_s ≤ 5"),
+            requirement("bounded", "elastic.eta1.peak ≤ 1"),
+        ],
+        series_every_s: 0.1,
+        retained: Vec::new(),
+        tallies: Vec::new(),
+        wall_time_s: None,
+        shard: None,
+    }
+}
+
+/// Writes `manifest` into `dir` as the campaign does, with a key of a later version that the
+/// reader ignores.
+fn write_manifest(dir: &Path, manifest: &Manifest) {
+    let mut value = serde_json::to_value(manifest).unwrap();
+    value["extra_key"] = serde_json::json!({"ignored": true});
+    let text = serde_json::to_string_pretty(&value).unwrap();
+    std::fs::write(dir.join("manifest.json"), text).unwrap();
+}
+
+const DESIGNS: [&str; 2] = ["a", "b"];
+
+/// The metric columns of the synthetic runs table.
+const METRICS: [&str; 5] = [
+    "channels.alpha.rms_error_deg",
+    "channels.beta.rms_error_deg",
+    "channels.mu.rms_error_deg",
+    "moments.roll.total_variation_nm",
+    "elastic.eta1.peak",
+];
 
 /// The max RMS error (on β) of run r: a = 0.2 + 0.02 r, b = 2a + 0.1.
 fn rms(r: u64, design: usize) -> [f64; 3] {
@@ -71,46 +115,60 @@ fn requirements(r: u64, design: usize) -> [bool; 2] {
     }
 }
 
-fn runs_csv() -> String {
-    let mut s = String::from(
-        "run,design,d.beta0,d.wobble,completed,stop_kind,stop_time_s,\
-         m.channels.alpha.rms_error_deg,m.channels.beta.rms_error_deg,\
-         m.channels.mu.rms_error_deg,m.moments.roll.total_variation_nm,m.elastic.eta1.peak,\
-         req.settles,req.bounded,pass\n",
-    );
+/// The rows of the synthetic campaign, in run and design order.
+fn rows() -> Vec<RunRow> {
+    let mut rows = Vec::new();
     for r in 0..RUNS {
-        for (d, name) in ["a", "b"].iter().enumerate() {
+        for d in 0..DESIGNS.len() {
             let beta0 = 20.0 + 1.5 * r as f64;
             let wobble = [1.0, 0.97, 1.04, 0.99, 1.02][(r % 5) as usize];
             let stopped = d == 1 && r == 9;
-            let (completed, kind, time) = if stopped {
-                ("false", "divergence", "12.3")
-            } else {
-                ("true", "", "")
-            };
             let m = rms(r, d);
             let tv = 1.0e5 * (1.0 + r as f64) * (1.0 + d as f64);
-            let eta = if stopped { String::new() } else { "0.5".into() };
-            let req = requirements(r, d);
-            let _ = writeln!(
-                s,
-                "{r},{name},{beta0},{wobble},{completed},{kind},{time},{},{},{},{tv},{eta},{},{},{}",
-                m[0],
-                m[1],
-                m[2],
-                req[0],
-                req[1],
-                req[0] && req[1]
-            );
+            let eta = (!stopped).then_some(0.5);
+            rows.push(RunRow {
+                run: r,
+                design: d,
+                values: vec![beta0, wobble],
+                completed: !stopped,
+                stop_kind: stopped.then(|| "divergence".to_owned()),
+                stop_time_s: stopped.then_some(12.3),
+                stop_message: None,
+                metrics: vec![Some(m[0]), Some(m[1]), Some(m[2]), Some(tv), eta],
+                requirements: requirements(r, d).to_vec(),
+            });
         }
     }
-    s
+    rows
+}
+
+/// Writes `runs.csv` and `runs.parquet` with the campaign's own writer; the CSV's text.
+fn write_runs(dir: &Path) -> String {
+    let designs = DESIGNS.map(str::to_owned);
+    let dispersions = [
+        ("beta0".to_owned(), "initial.beta_deg".to_owned()),
+        ("wobble".to_owned(), "plant.mass_scale".to_owned()),
+    ];
+    let metrics = METRICS.map(str::to_owned);
+    let requirements = ["settles".to_owned(), "bounded".to_owned()];
+    let mut w = RunsWriter::create(
+        dir,
+        "synthetic",
+        &designs,
+        &dispersions,
+        &metrics,
+        &requirements,
+    )
+    .unwrap();
+    w.write(&rows()).unwrap();
+    w.finish().unwrap();
+    std::fs::read_to_string(dir.join("runs.csv")).unwrap()
 }
 
 /// 11 samples over 1 s per run (6 for the stopped run): |error| = (r + 1) · t · scale, written
 /// by the campaign's own series writer.
 fn write_series(dir: &Path) {
-    let designs = ["a".to_owned(), "b".to_owned()];
+    let designs = DESIGNS.map(str::to_owned);
     let mut w = SeriesWriter::create(dir, "synthetic", &designs).unwrap();
     for r in 0..RUNS {
         for d in 0..designs.len() {
@@ -130,12 +188,13 @@ fn write_series(dir: &Path) {
     w.finish().unwrap();
 }
 
-fn synthetic(tag: &str) -> TempDir {
+/// A synthetic results folder, and the text of its `runs.csv`.
+fn synthetic(tag: &str) -> (TempDir, String) {
     let dir = TempDir::new(tag);
-    std::fs::write(dir.0.join("manifest.json"), MANIFEST).unwrap();
-    std::fs::write(dir.0.join("runs.csv"), runs_csv()).unwrap();
+    write_manifest(&dir.0, &manifest(RUNS));
+    let csv = write_runs(&dir.0);
     write_series(&dir.0);
-    dir
+    (dir, csv)
 }
 
 /// The markdown table row that starts with `prefix`.
@@ -147,7 +206,7 @@ fn row<'a>(md: &'a str, prefix: &str) -> &'a str {
 
 #[test]
 fn the_report_states_the_known_statistics() {
-    let dir = synthetic("stats");
+    let (dir, _) = synthetic("stats");
     let files = write_report(&dir.0).unwrap();
     let md = std::fs::read_to_string(&files.markdown).unwrap();
     assert!(md.starts_with("# Campaign report: synthetic"), "{md}");
@@ -207,7 +266,7 @@ fn the_report_states_the_known_statistics() {
 
 #[test]
 fn every_linked_figure_exists_and_is_svg() {
-    let dir = synthetic("figures");
+    let (dir, _) = synthetic("figures");
     let files = write_report(&dir.0).unwrap();
     let md = std::fs::read_to_string(&files.markdown).unwrap();
     let linked: Vec<&str> = md
@@ -242,7 +301,7 @@ fn every_linked_figure_exists_and_is_svg() {
 
 #[test]
 fn the_same_folder_gives_the_same_bytes() {
-    let dir = synthetic("bytes");
+    let (dir, _) = synthetic("bytes");
     let first = write_report(&dir.0).unwrap();
     let read = |f: &ReportFiles| -> Vec<String> {
         std::iter::once(&f.markdown)
@@ -256,38 +315,59 @@ fn the_same_folder_gives_the_same_bytes() {
     assert_eq!(a, read(&second));
 }
 
+/// The campaign's error under a report error.
+fn results(e: Result<ReportFiles, ReportError>) -> CampaignError {
+    match e {
+        Err(ReportError::Results(e)) => e,
+        other => panic!("not a campaign error: {other:?}"),
+    }
+}
+
 #[test]
 fn malformed_folders_are_named_errors() {
-    let dir = synthetic("bad");
+    let (dir, runs_csv) = synthetic("bad");
     let p = &dir.0;
     // No manifest.
     std::fs::remove_file(p.join("manifest.json")).unwrap();
-    match write_report(p) {
-        Err(ReportError::Read { path, .. }) => assert!(path.ends_with("manifest.json")),
+    match results(write_report(p)) {
+        CampaignError::Input { file, .. } => assert!(file.ends_with("manifest.json")),
         other => panic!("{other:?}"),
     }
-    // A manifest without `designs`.
+    // A manifest without `designs` (and the other keys): not a manifest of this version.
     std::fs::write(p.join("manifest.json"), r#"{"campaign": "x"}"#).unwrap();
+    let err = results(write_report(p));
+    assert!(
+        matches!(
+            err,
+            CampaignError::Results {
+                problem: ResultsProblem::ManifestVersion { .. },
+                ..
+            }
+        ),
+        "{err}"
+    );
+    // A manifest of no design.
+    let mut none = manifest(RUNS);
+    none.designs.clear();
+    write_manifest(p, &none);
     let err = write_report(p).unwrap_err();
-    assert!(matches!(err, ReportError::Manifest { .. }), "{err}");
-    std::fs::write(p.join("manifest.json"), MANIFEST).unwrap();
+    assert!(matches!(err, ReportError::NoDesigns { .. }), "{err}");
+    write_manifest(p, &manifest(RUNS));
     // A missing column.
-    let csv = runs_csv().replace(",pass\n", "\n");
-    let csv: String = csv
+    let csv: String = runs_csv
         .lines()
         .map(|l| {
             let fields: Vec<&str> = l.split(',').collect();
-            let keep = if l.starts_with("run,") {
-                fields.len()
-            } else {
-                fields.len() - 1
-            };
-            fields[..keep].join(",") + "\n"
+            fields[..fields.len() - 1].join(",") + "\n"
         })
         .collect();
     std::fs::write(p.join("runs.csv"), csv).unwrap();
-    match write_report(p) {
-        Err(ReportError::MissingColumn { path, column }) => {
+    match results(write_report(p)) {
+        CampaignError::Runs {
+            path,
+            problem: RunsProblem::MissingColumn { column },
+            ..
+        } => {
             assert!(path.ends_with("runs.csv"));
             assert_eq!(column, "pass");
         }
@@ -296,29 +376,35 @@ fn malformed_folders_are_named_errors() {
     // A malformed value names its line and column.
     std::fs::write(
         p.join("runs.csv"),
-        runs_csv().replacen(",true,", ",maybe,", 1),
+        runs_csv.replacen(",true,", ",maybe,", 1),
     )
     .unwrap();
-    match write_report(p) {
-        Err(ReportError::Csv { line, message, .. }) => {
-            assert_eq!(line, 2);
-            assert!(
-                message.contains("completed") && message.contains("maybe"),
-                "{message}"
-            );
-        }
+    let err = results(write_report(p));
+    match &err {
+        CampaignError::Runs {
+            at: Some(Location::Line(2)),
+            problem: RunsProblem::Value { column, text, .. },
+            ..
+        } => assert_eq!((column.as_str(), text.as_str()), ("completed", "maybe")),
         other => panic!("{other:?}"),
     }
-    // No runs.
-    let header = runs_csv().lines().next().unwrap().to_owned() + "\n";
+    assert!(
+        err.to_string().ends_with(
+            "runs.csv, line 2: column `completed` holds \"maybe\", expected `true` or `false`"
+        ),
+        "{err}"
+    );
+    // No runs: a campaign stopped before its first chunk.
+    let header = runs_csv.lines().next().unwrap().to_owned() + "\n";
     std::fs::write(p.join("runs.csv"), header).unwrap();
+    write_manifest(p, &manifest(0));
     match write_report(p) {
         Err(ReportError::NoRuns { path }) => assert!(path.ends_with("runs.csv")),
         other => panic!("{other:?}"),
     }
+    write_manifest(p, &manifest(RUNS));
     // Rows repeated, dropped or moved by hand.
-    let csv = runs_csv();
-    let lines: Vec<&str> = csv.lines().collect();
+    let lines: Vec<&str> = runs_csv.lines().collect();
     let rejoin = |l: &[&str]| l.join("\n") + "\n";
     let mut repeated = lines.clone();
     repeated.push(lines[3]);
@@ -337,38 +423,57 @@ fn malformed_folders_are_named_errors() {
         ("run 0 twice instead of run 1", rejoin(&run_twice), 4),
     ] {
         std::fs::write(p.join("runs.csv"), text).unwrap();
-        match write_report(p) {
-            Err(ReportError::Csv {
-                line: l, message, ..
-            }) => {
-                assert_eq!(l, line, "{what}: {message}");
-                assert!(message.contains("rerun the campaign"), "{what}: {message}");
-            }
+        let err = results(write_report(p));
+        match &err {
+            CampaignError::Runs {
+                at: Some(Location::Line(l)),
+                problem: RunsProblem::OutOfPlace { .. } | RunsProblem::RunsDone { .. },
+                ..
+            } => assert_eq!(*l, line, "{what}: {err}"),
             other => panic!("{what}: {other:?}"),
         }
+        assert!(
+            err.to_string().contains("rerun the campaign"),
+            "{what}: {err}"
+        );
     }
     // The manifest's count of runs done: 10 holds, 9 does not.
-    std::fs::write(p.join("runs.csv"), runs_csv()).unwrap();
-    let with_done = |n: u32| {
-        MANIFEST.replace(
-            r#""runs": 10,"#,
-            &format!(r#""runs": 10, "runs_done": {n},"#),
-        )
-    };
-    std::fs::write(p.join("manifest.json"), with_done(10)).unwrap();
+    std::fs::write(p.join("runs.csv"), &runs_csv).unwrap();
     write_report(p).unwrap();
-    std::fs::write(p.join("manifest.json"), with_done(9)).unwrap();
-    let err = write_report(p).unwrap_err().to_string();
+    write_manifest(p, &manifest(9));
+    let err = results(write_report(p));
     assert!(
-        err.contains("20 rows for 2 designs") && err.contains("9 runs"),
+        matches!(
+            err,
+            CampaignError::Runs {
+                problem: RunsProblem::RunsDone {
+                    rows: 20,
+                    designs: 2,
+                    runs_done: 9
+                },
+                ..
+            }
+        ),
         "{err}"
     );
-    std::fs::write(p.join("manifest.json"), MANIFEST).unwrap();
+    assert!(
+        err.to_string().contains("20 rows for 2 designs") && err.to_string().contains("9 runs"),
+        "{err}"
+    );
+    write_manifest(p, &manifest(RUNS));
     // A series file that is not Parquet.
-    std::fs::write(p.join("runs.csv"), runs_csv()).unwrap();
     std::fs::write(p.join("series.parquet"), "not parquet").unwrap();
     let err = write_report(p).unwrap_err();
-    assert!(matches!(err, ReportError::Series { .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            ReportError::Series {
+                problem: SeriesProblem::Parquet { .. },
+                ..
+            }
+        ),
+        "{err}"
+    );
 }
 
 #[test]

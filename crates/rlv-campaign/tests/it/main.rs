@@ -1,3 +1,5 @@
 //! The integration tests of `rlv-campaign`, one binary.
 
+mod errors;
 mod sampling;
+mod tables;

@@ -8,6 +8,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
 use std::time::{Duration, Instant};
 
+/// How long a child may run before it is taken as hung: a guard against a hang (a refusal that
+/// does not come, a signal that is ignored), far above what any of these commands takes on a
+/// loaded machine, not a measure of speed. The tests wait on events (a file, an exit), never on
+/// time.
+const WATCHDOG: Duration = Duration::from_secs(600);
+
 /// Waits for `child` at most `limit`; kills it and fails if it is still running then.
 fn wait_at_most(mut child: Child, limit: Duration, what: &str) -> ExitStatus {
     let start = Instant::now();
@@ -290,14 +296,13 @@ fn each_resource_limit_is_enforced_before_the_run() {
         let p = p.to_str().unwrap();
         let o = out.to_str().unwrap();
         let refuse = |args: &[&str]| {
-            let start = Instant::now();
             let r = output_within(
                 {
                     let mut c = bin();
                     c.args(args);
                     c
                 },
-                Duration::from_secs(30),
+                WATCHDOG,
                 file,
             );
             let stderr = text(&r.stderr);
@@ -306,7 +311,6 @@ fn each_resource_limit_is_enforced_before_the_run() {
                 stderr.contains(&format!("{file}: field `{field}`: ")) && stderr.contains(words),
                 "{args:?}: expected `{field}` and `{words}` in {stderr}"
             );
-            assert!(start.elapsed() < Duration::from_secs(20), "{args:?}");
         };
         refuse(&["check", p]);
         refuse(&["run", p, "--out", o]);
@@ -386,7 +390,7 @@ fn input_files_must_be_small_regular_text_files() {
         for (scenario, expected) in cases {
             let mut c = bin();
             c.args(["check", &scenario]);
-            let o = output_within(c, Duration::from_secs(10), &scenario);
+            let o = output_within(c, WATCHDOG, &scenario);
             let stderr = text(&o.stderr);
             assert_eq!(o.status.code(), Some(2), "{scenario}: {stderr}");
             assert!(
@@ -399,7 +403,9 @@ fn input_files_must_be_small_regular_text_files() {
 
 /// Starts a long run in `dir` and sends `signal` once its trajectory is being written.
 fn interrupted_run(dir: &Path, signal: &str) -> (ExitStatus, PathBuf) {
-    let scen = short_scenario(dir, "400.0");
+    // A run far too long to end before the signal (25 h simulated): the signal, sent once the
+    // trajectory holds its first rows, always lands in the middle of the run.
+    let scen = short_scenario(dir, "90000.0");
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
     // The outputs of an earlier run are removed first, whatever happens next.
@@ -411,15 +417,19 @@ fn interrupted_run(dir: &Path, signal: &str) -> (ExitStatus, PathBuf) {
             scen.to_str().unwrap(),
             "--out",
             out.to_str().unwrap(),
+            "--allow-large",
         ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
+    let mut child = child;
     let temp_csv = out.join(format!(".trajectory.csv.{}.tmp", child.id()));
-    let start = Instant::now();
+    // The event: the trajectory's temporary file holds its first rows.
     while std::fs::metadata(&temp_csv).map_or(true, |m| m.len() < 20_000) {
-        assert!(start.elapsed() < Duration::from_secs(60), "no trajectory");
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the run ended ({status}) before it wrote its first rows");
+        }
         std::thread::sleep(Duration::from_millis(5));
     }
     assert!(
@@ -431,7 +441,7 @@ fn interrupted_run(dir: &Path, signal: &str) -> (ExitStatus, PathBuf) {
         .status()
         .unwrap();
     assert!(sent.success());
-    (wait_at_most(child, Duration::from_secs(60), signal), out)
+    (wait_at_most(child, WATCHDOG, signal), out)
 }
 
 /// SIGINT and SIGTERM mid-run: exit 130 or 143, the trajectory up to the stop in whole rows,
@@ -453,7 +463,7 @@ fn a_signal_stops_the_run_and_keeps_what_was_computed() {
             "{stop}"
         );
         let samples = summary["samples"].as_u64().unwrap();
-        assert!(samples > 10 && samples < 400_000, "{samples}");
+        assert!(samples > 10 && samples < 90_000_000, "{samples}");
         let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         assert!(csv.ends_with('\n'));
         let mut lines = csv.lines();

@@ -1,5 +1,5 @@
-//! The results tables: a run's summary flattened into named metrics, the requirement
-//! patterns over them, and the `runs` and `series` writers (CSV and Parquet).
+//! The writers of the results tables: `runs.csv`, `runs.parquet` and `series.parquet`, each
+//! renamed into place when complete.
 
 use std::io::Write;
 use std::path::Path;
@@ -13,199 +13,17 @@ use parquet::arrow::ArrowWriter;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 
-use crate::error::CampaignError;
+use super::{csv_fields, run_columns, RunRow};
+use crate::error::{CampaignError, TableError};
 use rlv_files::AtomicFile;
 use rlv_scenario::FieldPath;
-use rlv_scenario::{Scenario, ScenarioError};
-use rlv_sim::summary::{quantity_of, Entry, EntryValue, Summary};
+use rlv_sim::summary::quantity_of;
 
-/// The summary's metrics by name (`channels.alpha.rms_error_deg`,
-/// `moments.roll.total_variation_nm`, `saturation.fraction.delta_a`), in the order of a JSON
-/// object with sorted keys (the tables' column order), from the summary's schema
-/// ([`rlv_sim::summary::schema`]). A metric without a value (unavailable, non-finite) is `None`.
-pub fn flatten(summary: &Summary) -> Vec<(String, Option<f64>)> {
-    let mut entries: Vec<Entry> = summary
-        .entries()
-        .into_iter()
-        .filter(Entry::is_metric)
-        .collect();
-    entries.sort_by(|a, b| a.json_order().cmp(&b.json_order()));
-    entries
-        .into_iter()
-        .map(|e| match e.value {
-            EntryValue::Number(x) => (e.name, Some(x)),
-            _ => (e.name, None),
-        })
-        .collect()
-}
-
-/// The metric keys of a scenario's summary, from a run of its first few samples.
-pub(crate) fn probe_metrics(
-    scenario: &Scenario,
-    file: &Path,
-) -> Result<Vec<String>, ScenarioError> {
-    let probe = scenario.shortened(4).map_err(|e| invalid_probe(file, &e))?;
-    let built = probe.build(
-        &file.display().to_string(),
-        file.parent().unwrap_or(Path::new(".")),
-    )?;
-    let report = rlv_sim::run_scenario(&probe, &built, &mut ());
-    Ok(flatten(&report.summary)
-        .into_iter()
-        .map(|(k, _)| k)
-        .collect())
-}
-
-fn invalid_probe(file: &Path, e: &dyn std::fmt::Display) -> ScenarioError {
-    ScenarioError::Invalid {
-        file: file.display().to_string(),
-        field: "duration_s",
-        problem: format!("cannot shorten the scenario for its metric names: {e}"),
-    }
-}
-
-/// A metric pattern: dot-separated parts, `*` matching any one part, resolved against the
-/// campaign's metric columns.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MetricPattern {
-    /// The pattern as written.
-    pub text: String,
-    /// The columns it matches, by index into the metric list.
-    pub columns: Vec<usize>,
-}
-
-impl MetricPattern {
-    /// Resolves `text` against `metrics`; an error (naming close keys) when nothing matches.
-    pub fn new(text: &str, metrics: &[String]) -> Result<Self, String> {
-        let parts: Vec<&str> = text.split('.').collect();
-        let columns: Vec<usize> = metrics
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| {
-                let mp: Vec<&str> = m.split('.').collect();
-                mp.len() == parts.len() && mp.iter().zip(&parts).all(|(a, b)| *b == "*" || a == b)
-            })
-            .map(|(i, _)| i)
-            .collect();
-        if columns.is_empty() {
-            let first = parts.first().copied().unwrap_or("");
-            let near: Vec<&str> = metrics
-                .iter()
-                .filter(|m| m.split('.').next() == Some(first))
-                .map(String::as_str)
-                .take(12)
-                .collect();
-            let hint = if near.is_empty() {
-                let mut tops: Vec<&str> =
-                    metrics.iter().filter_map(|m| m.split('.').next()).collect();
-                tops.dedup();
-                format!("the summary's groups are {}", tops.join(", "))
-            } else {
-                format!("metrics under `{first}`: {}", near.join(", "))
-            };
-            return Err(format!(
-                "`{text}` matches no summary metric ({hint}); `*` matches one part"
-            ));
-        }
-        Ok(Self {
-            text: text.to_owned(),
-            columns,
-        })
-    }
-
-    /// The largest matched value; `None` when any match has no value.
-    pub fn max(&self, values: &[Option<f64>]) -> Option<f64> {
-        let mut m = f64::NEG_INFINITY;
-        for &c in &self.columns {
-            m = m.max(values.get(c).copied().flatten()?);
-        }
-        Some(m)
-    }
-
-    /// The smallest matched value; `None` when any match has no value.
-    pub fn min(&self, values: &[Option<f64>]) -> Option<f64> {
-        let mut m = f64::INFINITY;
-        for &c in &self.columns {
-            m = m.min(values.get(c).copied().flatten()?);
-        }
-        Some(m)
-    }
-}
-
-/// One row of the runs table: one design in one run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunRow {
-    /// The run index.
-    pub run: u64,
-    /// The design (index into the campaign's designs).
-    pub design: usize,
-    /// Every dispersion's value (the same for every design of a run; the value drawn even
-    /// where the dispersion does not apply to this design).
-    pub values: Vec<f64>,
-    /// Whether the run reached its end.
-    pub completed: bool,
-    /// Why it stopped (the summary's stop kind, or `invalid` for a scenario the values made
-    /// invalid).
-    pub stop_kind: Option<String>,
-    /// When it stopped, s.
-    pub stop_time_s: Option<f64>,
-    /// The stop's message.
-    pub stop_message: Option<String>,
-    /// The metrics, in the campaign's metric order.
-    pub metrics: Vec<Option<f64>>,
-    /// Each requirement met.
-    pub requirements: Vec<bool>,
-}
-
-impl RunRow {
-    /// Whether every requirement is met.
-    pub fn pass(&self) -> bool {
-        self.requirements.iter().all(|r| *r)
-    }
-}
-
-/// The column names of the runs table for these dispersions, metrics and requirements.
-pub fn run_columns(
-    dispersions: &[String],
-    metrics: &[String],
-    requirements: &[String],
-) -> Vec<String> {
-    let mut c = vec!["run".to_owned(), "design".to_owned()];
-    c.extend(dispersions.iter().map(|d| format!("d.{d}")));
-    c.extend(
-        ["completed", "stop_kind", "stop_time_s", "stop_message"]
-            .iter()
-            .map(|s| (*s).to_owned()),
-    );
-    c.extend(metrics.iter().map(|m| format!("m.{m}")));
-    c.extend(requirements.iter().map(|r| format!("req.{r}")));
-    c.push("pass".to_owned());
-    c
-}
-
-/// A number as CSV text: the shortest form that reads back to the same bits; empty for none.
-fn number(v: Option<f64>) -> String {
-    match v {
-        Some(x) if x.is_finite() => format!("{x:?}"),
-        _ => String::new(),
-    }
-}
-
-/// The CSV text of a row, field by field (the design by name).
-pub fn csv_fields(row: &RunRow, design_names: &[String]) -> Vec<String> {
-    let mut f = vec![row.run.to_string(), design_names[row.design].clone()];
-    f.extend(row.values.iter().map(|v| number(Some(*v))));
-    f.push(row.completed.to_string());
-    f.push(row.stop_kind.clone().unwrap_or_default());
-    f.push(number(row.stop_time_s));
-    f.push(row.stop_message.clone().unwrap_or_default());
-    f.extend(row.metrics.iter().map(|v| number(*v)));
-    f.extend(row.requirements.iter().map(bool::to_string));
-    f.push(row.pass().to_string());
-    f
-}
-
-fn io<'a>(path: &'a Path, what: &'static str) -> impl FnOnce(std::io::Error) -> CampaignError + 'a {
+/// An IO error on `path` while doing `what`.
+pub(crate) fn io<'a>(
+    path: &'a Path,
+    what: &'static str,
+) -> impl FnOnce(std::io::Error) -> CampaignError + 'a {
     move |source| CampaignError::Io {
         path: path.display().to_string(),
         what,
@@ -213,10 +31,29 @@ fn io<'a>(path: &'a Path, what: &'static str) -> impl FnOnce(std::io::Error) -> 
     }
 }
 
-fn table_error(path: &Path, e: impl std::fmt::Display) -> CampaignError {
+/// An encoder's error writing the table at `path`.
+pub(crate) fn table_error(path: &Path, e: impl Into<TableError>) -> CampaignError {
     CampaignError::Table {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source: e.into(),
+    }
+}
+
+impl From<csv::Error> for TableError {
+    fn from(e: csv::Error) -> Self {
+        TableError::Csv(e)
+    }
+}
+
+impl From<parquet::errors::ParquetError> for TableError {
+    fn from(e: parquet::errors::ParquetError) -> Self {
+        TableError::Parquet(e)
+    }
+}
+
+impl From<arrow_schema::ArrowError> for TableError {
+    fn from(e: arrow_schema::ArrowError) -> Self {
+        TableError::Arrow(e)
     }
 }
 
@@ -399,7 +236,7 @@ impl RunsWriter {
         let csv = self
             .csv
             .into_inner()
-            .map_err(|e| table_error(&csv_path, e.error()))?;
+            .map_err(|e| io(&csv_path, "writing the table")(e.into_error()))?;
         csv.commit()
             .map_err(io(&csv_path, "renaming the runs table into place"))?;
         let mut pq = self
@@ -518,80 +355,4 @@ impl SeriesWriter {
             .map_err(io(&self.path, "renaming the series table into place"))?;
         Ok(())
     }
-}
-
-/// Reads a `runs.parquet` written for the campaign `p` back into rows (in the file's order):
-/// what a merge of shards reads. Refuses a table whose columns are not this campaign's.
-pub fn read_runs(path: &Path, p: &crate::Prepared) -> Result<Vec<RunRow>, CampaignError> {
-    use arrow_array::Array;
-    let bad = |problem: String| CampaignError::Results {
-        path: path.display().to_string(),
-        problem,
-    };
-    let file = std::fs::File::open(path).map_err(io(path, "opening the runs table"))?;
-    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
-        .and_then(|b| b.build())
-        .map_err(|e| bad(format!("cannot read the runs table: {e}")))?;
-    let requirements: Vec<String> = p
-        .campaign
-        .requirements
-        .iter()
-        .map(|r| r.name().to_owned())
-        .collect();
-    let columns = run_columns(&p.campaign.dispersion_names(), &p.metrics, &requirements);
-    let designs: Vec<&str> = p.designs.iter().map(|d| d.name.as_str()).collect();
-    let (nv, nm, nr) = (
-        p.campaign.dispersions.len(),
-        p.metrics.len(),
-        requirements.len(),
-    );
-    let not_this = || {
-        bad("is not the runs table of this campaign (its columns differ): was it written by another campaign file or version?".into())
-    };
-    let mut rows = Vec::new();
-    for batch in reader {
-        let b = batch.map_err(|e| bad(format!("cannot read the runs table: {e}")))?;
-        let names: Vec<&String> = b.schema_ref().fields().iter().map(|f| f.name()).collect();
-        if names.len() != columns.len() || names.iter().zip(&columns).any(|(a, b)| *a != b) {
-            return Err(not_this());
-        }
-        let c = |i: usize| b.column(i).as_any();
-        let f64s = |i: usize| c(i).downcast_ref::<Float64Array>().ok_or_else(not_this);
-        let bools = |i: usize| c(i).downcast_ref::<BooleanArray>().ok_or_else(not_this);
-        let strs = |i: usize| c(i).downcast_ref::<StringArray>().ok_or_else(not_this);
-        let run = c(0).downcast_ref::<UInt64Array>().ok_or_else(not_this)?;
-        let design = strs(1)?;
-        let values: Vec<&Float64Array> = (0..nv).map(|k| f64s(2 + k)).collect::<Result<_, _>>()?;
-        let at = 2 + nv;
-        let (completed, kind, time, message) =
-            (bools(at)?, strs(at + 1)?, f64s(at + 2)?, strs(at + 3)?);
-        let metrics: Vec<&Float64Array> = (0..nm)
-            .map(|k| f64s(at + 4 + k))
-            .collect::<Result<_, _>>()?;
-        let reqs: Vec<&BooleanArray> = (0..nr)
-            .map(|k| bools(at + 4 + nm + k))
-            .collect::<Result<_, _>>()?;
-        let opt_f = |a: &Float64Array, i: usize| (!a.is_null(i)).then(|| a.value(i));
-        let opt_s = |a: &StringArray, i: usize| (!a.is_null(i)).then(|| a.value(i).to_owned());
-        for i in 0..b.num_rows() {
-            let name = design.value(i);
-            let d = designs.iter().position(|n| *n == name).ok_or_else(|| {
-                bad(format!(
-                    "names the design `{name}`, which the campaign does not have"
-                ))
-            })?;
-            rows.push(RunRow {
-                run: run.value(i),
-                design: d,
-                values: values.iter().map(|a| a.value(i)).collect(),
-                completed: completed.value(i),
-                stop_kind: opt_s(kind, i),
-                stop_time_s: opt_f(time, i),
-                stop_message: opt_s(message, i),
-                metrics: metrics.iter().map(|a| opt_f(a, i)).collect(),
-                requirements: reqs.iter().map(|a| a.value(i)).collect(),
-            });
-        }
-    }
-    Ok(rows)
 }

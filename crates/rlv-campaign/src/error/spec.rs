@@ -1,0 +1,159 @@
+//! The problems of a campaign file that its schema alone does not catch.
+
+use std::fmt;
+
+use crate::spec::MAX_RUNS;
+use rlv_scenario::{OverrideError, ScenarioError};
+
+/// What is wrong with a field of a campaign (the file and field are the error's).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SpecProblem {
+    /// A campaign or requirement name that cannot be a column.
+    #[error("must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`")]
+    BadName {
+        /// The name as written.
+        name: String,
+    },
+    /// A dispersion name that cannot be a column.
+    #[error("`{name}`: must be 1 to 80 letters, digits, spaces, `_`, `-` or `.`")]
+    BadDispersionName {
+        /// The name as written.
+        name: String,
+    },
+    /// `scenarios: []`.
+    #[error("is empty: name at least one scenario file")]
+    NoScenarios,
+    /// `dispersions: []`.
+    #[error("is empty: every run would be the same case; disperse at least one field (a sensor-noise `Seed` for repeated noise realisations)")]
+    NoDispersions,
+    /// Two designs of one scenario name.
+    #[error(
+        "names the scenario `{name}` a second time: each design must have its own scenario name"
+    )]
+    DuplicateScenario {
+        /// The scenario name.
+        name: String,
+    },
+    /// Two dispersions of one name.
+    #[error(
+        "`{name}` is used twice: each dispersion needs its own name (it keys its random stream)"
+    )]
+    DuplicateDispersion {
+        /// The name.
+        name: String,
+    },
+    /// A dispersion's path that is not a field path.
+    #[error("{error}")]
+    Path {
+        /// Why the path does not parse.
+        error: Box<OverrideError>,
+    },
+    /// `only` names a design the campaign does not have.
+    #[error("`{name}` is not a design of this campaign ({})", .designs.join(", "))]
+    UnknownDesign {
+        /// The name.
+        name: String,
+        /// The campaign's designs.
+        designs: Vec<String>,
+    },
+    /// Two dispersions of one field in one design.
+    #[error("`{path}` is dispersed by `{other}` too in design `{design}`: give each field one dispersion (or split them between designs with `only`)")]
+    DispersedTwice {
+        /// The field path.
+        path: String,
+        /// The other dispersion's name.
+        other: String,
+        /// The design.
+        design: String,
+    },
+    /// Two requirements of one name.
+    #[error("`{name}` is used twice")]
+    DuplicateRequirement {
+        /// The name.
+        name: String,
+    },
+    /// A requirement limit that is not a finite number.
+    #[error("must be a finite number")]
+    LimitNotFinite {
+        /// The limit as read.
+        limit: f64,
+    },
+    /// A metric pattern that matches no metric.
+    #[error("{0}")]
+    Pattern(PatternError),
+}
+
+/// What a dispersion's field said of a value its distribution gives (the file, dispersion,
+/// design and value are the error's).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DispersionProblem {
+    /// A whole-number field under a continuous distribution.
+    #[error("{error}; a continuous distribution gives fractions: disperse a whole-number field with Choice of whole numbers, or Seed")]
+    Fractional {
+        /// What the field said of 0.5.
+        error: Box<OverrideError>,
+    },
+    /// The field refuses the value.
+    #[error("{error}")]
+    Override {
+        /// What the field said.
+        error: Box<OverrideError>,
+    },
+    /// The scenario with the value does not build.
+    #[error("{}", crate::chain(&**.error))]
+    Build {
+        /// Why it does not build (printed with its causes).
+        error: Box<ScenarioError>,
+    },
+}
+
+/// A metric pattern that matches none of the summary's metrics.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+#[error("`{text}` matches no summary metric ({hint}); `*` matches one part")]
+pub struct PatternError {
+    /// The pattern as written.
+    pub text: String,
+    /// The metrics it may have meant.
+    pub hint: PatternHint,
+}
+
+/// The metrics a pattern that matches nothing may have meant.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum PatternHint {
+    /// The metrics under the pattern's first part (at most 12).
+    Near {
+        /// The first part.
+        first: String,
+        /// The metrics under it.
+        metrics: Vec<String>,
+    },
+    /// No metric is under the first part: the summary's top-level groups.
+    Groups(Vec<String>),
+}
+
+impl fmt::Display for PatternHint {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PatternHint::Near { first, metrics } => {
+                write!(f, "metrics under `{first}`: {}", metrics.join(", "))
+            }
+            PatternHint::Groups(groups) => {
+                write!(f, "the summary's groups are {}", groups.join(", "))
+            }
+        }
+    }
+}
+
+/// A planned run count outside 1 to [`MAX_RUNS`] (a located parse error of the campaign file
+/// quotes it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+#[error("{runs} runs: a campaign plans 1 to {MAX_RUNS} runs (split a larger study into campaigns with different seeds)")]
+pub struct RunCountError {
+    /// The count as written.
+    pub runs: u64,
+}

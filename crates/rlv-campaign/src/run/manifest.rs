@@ -1,0 +1,263 @@
+//! `manifest.json`: what produced the results and how to reproduce them, written and read.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{CampaignError, ResultsProblem, TableError};
+use crate::spec::Prepared;
+use rlv_files::AtomicFile;
+
+/// A design's results over the campaign.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Tally {
+    /// The design.
+    pub design: String,
+    /// Runs.
+    pub runs: u64,
+    /// Runs that met every requirement.
+    pub passed: u64,
+    /// Per requirement, the runs that met it.
+    pub requirement_passed: Vec<u64>,
+    /// Runs that stopped before their end.
+    pub stopped: u64,
+}
+
+/// A full-rate trajectory kept, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Retained {
+    /// The design.
+    pub design: String,
+    /// The run.
+    pub run: u64,
+    /// `failure` or `worst`.
+    pub reason: String,
+    /// The file, relative to the results folder.
+    pub file: String,
+}
+
+/// `manifest.json`: what produced the results and how to reproduce them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The campaign's name.
+    pub campaign: String,
+    /// Its description.
+    pub description: String,
+    /// The version of `rlv-sim` that ran it.
+    pub version: String,
+    /// The campaign file, as given on the command line.
+    pub campaign_file: String,
+    /// SHA-256 of the campaign file, then of each scenario file.
+    pub hashes: Vec<FileHash>,
+    /// The master seed.
+    pub master_seed: u64,
+    /// The planned runs.
+    pub runs: u64,
+    /// The runs done: runs 0..runs_done of a whole campaign; of a shard, the first runs_done
+    /// of its assigned runs.
+    pub runs_done: u64,
+    /// Whether every requested run was done (false after an interruption).
+    pub complete: bool,
+    /// `Plain` or `LatinHypercube`.
+    pub sampling: String,
+    /// The designs' scenario names, in the tables' order.
+    pub designs: Vec<String>,
+    /// Each design's timing and integrator.
+    pub design_timing: Vec<DesignTiming>,
+    /// The dispersions.
+    pub dispersions: Vec<DispersionEntry>,
+    /// The requirements.
+    pub requirements: Vec<RequirementEntry>,
+    /// The coarse series period, s.
+    pub series_every_s: f64,
+    /// The full-rate trajectories kept.
+    pub retained: Vec<Retained>,
+    /// Pass counts per design.
+    pub tallies: Vec<Tally>,
+    /// Wall time of the campaign, s (filled by the command; not part of the results).
+    #[serde(default)]
+    pub wall_time_s: Option<f64>,
+    /// The part of the campaign these results hold, when they are a shard or a resume (absent
+    /// for a whole campaign, and for merged results).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardEntry>,
+}
+
+/// The part of a campaign a shard's results hold.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardEntry {
+    /// `i/N` for shard *i* of *N*, `resume` for the runs a resume did.
+    pub label: String,
+    /// The runs assigned, as half-open ranges `[first, end)` in increasing order.
+    pub runs: Vec<[u64; 2]>,
+    /// The runs of the whole campaign that was split (its `runs`, or `--runs N`).
+    pub of_runs: u64,
+}
+
+/// A file and its SHA-256.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileHash {
+    /// The file, as the campaign names it.
+    pub file: String,
+    /// Its SHA-256, hex.
+    pub sha256: String,
+}
+
+/// A design's timing, as run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignTiming {
+    /// The design.
+    pub design: String,
+    /// Its scenario file.
+    pub file: String,
+    /// The integrator.
+    pub integrator: String,
+    /// Sample time, s.
+    pub sample_time_s: f64,
+    /// RK4 steps per sample.
+    pub plant_substeps: u32,
+    /// Duration, s.
+    pub duration_s: f64,
+}
+
+/// A dispersion, as run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DispersionEntry {
+    /// Its name.
+    pub name: String,
+    /// Its field path.
+    pub path: String,
+    /// Its distribution, in words.
+    pub distribution: String,
+    /// The designs it applies to (empty: all).
+    pub only: Vec<String>,
+}
+
+/// A requirement, as evaluated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RequirementEntry {
+    /// Its name.
+    pub name: String,
+    /// What it asks.
+    pub description: String,
+}
+
+/// The manifest of the campaign `p` run from `campaign_file` (without wall time or shard).
+pub(crate) fn manifest(
+    p: &Prepared,
+    campaign_file: &str,
+    done: u64,
+    complete: bool,
+    retained: Vec<Retained>,
+    tallies: Vec<Tally>,
+) -> Manifest {
+    Manifest {
+        campaign: p.campaign.name.clone(),
+        description: p.campaign.description.clone(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        campaign_file: campaign_file.into(),
+        hashes: p
+            .hashes
+            .iter()
+            .map(|(file, sha256)| FileHash {
+                file: file.clone(),
+                sha256: sha256.clone(),
+            })
+            .collect(),
+        master_seed: p.campaign.seed,
+        runs: u64::from(p.campaign.runs.get()),
+        runs_done: done,
+        complete,
+        sampling: format!("{:?}", p.campaign.sampling),
+        designs: p.designs.iter().map(|d| d.name.clone()).collect(),
+        design_timing: p
+            .designs
+            .iter()
+            .map(|d| DesignTiming {
+                design: d.name.clone(),
+                file: d.file.display().to_string(),
+                integrator: "classical Runge-Kutta (RK4), fixed step".into(),
+                sample_time_s: d.scenario.sample_time_s.get(),
+                plant_substeps: d.scenario.plant_substeps.get(),
+                duration_s: d.scenario.duration_s.get(),
+            })
+            .collect(),
+        dispersions: p
+            .campaign
+            .dispersions
+            .iter()
+            .map(|d| DispersionEntry {
+                name: d.name.clone(),
+                path: d.path.clone(),
+                distribution: d.distribution.to_string(),
+                only: d.only.clone(),
+            })
+            .collect(),
+        requirements: p
+            .campaign
+            .requirements
+            .iter()
+            .map(|r| RequirementEntry {
+                name: r.name().to_owned(),
+                description: r.describe(),
+            })
+            .collect(),
+        series_every_s: p.campaign.retention.series_every_s.get(),
+        retained,
+        tallies,
+        wall_time_s: None,
+        shard: None,
+    }
+}
+
+/// Writes `dir/manifest.json` (renamed into place when complete).
+pub fn write_manifest(dir: &Path, manifest: &Manifest) -> Result<(), CampaignError> {
+    let path = dir.join("manifest.json");
+    let io = |source| CampaignError::Io {
+        path: path.display().to_string(),
+        what: "writing the manifest",
+        source,
+    };
+    let mut f = AtomicFile::create(&path).map_err(io)?;
+    let text = serde_json::to_string_pretty(manifest).map_err(|e| CampaignError::Table {
+        path: path.display().to_string(),
+        source: TableError::Json(e),
+    })?;
+    std::io::Write::write_all(&mut f, text.as_bytes()).map_err(io)?;
+    std::io::Write::write_all(&mut f, b"\n").map_err(io)?;
+    f.commit().map_err(io)?;
+    Ok(())
+}
+
+/// Reads `dir/manifest.json`: the one reader of the manifest, for the campaign's own commands
+/// and for the report alike. Every field this version writes must be there (a manifest of an
+/// older version, or one made by hand without them, is refused as not of this version); keys
+/// it does not know are ignored.
+pub fn read_manifest(dir: &Path) -> Result<Manifest, CampaignError> {
+    let path = dir.join("manifest.json");
+    let text = rlv_files::read_text(&path).map_err(|source| CampaignError::Input {
+        file: path.display().to_string(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|error| CampaignError::Results {
+        path: path.display().to_string(),
+        problem: ResultsProblem::ManifestVersion { error },
+    })
+}
+
+/// Refuses a campaign whose files do not hash as they did when `manifest`'s results were made.
+pub(crate) fn check_hashes(p: &Prepared, manifest: &Manifest) -> Result<(), CampaignError> {
+    let changed = p.hashes.len() != manifest.hashes.len();
+    for (now, then) in p.hashes.iter().zip(&manifest.hashes) {
+        if changed || now.1 != then.sha256 {
+            return Err(CampaignError::Results {
+                path: now.0.clone(),
+                problem: ResultsProblem::InputChanged {
+                    then: then.sha256.clone(),
+                    now: now.1.clone(),
+                },
+            });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,260 @@
+//! Running a prepared campaign: the runs in parallel and in order, the tables, the retained
+//! trajectories, the manifest; and the rerun of one run.
+//!
+//! - [`manifest`](Manifest): `manifest.json`, written and read;
+//! - `one`: one design of one run, and the bookkeeping of the runs kept at full rate;
+//! - `folder`: the results folder made fresh, and refused when it holds someone else's files;
+//! - [`rerun`]: one run again, compared with its row.
+
+mod folder;
+mod manifest;
+mod one;
+mod rerun;
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+pub(crate) use folder::fresh_results_folder;
+pub(crate) use manifest::{check_hashes, manifest};
+pub use manifest::{
+    read_manifest, write_manifest, DesignTiming, DispersionEntry, FileHash, Manifest,
+    RequirementEntry, Retained, ShardEntry, Tally,
+};
+pub use one::trajectory_name;
+pub(crate) use one::{keep_trajectories, run_one, Books};
+pub use rerun::{rerun, Rerun};
+
+use crate::error::{CampaignError, SelectionError};
+use crate::shard::{self, Shard};
+use crate::spec::Prepared;
+use crate::table::{RunRow, RunsWriter, SeriesRow, SeriesWriter};
+use one::RunOutput;
+
+/// Runs handed to the threads at a time: results are written in run order after each chunk,
+/// so memory holds one chunk whatever the run count, and the chunk does not depend on the
+/// thread count (the files are the same bytes for any `--jobs`).
+pub const CHUNK_RUNS: u64 = 32;
+
+/// The most threads a campaign starts. Each holds a simulation and its buffers, and no machine
+/// a campaign runs on has more cores than this; a larger count is a mistake, refused before
+/// anything is written. A campaign never starts more threads than it has runs.
+pub const MAX_JOBS: usize = 1024;
+
+/// How to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    /// Run only the first N runs (a prefix of the campaign); `None`: every planned run.
+    pub runs: Option<u64>,
+    /// Threads (0: rayon's default, one per core).
+    pub jobs: usize,
+    /// Run only this shard of the runs, into `out/shard-i/` ([`Shard`]); `None`: every run
+    /// into `out`.
+    pub shard: Option<Shard>,
+}
+
+/// Where the campaign is, shown after each chunk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// Runs done (every design).
+    pub done: u64,
+    /// Runs to do.
+    pub total: u64,
+    /// (run, design) pairs that failed a requirement so far.
+    pub failed: u64,
+}
+
+/// The results of a campaign run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The manifest as written (without wall time).
+    pub manifest: Manifest,
+    /// The folder the results are in (`out`, or `out/shard-i` for a shard).
+    pub dir: PathBuf,
+}
+
+/// The run indices of `ranges` in chunks of at most [`CHUNK_RUNS`], in order.
+pub(crate) fn chunks(ranges: &[[u64; 2]]) -> impl Iterator<Item = Vec<u64>> + '_ {
+    let mut runs = ranges.iter().flat_map(|[a, b]| *a..*b).peekable();
+    std::iter::from_fn(move || {
+        runs.peek()?;
+        Some(runs.by_ref().take(CHUNK_RUNS as usize).collect())
+    })
+}
+
+/// The runs and series writers of a campaign's tables in `out`.
+pub(crate) fn writers(
+    p: &Prepared,
+    out: &Path,
+) -> Result<(RunsWriter, SeriesWriter), CampaignError> {
+    let designs: Vec<String> = p.designs.iter().map(|d| d.name.clone()).collect();
+    let dispersions: Vec<(String, String)> = p
+        .campaign
+        .dispersions
+        .iter()
+        .map(|d| (d.name.clone(), d.path.clone()))
+        .collect();
+    let requirement_names: Vec<String> = p
+        .campaign
+        .requirements
+        .iter()
+        .map(|r| r.name().to_owned())
+        .collect();
+    let runs = RunsWriter::create(
+        out,
+        &p.campaign.name,
+        &designs,
+        &dispersions,
+        &p.metrics,
+        &requirement_names,
+    )?;
+    let series = SeriesWriter::create(out, &p.campaign.name, &designs)?;
+    Ok((runs, series))
+}
+
+/// Writes a chunk's rows and their coarse series (each `(run, design, rows)`), in order.
+pub(crate) fn write_chunk(
+    runs: &mut RunsWriter,
+    series: &mut SeriesWriter,
+    rows: &[RunRow],
+    chunk_series: &[(u64, usize, Vec<SeriesRow>)],
+) -> Result<(), CampaignError> {
+    runs.write(rows)?;
+    let refs: Vec<(u64, usize, &[SeriesRow])> = chunk_series
+        .iter()
+        .map(|(r, d, s)| (*r, *d, s.as_slice()))
+        .collect();
+    series.write(&refs)
+}
+
+/// Runs the first `options.runs` runs (or all) of the campaign into `out`: `runs.csv`,
+/// `runs.parquet`, `series.parquet`, `trajectories/` and `manifest.json`, each renamed into
+/// place when complete. With `options.shard` = shard *i* of *N*, only that shard's runs
+/// ([`Shard::runs`]) into `out/shard-i/`, which is written as `out/.shard-i.partial/` and
+/// renamed into place when its manifest is written, so a killed task leaves no folder that
+/// looks like a shard. `progress` is shown after each chunk; `stop` is asked between chunks
+/// and ends the campaign early with the runs done so far written (`complete: false`).
+pub fn run_campaign(
+    p: &Prepared,
+    campaign_file: &str,
+    out: &Path,
+    options: Options,
+    progress: &mut dyn FnMut(Progress),
+    stop: &dyn Fn() -> bool,
+) -> Result<Outcome, CampaignError> {
+    let planned = u64::from(p.campaign.runs.get());
+    let total = options.runs.unwrap_or(planned);
+    if total == 0 {
+        return Err(SelectionError::NoRuns.into());
+    }
+    if total > planned && p.campaign.sampling == crate::Sampling::LatinHypercube {
+        return Err(SelectionError::BeyondStrata {
+            runs: total,
+            planned,
+        }
+        .into());
+    }
+    match options.shard {
+        None => run_ranges(
+            p,
+            campaign_file,
+            out,
+            &[[0, total]],
+            None,
+            options.jobs,
+            progress,
+            stop,
+        ),
+        Some(s) => {
+            let range = s.runs(total)?;
+            let entry = ShardEntry {
+                label: s.to_string(),
+                runs: vec![[range.start, range.end]],
+                of_runs: total,
+            };
+            shard::run_into_folder(out, &s.folder(), |dir| {
+                run_ranges(
+                    p,
+                    campaign_file,
+                    dir,
+                    &entry.runs.clone(),
+                    Some(entry),
+                    options.jobs,
+                    progress,
+                    stop,
+                )
+            })
+        }
+    }
+}
+
+/// Runs the runs of `ranges` into `out` (see [`run_campaign`]).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_ranges(
+    p: &Prepared,
+    campaign_file: &str,
+    out: &Path,
+    ranges: &[[u64; 2]],
+    shard: Option<ShardEntry>,
+    jobs: usize,
+    progress: &mut dyn FnMut(Progress),
+    stop: &dyn Fn() -> bool,
+) -> Result<Outcome, CampaignError> {
+    let total: u64 = ranges.iter().map(|[a, b]| b - a).sum();
+    if jobs > MAX_JOBS {
+        return Err(SelectionError::TooManyJobs { jobs }.into());
+    }
+    fresh_results_folder(out)?;
+    let (mut runs, mut series) = writers(p, out)?;
+    let threads = usize::try_from(total).map_or(jobs, |t| jobs.min(t.max(1)));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|error| CampaignError::Threads { jobs, error })?;
+    let mut books = Books::new(p);
+    let mut done = 0;
+    let mut complete = true;
+    for chunk in chunks(ranges) {
+        if stop() {
+            complete = false;
+            break;
+        }
+        let results: Vec<Result<Vec<RunOutput>, CampaignError>> = pool.install(|| {
+            chunk
+                .par_iter()
+                .map(|&run| {
+                    let values = p.values(run);
+                    (0..p.designs.len())
+                        .map(|d| run_one(p, run, d, &values, None))
+                        .collect()
+                })
+                .collect()
+        });
+        let mut rows = Vec::new();
+        let mut chunk_series = Vec::new();
+        for r in results {
+            for (row, s) in r? {
+                books.add(p, &row);
+                chunk_series.push((row.run, row.design, s));
+                rows.push(row);
+            }
+        }
+        write_chunk(&mut runs, &mut series, &rows, &chunk_series)?;
+        done += chunk.len() as u64;
+        progress(Progress {
+            done,
+            total,
+            failed: books.failed,
+        });
+    }
+    runs.finish()?;
+    series.finish()?;
+    let retained = keep_trajectories(p, out, &books, &|_| None)?;
+    let mut manifest = manifest(p, campaign_file, done, complete, retained, books.tallies);
+    manifest.shard = shard;
+    write_manifest(out, &manifest)?;
+    Ok(Outcome {
+        manifest,
+        dir: out.to_path_buf(),
+    })
+}
