@@ -18,6 +18,10 @@
 //! controller crates depend only on this crate, so they can be lifted onto any plant written in
 //! the cascade form (a quadrotor, a spacecraft, a double integrator).
 //!
+//! Cargo feature `serde` (off by default; the block crates' `serde` features turn it on):
+//! [`de`], the `deserialize_with` helpers that refuse a gain out of its range as it is read, so
+//! that the gain types of every block crate say the same of a bad value, at the value.
+//!
 //! Key design decision: observers and controllers are *sampled blocks*. Each one holds its
 //! parameters; its evolving state is a separate value the caller owns and passes in
 //! (`&mut Self::State`). The simulator calls them once per sample, holds their outputs
@@ -99,6 +103,8 @@ use nalgebra::{Matrix3, Vector3};
 struct ReadmeDoctests;
 
 pub mod audit;
+#[cfg(feature = "serde")]
+pub mod de;
 pub mod fmt;
 mod fractional;
 pub mod integrate;

@@ -22,7 +22,7 @@ pub fn audit(s: &Scenario) -> Vec<Audit> {
     // A designed SMC that cannot be built has no gains to audit; `build` reports why.
     let smc = match &s.controller {
         ControllerSpec::ConventionalSmc { outer, inner } => {
-            Some((outer.gains(), inner.gains(), b.d_omega_radps.get()))
+            Some((*outer, *inner, b.d_omega_radps.get()))
         }
         ControllerSpec::DesignedSmc { .. } => s.designed_smc("scenario").ok(),
         _ => None,
@@ -45,28 +45,24 @@ pub fn audit(s: &Scenario) -> Vec<Audit> {
     {
         out.push(audit_theorem2(
             LoopKind::Outer,
-            &outer_reaching.gains(),
+            outer_reaching,
             b.b_omega.get(),
         ));
         if let FilterSpec::IntegralSliding { stage1, stage2, .. } = &s.filter {
             out.push(audit_theorem3(
                 "1",
-                &stage1.gains(),
+                stage1,
                 b.rate_command_rate_radps2.get(),
                 b.filter_error_radps.get(),
             ));
             out.push(audit_theorem3(
                 "2",
-                &stage2.gains(),
+                stage2,
                 b.psi_rate_radps2.get(),
                 b.filter_error_radps.get(),
             ));
         }
-        out.push(audit_theorem2(
-            LoopKind::Inner,
-            &inner_reaching.gains(),
-            b.b_w.get(),
-        ));
+        out.push(audit_theorem2(LoopKind::Inner, inner_reaching, b.b_w.get()));
     }
     out
 }

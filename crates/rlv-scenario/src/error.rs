@@ -1,10 +1,17 @@
 //! Why a scenario could not be read or built.
 
+use rlv_aero::ron_text::{ParseError, RonError};
+
+use crate::problem::{DomainProblem, InvalidScenario};
+
 /// Why a scenario could not be read or built. Every variant names the file.
 ///
 /// A variant with a cause does not repeat it in its message: the cause is its
 /// [`source`](std::error::Error::source), for the caller to print after it (as `anyhow`'s
-/// `{:#}` does: `paper.ron: field `vehicle`: cannot load the vehicle: v.ron:3:5: …`).
+/// `{:#}` does: `paper.ron: field `vehicle`: cannot load the vehicle: v.ron:3:5: …`). The
+/// problem of [`Invalid`](Self::Invalid) or [`Domain`](Self::Domain) is not a cause but what
+/// the message says: it is printed in it (with any refusal of another crate it holds, such as a
+/// device's), and the variant has no source.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ScenarioError {
@@ -32,42 +39,28 @@ pub enum ScenarioError {
         source: rlv_files::FileError,
     },
     /// Not valid for the schema: RON syntax, an unknown or missing field, a wrong type, or a
-    /// value out of its range (with the loop or stage it belongs to).
-    #[error("{file}:{line}:{column}: {}{message}", field_prefix(.field))]
-    Parse {
-        /// File.
-        file: String,
-        /// Line (1-based) of the offending value.
-        line: usize,
-        /// Column (1-based) of the offending value.
-        column: usize,
-        /// Path of the field in the schema (`observer.Ftsmdo.attitude.k1`), when the error
-        /// is inside one.
-        field: Option<String>,
-        /// What is wrong and what it must be.
-        message: String,
-    },
+    /// value out of its range (with the loop or stage it belongs to). The error names the
+    /// file, the line and column of the offending value, the field's path in the schema
+    /// (`observer.Ftsmdo.attitude.k1`) when it is inside one, and what to write.
+    #[error(transparent)]
+    Parse(#[from] ParseError),
     /// Values that are each in range do not fit together (e.g. a sample time longer than the
-    /// run).
-    #[error("{file}: field `{field}`: {problem}")]
+    /// run): the problem says which values, its [`field`](InvalidScenario::field) where.
+    #[error("{file}: field `{}`: {problem}", .problem.field())]
     Invalid {
         /// File.
         file: String,
-        /// Field.
-        field: &'static str,
         /// What is wrong and what to do.
-        problem: String,
+        problem: InvalidScenario,
     },
     /// The initial state, the commands or the deflection limits leave the grid of an
     /// aerodynamic table and the scenario's `domain` policy is `Refuse`.
-    #[error("{file}: field `{field}`: {problem}")]
+    #[error("{file}: field `{}`: {problem}", .problem.field())]
     Domain {
         /// File.
         file: String,
-        /// Field.
-        field: &'static str,
         /// What is off which grid, and what to do.
-        problem: String,
+        problem: DomainProblem,
     },
     /// The vehicle file cannot be loaded.
     #[error("{file}: field `vehicle`: cannot load the vehicle")]
@@ -127,13 +120,6 @@ pub enum ScenarioError {
     },
 }
 
-/// "field `path`: " when the error is inside a field.
-fn field_prefix(field: &Option<String>) -> String {
-    field
-        .as_ref()
-        .map_or(String::new(), |f| format!("field `{f}`: "))
-}
-
 /// "cannot read the scenario", or "field `vehicle`: cannot read PATH".
 fn input_context(field: &Option<&'static str>, path: &str) -> String {
     match field {
@@ -144,13 +130,26 @@ fn input_context(field: &Option<&'static str>, path: &str) -> String {
 
 impl ScenarioError {
     /// A parse error of `file`, where the reader located it.
-    pub(super) fn parse(file: &str, e: rlv_aero::ron_text::RonError) -> Self {
-        ScenarioError::Parse {
-            file: file.to_owned(),
-            line: e.line,
-            column: e.column,
-            field: e.field,
-            message: e.message,
+    pub(super) fn parse(file: &str, e: RonError) -> Self {
+        ScenarioError::Parse(e.in_file(file))
+    }
+
+    /// The field of the scenario the error is in, when it names one (the path in the schema for
+    /// a parse error inside a field; the field of an invalid combination or of a value off the
+    /// grid; the vehicle or aero field of an input error).
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            ScenarioError::Parse(e) => e.field(),
+            ScenarioError::Invalid { problem, .. } => Some(problem.field()),
+            ScenarioError::Domain { problem, .. } => Some(problem.field()),
+            ScenarioError::Input { field, .. } => *field,
+            ScenarioError::Vehicle { .. } => Some("vehicle"),
+            ScenarioError::Aero { .. } => Some("aero"),
+            ScenarioError::Initial { .. } => Some("initial"),
+            ScenarioError::Observer { .. } => Some("observer"),
+            ScenarioError::Filter { .. } => Some("filter"),
+            ScenarioError::Controller { .. } => Some("controller"),
+            ScenarioError::Io { .. } | ScenarioError::Plant { .. } => None,
         }
     }
 }

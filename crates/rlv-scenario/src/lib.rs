@@ -10,14 +10,20 @@
 //!   a type that states its range ([`Seconds`], [`Count`], [`Positive`], [`SurfaceLimitDeg`],
 //!   …), so the parser refuses a value out of range at its own line and column; a value that
 //!   belongs to one loop of the observer or controller, or one stage of the filter, says which
-//!   ([`Loop`]).
+//!   ([`Loop`]). The loops and stages are the block crates' own configuration types
+//!   ([`sm_observers::FtsmdoLoopConfig`], [`sm_filters::StageGains`],
+//!   [`st_control::SurfaceGains`], …), which check each number as it is read and state the
+//!   conditions between their values (p > q, m > n); the scenario runs those conditions as
+//!   each loop is read.
 //! - [`build`](Scenario::build): the checks between fields and the runtime objects
 //!   ([`Built`]), through the checked constructors of the crates that own them. Angles are
 //!   converted to radians there, once.
 //! - [`SineCommands`]: the attitude commands at run time.
 //!
 //! Errors ([`ScenarioError`]) name the file, the line and column when the value is in the
-//! file, the field's path in the schema, and what the value must be.
+//! file, the field's path in the schema, and what the value must be; values that do not fit
+//! together are typed problems ([`InvalidScenario`], [`DomainProblem`]) with the values, the
+//! field and the fix.
 
 use std::path::Path;
 
@@ -31,6 +37,7 @@ pub mod domain;
 mod error;
 pub mod limits;
 mod overrides;
+mod problem;
 mod schema;
 mod simulation;
 mod values;
@@ -38,13 +45,16 @@ mod values;
 pub use build::Built;
 pub use commands::SineCommands;
 pub use error::ScenarioError;
-pub use overrides::{FieldPath, OverrideError};
+pub use overrides::{FieldPath, OverrideError, PathProblem, SerializeProblem};
+pub use problem::{
+    CommandedAngle, DomainProblem, InvalidScenario, PerturbationScale, ScenarioDevice,
+    SubstepCount, WrappedAngle,
+};
 pub use schema::{
     ActuationSpec, ActuatorDynamicsSpec, AeroSource, AtmosphereSpec, AttitudeSensorSpec,
     BoundsSpec, CommandSpec, ControllerSpec, DevicesSpec, DisturbanceSpec, FilterSchemeSpec,
-    FilterSpec, FtsmdoLoopSpec, Initial, MetricsSpec, NdiLoopSpec, ObserverSpec, RateSensorSpec,
-    ReachingSpec, Scenario, SmcDesignLoopSpec, SmcLoopSpec, SoundSpec, StageSpec,
-    SurfaceActuatorSpec, SurfaceLimit, SurfaceSpec, VehicleSource,
+    FilterSpec, FtsmdoLoopSpec, Initial, MetricsSpec, ObserverSpec, RateSensorSpec, Scenario,
+    SoundSpec, SurfaceActuatorSpec, SurfaceLimit, VehicleSource,
 };
 pub use simulation::{OwnedSimulation, ScenarioSimulation};
 pub use values::{

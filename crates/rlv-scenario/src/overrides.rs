@@ -24,212 +24,17 @@
 //!
 //! Only numbers are overridden; a name, a text, a flag or a unit variant at a path is refused.
 
-use std::fmt;
-use std::str::FromStr;
-
-use serde::de::{self, IntoDeserializer};
-use serde::{Deserialize, Serialize};
+use serde::de;
+use serde::Serialize;
 
 use crate::schema::{DevicesSpec, Scenario};
 
-/// A path to a field of a [`Scenario`]: field names separated by dots, each followed by any
-/// number of array indices in brackets (`disturbances.aero_scale[2]`).
-///
-/// Names are made of `A–Z`, `a–z`, `0–9` and `_`; indices are whole numbers. Parsed with
-/// [`FromStr`]; [`Display`](fmt::Display) gives back the canonical text (indices without
-/// leading zeros). Read and written as that text by serde.
-#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(try_from = "String", into = "String")]
-pub struct FieldPath {
-    segments: Vec<Segment>,
-}
+mod node;
+mod path;
 
-/// One step of a [`FieldPath`].
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-enum Segment {
-    /// A field, or an enum variant's name.
-    Field(String),
-    /// An element of an array.
-    Index(usize),
-}
-
-/// The units the schema's field names end with (every field that has a unit carries it in its
-/// name: `*_deg`, `*_s`, `*_mps`, …), longest first, as the tables' metadata write them.
-const UNIT_SUFFIXES: [(&str, &str); 15] = [
-    ("_degps_per_rthz", "deg/s/sqrt(Hz)"),
-    ("_deg_per_rthz", "deg/sqrt(Hz)"),
-    ("_degps", "deg/s"),
-    ("_deg", "deg"),
-    ("_radps2", "rad/s^2"),
-    ("_radps", "rad/s"),
-    ("_kgpm3", "kg/m^3"),
-    ("_nmps", "N m/s"),
-    ("_nm", "N m"),
-    ("_ftlbf", "ft lbf"),
-    ("_hz", "Hz"),
-    ("_mps", "m/s"),
-    ("_m", "m"),
-    ("_s", "s"),
-    ("_samples", "samples"),
-];
-
-impl FieldPath {
-    /// The unit of the field the path names, as its name states it (the schema's convention:
-    /// `initial.alpha_deg` is in degrees, `devices.moment_lag_s` in seconds); `None` for a
-    /// dimensionless field (a scale, a gain, a seed, a count).
-    pub fn unit(&self) -> Option<&'static str> {
-        let last = self.segments.iter().rev().find_map(|s| match s {
-            Segment::Field(name) => Some(name.as_str()),
-            Segment::Index(_) => None,
-        })?;
-        UNIT_SUFFIXES
-            .iter()
-            .find(|(suffix, _)| last.ends_with(suffix))
-            .map(|(_, unit)| *unit)
-    }
-
-    /// The canonical text of the first `n` segments; "the scenario" for none.
-    fn prefix(&self, n: usize) -> String {
-        if n == 0 {
-            return "the scenario".to_owned();
-        }
-        let mut out = String::new();
-        for (i, s) in self.segments.iter().take(n).enumerate() {
-            push_segment(&mut out, i == 0, s);
-        }
-        format!("`{out}`")
-    }
-}
-
-/// Appends a segment in the canonical form (`.name`, `[i]`).
-fn push_segment(out: &mut String, first: bool, s: &Segment) {
-    match s {
-        Segment::Field(name) if first => out.push_str(name),
-        Segment::Field(name) => {
-            out.push('.');
-            out.push_str(name);
-        }
-        Segment::Index(i) => {
-            out.push('[');
-            out.push_str(&i.to_string());
-            out.push(']');
-        }
-    }
-}
-
-impl fmt::Display for FieldPath {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let mut out = String::new();
-        for (i, s) in self.segments.iter().enumerate() {
-            push_segment(&mut out, i == 0, s);
-        }
-        f.write_str(&out)
-    }
-}
-
-impl FromStr for FieldPath {
-    type Err = OverrideError;
-
-    fn from_str(text: &str) -> Result<Self, OverrideError> {
-        parse(text)
-            .map(|segments| FieldPath { segments })
-            .map_err(|(at, problem)| OverrideError::BadPath {
-                text: text.to_owned(),
-                at: at + 1,
-                problem,
-            })
-    }
-}
-
-impl TryFrom<String> for FieldPath {
-    type Error = OverrideError;
-    fn try_from(text: String) -> Result<Self, OverrideError> {
-        text.parse()
-    }
-}
-
-impl From<FieldPath> for String {
-    fn from(p: FieldPath) -> String {
-        p.to_string()
-    }
-}
-
-fn is_name_char(c: char) -> bool {
-    c.is_ascii_alphanumeric() || c == '_'
-}
-
-/// The segments of `text`, or the 0-based character where it goes wrong and what to write.
-fn parse(text: &str) -> Result<Vec<Segment>, (usize, String)> {
-    let chars: Vec<char> = text.chars().collect();
-    let mut segments = Vec::new();
-    let mut i = 0;
-    loop {
-        let start = i;
-        while chars.get(i).is_some_and(|c| is_name_char(*c)) {
-            i += 1;
-        }
-        if i == start {
-            return Err((i, expected_name(chars.get(i).copied(), i == 0)));
-        }
-        segments.push(Segment::Field(chars[start..i].iter().collect()));
-        while chars.get(i) == Some(&'[') {
-            let (index, next) = parse_index(&chars, i + 1)?;
-            segments.push(Segment::Index(index));
-            i = next;
-        }
-        match chars.get(i) {
-            None => return Ok(segments),
-            Some('.') => i += 1,
-            Some(c) => {
-                return Err((
-                    i,
-                    format!("`{c}` cannot follow a name or an index: write `.` before the next name, or `[i]` for an index"),
-                ))
-            }
-        }
-    }
-}
-
-/// What is wrong where a field name was expected.
-fn expected_name(found: Option<char>, at_start: bool) -> String {
-    match found {
-        None if at_start => {
-            "the path is empty: write field names separated by dots, e.g. `initial.beta_deg`"
-                .to_owned()
-        }
-        None | Some('.') => {
-            "empty field name: write one name between dots, e.g. `initial.beta_deg`".to_owned()
-        }
-        Some('[') => "an index must follow a field name, e.g. `aero_scale[2]`".to_owned(),
-        Some(c) => format!(
-            "`{c}` is not allowed in a field name: names are letters A–Z and a–z, digits and `_`"
-        ),
-    }
-}
-
-/// The index whose digits start at `start` (after `[`), and the position after its `]`.
-fn parse_index(chars: &[char], start: usize) -> Result<(usize, usize), (usize, String)> {
-    let mut i = start;
-    while chars.get(i).is_some_and(char::is_ascii_digit) {
-        i += 1;
-    }
-    let digits: String = chars[start..i].iter().collect();
-    if digits.is_empty() || chars.get(i) != Some(&']') {
-        let problem = match chars.get(i) {
-            None if !digits.is_empty() => "missing `]` after the index".to_owned(),
-            Some(c) if !digits.is_empty() => format!("`{c}` in an index: close it with `]`"),
-            _ => "an index is a whole number ≥ 0 in brackets, e.g. `[2]`".to_owned(),
-        };
-        return Err((i, problem));
-    }
-    let index = digits.parse::<usize>().map_err(|_| {
-        (
-            start,
-            format!("index {digits} is too large (at most {})", usize::MAX),
-        )
-    })?;
-    Ok((index, i + 1))
-}
+use node::Node;
+use path::{push_segment, Segment};
+pub use path::{FieldPath, PathProblem};
 
 /// Why a field could not be read or overridden. Each variant names the path as its canonical
 /// text and says what to do.
@@ -243,8 +48,8 @@ pub enum OverrideError {
         text: String,
         /// Where it goes wrong (1-based character).
         at: usize,
-        /// What is wrong and what to write.
-        problem: String,
+        /// What is wrong there and what to write.
+        problem: PathProblem,
     },
     /// A name that is not a field where it is used.
     #[error("`{path}`: {at} has no field `{field}`; its fields are: {}", .fields.join(", "))]
@@ -330,16 +135,33 @@ pub enum OverrideError {
         path: String,
         /// Where the schema refused it (with the enum variants, as in [`super::ScenarioError`]).
         field: String,
-        /// The type's message (e.g. a [`super::ValueError`]).
+        /// The refusal in the schema's own words, as text: the deserializer hands every
+        /// refusal over as its message (a [`super::ValueError`], a loop's check such as
+        /// [`st_control::ControlError::SurfaceExponents`], an unknown variant), the same words
+        /// a file with the value gets.
         message: String,
     },
     /// The scenario cannot be serialized (only a scenario holding values its types would not
     /// have accepted gets here).
-    #[error("the scenario cannot be serialized to apply overrides: {message}")]
+    #[error("the scenario cannot be serialized to apply overrides: {problem}")]
     Unrepresentable {
-        /// The serializer's message.
-        message: String,
+        /// What went wrong.
+        problem: SerializeProblem,
     },
+}
+
+/// Why a scenario could not be serialized to apply overrides (see
+/// [`OverrideError::Unrepresentable`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SerializeProblem {
+    /// The serializer refused a value: its own message, as text (`serde_json`'s error, which
+    /// cannot be cloned or compared, explains itself in words).
+    #[error("{0}")]
+    Serializer(String),
+    /// An enum of the serialized form has no variant.
+    #[error("an enum layer without a variant")]
+    EnumWithoutVariant,
 }
 
 impl Scenario {
@@ -540,7 +362,7 @@ impl<'p> Walk<'p> {
                     match fields.first_mut() {
                         Some((_, inner)) => self.down(inner, i + usize::from(named)),
                         None => Err(OverrideError::Unrepresentable {
-                            message: "an enum layer without a variant".to_owned(),
+                            problem: SerializeProblem::EnumWithoutVariant,
                         }),
                     }
                 }
@@ -675,215 +497,13 @@ fn to_node<T: Serialize>(value: &T) -> Result<Node, OverrideError> {
     serde_json::to_value(value)
         .map(Node::from)
         .map_err(|e| OverrideError::Unrepresentable {
-            message: e.to_string(),
+            problem: SerializeProblem::Serializer(e.to_string()),
         })
-}
-
-/// A serialized value: JSON's data model, with numbers that may be NaN or infinite.
-#[derive(Debug, Clone, PartialEq)]
-enum Node {
-    Null,
-    Bool(bool),
-    U64(u64),
-    I64(i64),
-    F64(f64),
-    Str(String),
-    Seq(Vec<Node>),
-    /// Fields in the serializer's order; an enum variant is a map of one entry.
-    Map(Vec<(String, Node)>),
-}
-
-impl From<serde_json::Value> for Node {
-    fn from(v: serde_json::Value) -> Self {
-        use serde_json::Value;
-        match v {
-            Value::Null => Node::Null,
-            Value::Bool(b) => Node::Bool(b),
-            Value::Number(n) => match (n.as_u64(), n.as_i64()) {
-                (Some(u), _) => Node::U64(u),
-                (None, Some(i)) => Node::I64(i),
-                (None, None) => Node::F64(n.as_f64().unwrap_or(f64::NAN)),
-            },
-            Value::String(s) => Node::Str(s),
-            Value::Array(items) => Node::Seq(items.into_iter().map(Node::from).collect()),
-            Value::Object(map) => Node::Map(map.into_iter().map(|(k, v)| (k, v.into())).collect()),
-        }
-    }
-}
-
-type DeError = de::value::Error;
-
-impl<'de> IntoDeserializer<'de, DeError> for Node {
-    type Deserializer = Node;
-    fn into_deserializer(self) -> Node {
-        self
-    }
-}
-
-/// Reads a node as `serde_json::Value` would be read: an enum from a name (unit variant) or
-/// a map of one entry, an option from `null` or the value.
-impl<'de> de::Deserializer<'de> for Node {
-    type Error = DeError;
-
-    fn deserialize_any<V: de::Visitor<'de>>(self, visitor: V) -> Result<V::Value, DeError> {
-        match self {
-            Node::Null => visitor.visit_unit(),
-            Node::Bool(b) => visitor.visit_bool(b),
-            Node::U64(n) => visitor.visit_u64(n),
-            Node::I64(n) => visitor.visit_i64(n),
-            Node::F64(x) => visitor.visit_f64(x),
-            Node::Str(s) => visitor.visit_string(s),
-            Node::Seq(items) => {
-                let mut seq = de::value::SeqDeserializer::new(items.into_iter());
-                let value = visitor.visit_seq(&mut seq)?;
-                seq.end()?;
-                Ok(value)
-            }
-            Node::Map(fields) => {
-                let mut map = de::value::MapDeserializer::new(fields.into_iter());
-                let value = visitor.visit_map(&mut map)?;
-                map.end()?;
-                Ok(value)
-            }
-        }
-    }
-
-    fn deserialize_option<V: de::Visitor<'de>>(self, visitor: V) -> Result<V::Value, DeError> {
-        match self {
-            Node::Null => visitor.visit_none(),
-            some => visitor.visit_some(some),
-        }
-    }
-
-    fn deserialize_newtype_struct<V: de::Visitor<'de>>(
-        self,
-        _name: &'static str,
-        visitor: V,
-    ) -> Result<V::Value, DeError> {
-        visitor.visit_newtype_struct(self)
-    }
-
-    fn deserialize_enum<V: de::Visitor<'de>>(
-        self,
-        _name: &'static str,
-        _variants: &'static [&'static str],
-        visitor: V,
-    ) -> Result<V::Value, DeError> {
-        match self {
-            Node::Str(s) => visitor.visit_enum(IntoDeserializer::<DeError>::into_deserializer(s)),
-            Node::Map(fields) if fields.len() == 1 => match fields.into_iter().next() {
-                Some((variant, value)) => visitor.visit_enum(Variant { variant, value }),
-                None => Err(de::Error::custom("an enum needs a variant")),
-            },
-            other => Err(de::Error::custom(format_args!(
-                "expected an enum variant, found {}",
-                describe(&other)
-            ))),
-        }
-    }
-
-    serde::forward_to_deserialize_any! {
-        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
-        unit unit_struct seq tuple tuple_struct map struct identifier ignored_any
-    }
-}
-
-/// An enum variant and its content.
-struct Variant {
-    variant: String,
-    value: Node,
-}
-
-impl<'de> de::EnumAccess<'de> for Variant {
-    type Error = DeError;
-    type Variant = Node;
-
-    fn variant_seed<S: de::DeserializeSeed<'de>>(
-        self,
-        seed: S,
-    ) -> Result<(S::Value, Node), DeError> {
-        let name =
-            seed.deserialize(IntoDeserializer::<DeError>::into_deserializer(self.variant))?;
-        Ok((name, self.value))
-    }
-}
-
-impl<'de> de::VariantAccess<'de> for Node {
-    type Error = DeError;
-
-    fn unit_variant(self) -> Result<(), DeError> {
-        <()>::deserialize(self)
-    }
-
-    fn newtype_variant_seed<S: de::DeserializeSeed<'de>>(
-        self,
-        seed: S,
-    ) -> Result<S::Value, DeError> {
-        seed.deserialize(self)
-    }
-
-    fn tuple_variant<V: de::Visitor<'de>>(
-        self,
-        _len: usize,
-        visitor: V,
-    ) -> Result<V::Value, DeError> {
-        de::Deserializer::deserialize_any(self, visitor)
-    }
-
-    fn struct_variant<V: de::Visitor<'de>>(
-        self,
-        _fields: &'static [&'static str],
-        visitor: V,
-    ) -> Result<V::Value, DeError> {
-        de::Deserializer::deserialize_any(self, visitor)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Canonical text: leading zeros of an index dropped, everything else as written.
-    #[test]
-    fn paths_print_back_canonically() {
-        for (text, canonical) in [
-            ("initial.beta_deg", "initial.beta_deg"),
-            ("disturbances.aero_scale[02]", "disturbances.aero_scale[2]"),
-            ("a[1][0].b_2", "a[1][0].b_2"),
-        ] {
-            let p: FieldPath = text.parse().unwrap();
-            assert_eq!(p.to_string(), canonical);
-            assert_eq!(canonical.parse::<FieldPath>().unwrap(), p);
-        }
-    }
-
-    /// Each malformed path is refused at the character where it goes wrong.
-    #[test]
-    fn malformed_paths_name_the_character() {
-        for (text, at, fragment) in [
-            ("", 1, "the path is empty"),
-            ("a..b", 3, "empty field name"),
-            (".a", 1, "empty field name"),
-            ("a.", 3, "empty field name"),
-            ("a[]", 3, "whole number ≥ 0 in brackets"),
-            ("a[-1]", 3, "whole number ≥ 0 in brackets"),
-            ("a[1", 4, "missing `]`"),
-            ("a[1x]", 4, "`x` in an index"),
-            ("a[99999999999999999999999]", 3, "too large"),
-            ("[0]", 1, "must follow a field name"),
-            ("a b", 2, "cannot follow a name"),
-            ("β", 1, "not allowed in a field name"),
-            ("a]", 2, "cannot follow a name"),
-        ] {
-            match text.parse::<FieldPath>() {
-                Err(OverrideError::BadPath { at: a, problem, .. }) => {
-                    assert_eq!(a, at, "{text:?}: {problem}");
-                    assert!(problem.contains(fragment), "{text:?}: {problem}");
-                }
-                other => panic!("{text:?} gave {other:?}"),
-            }
-        }
-    }
 
     /// `under` is a prefix at a segment boundary, not of a name.
     #[test]

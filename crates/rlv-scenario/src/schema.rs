@@ -1,17 +1,27 @@
 //! The scenario file's schema: what a RON scenario may say, with every number typed by what it
-//! is ([`super::values`]), so that a value out of range is refused where it is written.
+//! is ([`super::values`]), so that a value out of range is refused where it is written. The
+//! observer's, the filter's and the controller's loops are the block crates' own types, which
+//! check their numbers as they are read in the same words (`blocks`); the devices are in
+//! `devices`.
 //!
 //! Every field that has a unit carries it in its name (`*_deg`, `*_m`, `*_s`, `*_mps`, …);
 //! unknown fields are errors. Nothing here is converted: degrees stay degrees until
 //! [`Scenario::build`](super::Scenario::build).
 
 use serde::{Deserialize, Serialize};
-use sm_observers::Discretization;
-use st_control::{AlgebraicLoop, FilterStart, SurfaceDerivative};
 
+use crate::problem::InvalidScenario;
 use crate::values::{
-    loops, AltitudeM, AttackDeg, Count, DelaySamples, Finite, LoopCheck, NonNegative,
-    NonSingularDeg, Positive, Seconds, SpeedMps, SurfaceLimitDeg,
+    AltitudeM, AttackDeg, Count, Finite, NonNegative, NonSingularDeg, Positive, Seconds, SpeedMps,
+    SurfaceLimitDeg,
+};
+
+mod blocks;
+mod devices;
+
+pub use blocks::{ControllerSpec, FilterSchemeSpec, FilterSpec, FtsmdoLoopSpec, ObserverSpec};
+pub use devices::{
+    ActuatorDynamicsSpec, AttitudeSensorSpec, DevicesSpec, RateSensorSpec, SurfaceActuatorSpec,
 };
 
 /// A scenario file.
@@ -235,112 +245,6 @@ impl ActuationSpec {
     }
 }
 
-/// The devices of the loop ([`cascade_sim::Devices`], [`rlv_dynamics::actuators`]); each
-/// field is optional and the default is the paper's ideal loop.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DevicesSpec {
-    /// Seed of the sensor noise (each channel draws from its own stream of it).
-    pub seed: u64,
-    /// The sensor of Ω = [α, β, μ].
-    pub attitude_sensor: AttitudeSensorSpec,
-    /// The sensor of w = [p, q, r].
-    pub rate_sensor: RateSensorSpec,
-    /// Samples between a control output and its application (1: the input computed at a
-    /// sample acts at the next).
-    pub computation_delay_samples: DelaySamples,
-    /// Dynamics and rate limits of the three surfaces' actuators (their position limits are
-    /// the allocation's); `None`: the surfaces take their allocated deflections at once.
-    pub surface_actuators: Option<SurfaceActuatorSpec>,
-    /// Time constant of a first-order lag of the applied moment, s (paper actuation only).
-    pub moment_lag_s: Option<Seconds>,
-}
-
-impl DevicesSpec {
-    /// Whether the loop is the paper's: exact sensors, no delay, no actuator dynamics.
-    pub fn is_ideal(&self) -> bool {
-        *self == Self::default()
-    }
-}
-
-/// The sensor of the attitude angles: per channel [α, β, μ].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct AttitudeSensorSpec {
-    /// White-noise density, deg/√Hz (the per-sample standard deviation is this over √h).
-    pub noise_deg_per_rthz: [NonNegative; 3],
-    /// Constant bias, deg.
-    pub bias_deg: [Finite; 3],
-    /// Quantum, deg (0: none).
-    pub quantum_deg: [NonNegative; 3],
-    /// Delay, samples.
-    pub delay_samples: DelaySamples,
-}
-
-/// The sensor of the body rates: per channel [p, q, r].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RateSensorSpec {
-    /// White-noise density, deg/s/√Hz (a gyro's angle random walk: ARW in °/√h ÷ 60).
-    pub noise_degps_per_rthz: [NonNegative; 3],
-    /// Constant bias, deg/s.
-    pub bias_degps: [Finite; 3],
-    /// Quantum, deg/s (0: none).
-    pub quantum_degps: [NonNegative; 3],
-    /// Delay, samples.
-    pub delay_samples: DelaySamples,
-}
-
-/// The surface actuators' dynamics (the same for the three surfaces).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SurfaceActuatorSpec {
-    /// The linear dynamics.
-    pub dynamics: ActuatorDynamicsSpec,
-    /// Rate limit, deg/s.
-    pub rate_limit_degps: Positive,
-}
-
-/// Linear dynamics of an actuator ([`cascade_devices::actuator::Dynamics`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum ActuatorDynamicsSpec {
-    /// The position is the command (with the rate limit, a pure rate limiter).
-    Ideal,
-    /// ẋ = ω (c − x).
-    FirstOrder {
-        /// ω, rad/s.
-        bandwidth_radps: Positive,
-    },
-    /// ẍ = ω² (c − x) − 2ζω ẋ.
-    SecondOrder {
-        /// ω, rad/s.
-        natural_radps: Positive,
-        /// ζ.
-        damping: Positive,
-    },
-}
-
-impl ActuatorDynamicsSpec {
-    /// The dynamics for `cascade-devices`.
-    pub fn dynamics(&self) -> cascade_devices::actuator::Dynamics {
-        use cascade_devices::actuator::Dynamics;
-        match *self {
-            ActuatorDynamicsSpec::Ideal => Dynamics::Ideal,
-            ActuatorDynamicsSpec::FirstOrder { bandwidth_radps } => Dynamics::FirstOrder {
-                bandwidth_radps: bandwidth_radps.get(),
-            },
-            ActuatorDynamicsSpec::SecondOrder {
-                natural_radps,
-                damping,
-            } => Dynamics::SecondOrder {
-                natural_radps: natural_radps.get(),
-                damping: damping.get(),
-            },
-        }
-    }
-}
-
 /// True-plant disturbances and uncertainties.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -381,362 +285,6 @@ fn unit3() -> [Positive; 3] {
 }
 fn unit6() -> [Positive; 6] {
     [Positive::ONE; 6]
-}
-
-/// One loop of the FTSMDO, Eqs. (27)–(31): α ≥ 0, k₁, k₂ > 0 and p > q > 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FtsmdoLoopSpec {
-    /// Switching gain α ≥ 0 (condition (29): α ≥ d̄).
-    pub alpha: NonNegative,
-    /// k₁ > 0, gain of sig^{p/q}.
-    pub k1: Positive,
-    /// k₂ > 0, gain of sig^{q/p}.
-    pub k2: Positive,
-    /// p, with p > q.
-    pub p: Positive,
-    /// q > 0.
-    pub q: Positive,
-    /// How the switching term is sampled.
-    pub discretization: Discretization,
-    /// Time constant of an optional first-order smoothing of the estimate, s.
-    #[serde(default)]
-    pub smoothing_tau_s: Option<Seconds>,
-}
-
-impl FtsmdoLoopSpec {
-    /// The loop's gains for `sm-observers`.
-    pub fn gains(&self) -> sm_observers::FtsmdoGains {
-        sm_observers::FtsmdoGains {
-            alpha: self.alpha.get(),
-            k1: self.k1.get(),
-            k2: self.k2.get(),
-            p: self.p.get(),
-            q: self.q.get(),
-        }
-    }
-}
-
-impl LoopCheck for FtsmdoLoopSpec {
-    /// The structural part of condition (29), as `sm-observers` states it.
-    fn check(&self) -> Result<(), String> {
-        self.gains().validate().map_err(|e| e.to_string())
-    }
-}
-
-/// Which observer.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum ObserverSpec {
-    /// None: d̂ = 0.
-    None,
-    /// The FTSMDO of Theorem 1.
-    Ftsmdo {
-        /// Attitude loop, Eq. (30).
-        #[serde(deserialize_with = "loops::attitude_observer")]
-        attitude: FtsmdoLoopSpec,
-        /// Rate loop, Eq. (31).
-        #[serde(deserialize_with = "loops::rate_observer")]
-        rate: FtsmdoLoopSpec,
-    },
-    /// The linear baseline.
-    Linear {
-        /// Attitude-loop bandwidth, rad/s.
-        #[serde(deserialize_with = "loops::attitude_observer")]
-        attitude_bandwidth_radps: Positive,
-        /// Rate-loop bandwidth, rad/s.
-        #[serde(deserialize_with = "loops::rate_observer")]
-        rate_bandwidth_radps: Positive,
-    },
-}
-
-/// One stage of the integral sliding-mode filter, Eq. (51): κ, σ > 0 and μ_f > 0 s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StageSpec {
-    /// κ of Eq. (51), rad/s².
-    pub kappa: Positive,
-    /// σ of Eq. (51), rad/s.
-    pub sigma: Positive,
-    /// μ of Eq. (51), s.
-    pub mu_s: Seconds,
-}
-
-impl StageSpec {
-    /// The stage's gains for `sm-filters`.
-    pub fn gains(&self) -> sm_filters::StageGains {
-        sm_filters::StageGains {
-            kappa: self.kappa.get(),
-            sigma: self.sigma.get(),
-            mu: self.mu_s.get(),
-        }
-    }
-}
-
-impl LoopCheck for StageSpec {
-    fn check(&self) -> Result<(), String> {
-        Ok(())
-    }
-}
-
-/// How the integral sliding-mode filter is discretized (see [`sm_filters::FilterScheme`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum FilterSchemeSpec {
-    /// One forward-Euler step per sample (the paper's).
-    Explicit,
-    /// `n` forward-Euler sub-steps per sample with the command held.
-    Substeps(Count),
-    /// One backward-Euler step per sample.
-    Implicit,
-}
-
-impl FilterSchemeSpec {
-    /// The scheme for `sm-filters`.
-    pub fn scheme(self) -> sm_filters::FilterScheme {
-        match self {
-            FilterSchemeSpec::Explicit => sm_filters::FilterScheme::Explicit,
-            FilterSchemeSpec::Substeps(n) => sm_filters::FilterScheme::Substeps(n.get()),
-            FilterSchemeSpec::Implicit => sm_filters::FilterScheme::Implicit,
-        }
-    }
-}
-
-/// Which command filter.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum FilterSpec {
-    /// Theorem 3, Eq. (51).
-    IntegralSliding {
-        /// Stage 1.
-        #[serde(deserialize_with = "loops::filter_stage1")]
-        stage1: StageSpec,
-        /// Stage 2.
-        #[serde(deserialize_with = "loops::filter_stage2")]
-        stage2: StageSpec,
-        /// Discretization.
-        scheme: FilterSchemeSpec,
-    },
-    /// Levant's differentiator.
-    Levant {
-        /// Bound on the command's second derivative, rad/s³.
-        lipschitz: Positive,
-        /// Sub-steps per sample.
-        substeps: Count,
-    },
-    /// First-order low-pass.
-    FirstOrder {
-        /// Time constant, s.
-        tau_s: Seconds,
-    },
-}
-
-/// Gains of a fast sliding surface, Eqs. (37) and (60): l₀, l₁, l₂ > 0 and m > n > 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SurfaceSpec {
-    /// l₀ of the surfaces (37)/(60).
-    pub l0: Positive,
-    /// l₁ of the surfaces (37)/(60).
-    pub l1: Positive,
-    /// l₂ of the surfaces (37)/(60).
-    pub l2: Positive,
-    /// m of the exponent n/m (odd integers in the paper).
-    pub m: Positive,
-    /// n of the exponent n/m.
-    pub n: Positive,
-}
-
-impl SurfaceSpec {
-    /// The surface's gains for `st-control`.
-    pub fn gains(&self) -> st_control::SurfaceGains {
-        st_control::SurfaceGains {
-            l0: self.l0.get(),
-            l1: self.l1.get(),
-            l2: self.l2.get(),
-            m: self.m.get(),
-            n: self.n.get(),
-        }
-    }
-}
-
-impl LoopCheck for SurfaceSpec {
-    fn check(&self) -> Result<(), String> {
-        if self.m > self.n {
-            Ok(())
-        } else {
-            Err(format!(
-                "surface exponent m = {} must exceed n = {} (the fast surface needs m > n > 0)",
-                self.m, self.n
-            ))
-        }
-    }
-}
-
-/// Gains of a super-twisting reaching law, Eqs. (38) and (61): λ₁…λ₄ > 0 (conditions (40) and
-/// (63) are for the gain audit).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReachingSpec {
-    /// λ₁ of the reaching laws (38)/(61).
-    pub lambda1: Positive,
-    /// λ₂ of the reaching laws (38)/(61).
-    pub lambda2: Positive,
-    /// λ₃ of the reaching laws (38)/(61).
-    pub lambda3: Positive,
-    /// λ₄ of the reaching laws (38)/(61).
-    pub lambda4: Positive,
-}
-
-impl ReachingSpec {
-    /// The reaching law's gains for `st-control`.
-    pub fn gains(&self) -> st_control::ReachingGains {
-        st_control::ReachingGains {
-            lambda1: self.lambda1.get(),
-            lambda2: self.lambda2.get(),
-            lambda3: self.lambda3.get(),
-            lambda4: self.lambda4.get(),
-        }
-    }
-}
-
-impl LoopCheck for ReachingSpec {
-    fn check(&self) -> Result<(), String> {
-        Ok(())
-    }
-}
-
-/// One loop of the conventional SMC: K (1/s), ρ and φ, all > 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SmcLoopSpec {
-    /// Linear gain k of the surface feedback.
-    pub k: Positive,
-    /// Switching gain ρ.
-    pub rho: Positive,
-    /// Boundary-layer width φ of the saturated switching term.
-    pub phi: Positive,
-}
-
-impl SmcLoopSpec {
-    /// The loop's gains for `st-control`.
-    pub fn gains(&self) -> st_control::SmcLoopGains {
-        st_control::SmcLoopGains {
-            k: self.k.get(),
-            rho: self.rho.get(),
-            phi: self.phi.get(),
-        }
-    }
-}
-
-impl LoopCheck for SmcLoopSpec {
-    fn check(&self) -> Result<(), String> {
-        Ok(())
-    }
-}
-
-/// One SMC loop designed by its reaching condition ([`st_control::SmcDesignSpec`]): the
-/// bound d̄ is the scenario's (`bounds`; for the outer loop d̄_Ω plus what the inner loop leaves
-/// in its layer), the sample time the scenario's.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SmcDesignLoopSpec {
-    /// Reaching margin η > 0 (ρ = d̄ + η), units of the loop's rate.
-    pub eta: Positive,
-    /// Linear gain K = bandwidth, 1/s.
-    pub bandwidth_radps: Positive,
-    /// c in (0, 1]: the sampled layer h (K + ρ/φ) = c (smaller: thicker layer, smoother).
-    pub layer_margin: Positive,
-}
-
-impl LoopCheck for SmcDesignLoopSpec {
-    fn check(&self) -> Result<(), String> {
-        if self.layer_margin.get() <= 1.0 {
-            Ok(())
-        } else {
-            Err(format!(
-                "layer_margin = {} must be at most 1 (h (K + ρ/φ) ≤ 1 keeps the sampled layer from overshooting)",
-                self.layer_margin
-            ))
-        }
-    }
-}
-
-/// One NDI loop: PI gains from a bandwidth and a damping (K_P = 2ζω, K_I = ω²).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NdiLoopSpec {
-    /// ω, rad/s.
-    pub bandwidth_radps: Positive,
-    /// ζ.
-    pub damping: Positive,
-    /// Clamp of each integral state (anti-windup; units of the loop's state × s); `None`: no
-    /// clamp.
-    #[serde(default)]
-    pub integral_limit: Option<Positive>,
-}
-
-impl LoopCheck for NdiLoopSpec {
-    fn check(&self) -> Result<(), String> {
-        Ok(())
-    }
-}
-
-/// Which controller.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum ControllerSpec {
-    /// The paper's design, Theorems 2 and 4.
-    SuperTwisting {
-        /// Surface (37).
-        #[serde(deserialize_with = "loops::outer_controller")]
-        outer_surface: SurfaceSpec,
-        /// Reaching law (38).
-        #[serde(deserialize_with = "loops::outer_controller")]
-        outer_reaching: ReachingSpec,
-        /// Surface (60).
-        #[serde(deserialize_with = "loops::inner_controller")]
-        inner_surface: SurfaceSpec,
-        /// Reaching law (61).
-        #[serde(deserialize_with = "loops::inner_controller")]
-        inner_reaching: ReachingSpec,
-        /// Surface derivative (paper notes, item 11).
-        derivative: SurfaceDerivative,
-        /// Algebraic loop (item 12).
-        algebraic_loop: AlgebraicLoop,
-        /// Filter start (item 26).
-        filter_start: FilterStart,
-    },
-    /// The conventional cascade SMC.
-    ConventionalSmc {
-        /// Outer loop: K (1/s), ρ (rad/s), φ (rad).
-        #[serde(deserialize_with = "loops::outer_controller")]
-        outer: SmcLoopSpec,
-        /// Inner loop: K (1/s), ρ (rad/s²), φ (rad/s).
-        #[serde(deserialize_with = "loops::inner_controller")]
-        inner: SmcLoopSpec,
-    },
-    /// The conventional cascade SMC with gains designed by its reaching condition for the
-    /// scenario's bounds (Shtessel, Hall & Jackson 2000).
-    DesignedSmc {
-        /// Outer loop.
-        #[serde(deserialize_with = "loops::outer_controller")]
-        outer: SmcDesignLoopSpec,
-        /// Inner loop.
-        #[serde(deserialize_with = "loops::inner_controller")]
-        inner: SmcDesignLoopSpec,
-    },
-    /// Cascade nonlinear dynamic inversion with PI loops (da Costa, Chu & Mulder 2003).
-    Ndi {
-        /// Outer loop.
-        #[serde(deserialize_with = "loops::outer_controller")]
-        outer: NdiLoopSpec,
-        /// Inner loop.
-        #[serde(deserialize_with = "loops::inner_controller")]
-        inner: NdiLoopSpec,
-        /// Subtract the observer's estimates in both loops (default false: a plain NDI).
-        #[serde(default)]
-        use_estimate: bool,
-    },
 }
 
 /// Bounds used by the gain audit (Theorems 1–4) and by the design of a `DesignedSmc`; they do
@@ -804,8 +352,11 @@ impl MetricsSpec {
         if from > last_sample_s {
             return Err(crate::ScenarioError::Invalid {
                 file: file.to_owned(),
-                field: "metrics.estimate_from_s",
-                problem: format!("{from} s is after the last sample (t = {last_sample_s} s of duration_s = {duration_s} s), so no sample would be averaged; set it to at most {last_sample_s} s or lengthen the run"),
+                problem: InvalidScenario::EstimateAfterLastSample {
+                    estimate_from_s: from,
+                    last_sample_s,
+                    duration_s,
+                },
             });
         }
         Ok(())

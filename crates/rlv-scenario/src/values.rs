@@ -2,9 +2,12 @@
 //! that the parser reports the error at the value's own line and column.
 //!
 //! A type says what a number is (a gain, a time, a count, an angle away from a singularity);
-//! the field it sits in says what it is for. Where the same schema type serves two loops or two
-//! stages, the field that holds it is read through [`in_loop`], which adds the [`Loop`] to the
-//! error, and runs the checks between the loop's own values ([`LoopCheck`]).
+//! the field it sits in says what it is for. The requirements of gains and times are those of
+//! [`cascade_core::de`], which the block crates' configuration types check their numbers with,
+//! so that a file says the same of a bad value wherever it is. Where the same type serves two
+//! loops or two stages (the block crates' loop types among them), the field that holds it is
+//! read through [`in_loop`], which adds the [`Loop`] to the error, and runs the checks between
+//! the loop's own values ([`LoopCheck`], the block crates' `validate` methods).
 
 use std::fmt;
 
@@ -23,7 +26,7 @@ pub struct ValueError {
 
 /// A floating-point newtype whose every value passes `$ok`; read and written as a plain number.
 macro_rules! checked_f64 {
-    ($(#[$doc:meta])* $name:ident, $requirement:literal, |$v:ident| $ok:expr) => {
+    ($(#[$doc:meta])* $name:ident, $requirement:expr, |$v:ident| $ok:expr) => {
         $(#[$doc])*
         #[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Serialize, Deserialize)]
         #[serde(try_from = "f64", into = "f64")]
@@ -89,14 +92,14 @@ checked_f64!(
 checked_f64!(
     /// A finite number > 0: a gain, an exponent, a bandwidth, a scale factor.
     Positive,
-    "must be finite and > 0",
+    cascade_core::de::POSITIVE,
     |v| v.is_finite() && v > 0.0
 );
 
 checked_f64!(
     /// A finite number ≥ 0: a switching gain, a bound, a density.
     NonNegative,
-    "must be finite and ≥ 0",
+    cascade_core::de::NON_NEGATIVE,
     |v| v.is_finite() && v >= 0.0
 );
 
@@ -104,7 +107,7 @@ checked_f64!(
     /// A time span in seconds, finite and > 0 (a duration, a sample time, a period, a time
     /// constant).
     Seconds,
-    "must be a finite time > 0 s",
+    cascade_core::de::TIME,
     |v| v.is_finite() && v > 0.0
 );
 
@@ -364,15 +367,60 @@ impl fmt::Display for Loop {
 }
 
 /// The checks between the values of one loop or stage that no single value can make
-/// (e.g. p > q), run once the loop is read.
+/// (e.g. p > q), run once the loop is read. They are the block crates' own ([`sm_observers`],
+/// [`st_control`]), with their typed errors; a loop without such a check has none to fail.
 pub(super) trait LoopCheck {
-    /// What is wrong with the combination, and what to do.
-    fn check(&self) -> Result<(), String>;
+    /// Why the combination is refused (what is wrong and what to do).
+    type Problem: fmt::Display;
+
+    /// Checks the combination.
+    fn check(&self) -> Result<(), Self::Problem>;
 }
 
-impl LoopCheck for Positive {
-    fn check(&self) -> Result<(), String> {
-        Ok(())
+/// Loops whose values are each checked as they are read and need no check between them.
+macro_rules! no_loop_check {
+    ($($t:ty),* $(,)?) => {$(
+        impl LoopCheck for $t {
+            type Problem = core::convert::Infallible;
+            fn check(&self) -> Result<(), Self::Problem> {
+                Ok(())
+            }
+        }
+    )*};
+}
+
+no_loop_check!(
+    Positive,
+    sm_filters::StageGains,
+    st_control::ReachingGains,
+    st_control::SmcLoopGains,
+    st_control::NdiLoopDesign,
+);
+
+impl LoopCheck for sm_observers::FtsmdoLoopConfig {
+    type Problem = sm_observers::ObserverError;
+
+    /// The structural part of condition (29) (p > q), as `sm-observers` states it.
+    fn check(&self) -> Result<(), Self::Problem> {
+        self.validate()
+    }
+}
+
+impl LoopCheck for st_control::SurfaceGains {
+    type Problem = st_control::ControlError;
+
+    /// m > n, as `st-control` states it.
+    fn check(&self) -> Result<(), Self::Problem> {
+        self.validate_exponents()
+    }
+}
+
+impl LoopCheck for st_control::SmcLoopDesign {
+    type Problem = st_control::ControlError;
+
+    /// The layer margin at most 1, as `st-control` states it.
+    fn check(&self) -> Result<(), Self::Problem> {
+        self.validate()
     }
 }
 

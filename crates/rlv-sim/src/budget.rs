@@ -12,12 +12,14 @@
 //!   `rlv-sim` command's `--allow-large`). They are far above every shipped scenario (the 40 s
 //!   paper runs need 40 000 samples and at most 40 MB of CSV).
 //!
-//! The estimate is an upper bound computed from the scenario alone, without running it.
+//! The estimate is an upper bound computed from the scenario alone, without running it. A run
+//! above a soft limit is refused with a [`BudgetError`]: the limit, what the run needs, the
+//! field to change and the caller's way to allow large runs.
 
 use std::fmt;
 
 use rlv_scenario::limits::{filter_substeps, filter_substeps_field};
-use rlv_scenario::{Built, Scenario, ScenarioError};
+use rlv_scenario::{Built, Scenario};
 
 use crate::trajectory::COLUMNS;
 
@@ -97,6 +99,82 @@ pub fn estimate(scenario: &Scenario, built: &Built) -> Budget {
     }
 }
 
+/// One of the soft [`LIMITS`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Limit {
+    /// [`Limits::samples`].
+    Samples,
+    /// [`Limits::rk4_steps`].
+    Rk4Steps,
+    /// [`Limits::filter_steps`].
+    FilterSteps,
+    /// [`Limits::output_bytes`].
+    OutputBytes,
+}
+
+impl Limit {
+    /// The limit's value in [`LIMITS`].
+    pub fn value(self) -> u64 {
+        match self {
+            Limit::Samples => LIMITS.samples,
+            Limit::Rk4Steps => LIMITS.rk4_steps,
+            Limit::FilterSteps => LIMITS.filter_steps,
+            Limit::OutputBytes => LIMITS.output_bytes,
+        }
+    }
+}
+
+/// Why a run was refused before it started.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BudgetError {
+    /// The run is above a soft limit and the caller does not allow large runs.
+    #[error("{file}: field `{field}`: {}, or allow large runs ({allow})", excess(*.limit, *.needed, *.rows))]
+    TooLarge {
+        /// The scenario file.
+        file: String,
+        /// The field to change (`duration_s`, `plant_substeps`, the filter's sub-steps,
+        /// `log_every`).
+        field: &'static str,
+        /// The limit exceeded.
+        limit: Limit,
+        /// What the run needs, in the limit's unit (samples, steps, bytes).
+        needed: u64,
+        /// What the limit allows ([`Limit::value`]).
+        allowed: u64,
+        /// The trajectory rows of the run (which the output limit's message names).
+        rows: u64,
+        /// The caller's way to allow large runs (`` `--allow-large` ``, `allow_large=True`).
+        allow: &'static str,
+    },
+}
+
+/// What is over the limit and what to change, without the way to allow it.
+fn excess(limit: Limit, needed: u64, rows: u64) -> String {
+    let allowed = limit.value();
+    let over = |what: &str, fix: &str| {
+        format!("the run needs {needed} {what}, more than the limit of {allowed}; {fix}")
+    };
+    match limit {
+        Limit::Samples => over("samples", "shorten duration_s or lengthen sample_time_s"),
+        Limit::Rk4Steps => over(
+            "RK4 steps",
+            "lower plant_substeps, shorten duration_s or lengthen sample_time_s",
+        ),
+        Limit::FilterSteps => over(
+            "filter sub-steps",
+            "lower the filter's sub-steps or shorten duration_s",
+        ),
+        Limit::OutputBytes => format!(
+            "the trajectory would take up to {} ({rows} rows), more than the limit of {}; \
+             raise log_every or shorten duration_s",
+            bytes(needed),
+            bytes(allowed)
+        ),
+    }
+}
+
 impl Budget {
     /// Refuses a run above the soft [`LIMITS`] unless `allow_large`; the error names the field
     /// that makes the run large and what to change. `file` names the scenario.
@@ -105,28 +183,32 @@ impl Budget {
         scenario: &Scenario,
         file: &str,
         allow_large: bool,
-    ) -> Result<(), ScenarioError> {
+    ) -> Result<(), BudgetError> {
         self.check_as(scenario, file, allow_large, "`--allow-large`")
     }
 
-    /// [`Self::check`] for a caller whose way to allow large runs is `how` (the Python
+    /// [`Self::check`] for a caller whose way to allow large runs is `allow` (the Python
     /// package's `allow_large=True`), which the error names instead of the command's flag.
     pub fn check_as(
         &self,
         scenario: &Scenario,
         file: &str,
         allow_large: bool,
-        how: &str,
-    ) -> Result<(), ScenarioError> {
+        allow: &'static str,
+    ) -> Result<(), BudgetError> {
         if allow_large {
             return Ok(());
         }
         match self.excess(scenario) {
             None => Ok(()),
-            Some((field, problem)) => Err(ScenarioError::Invalid {
+            Some((field, limit, needed)) => Err(BudgetError::TooLarge {
                 file: file.to_owned(),
                 field,
-                problem: format!("{problem}, or allow large runs ({how})"),
+                limit,
+                needed,
+                allowed: limit.value(),
+                rows: self.output_rows,
+                allow,
             }),
         }
     }
@@ -142,50 +224,25 @@ impl Budget {
         }
     }
 
-    /// The first soft limit exceeded: the field to change and what is wrong.
-    fn excess(&self, scenario: &Scenario) -> Option<(&'static str, String)> {
-        let over = |what: &str, n: u64, limit: u64, fix: &str| {
-            format!("the run needs {n} {what}, more than the limit of {limit}; {fix}")
-        };
+    /// The first soft limit exceeded: the field to change, the limit and what the run needs.
+    fn excess(&self, scenario: &Scenario) -> Option<(&'static str, Limit, u64)> {
         if self.samples > LIMITS.samples {
-            let fix = "shorten duration_s or lengthen sample_time_s";
-            return Some((
-                "duration_s",
-                over("samples", self.samples, LIMITS.samples, fix),
-            ));
+            return Some(("duration_s", Limit::Samples, self.samples));
         }
         if self.rk4_steps > LIMITS.rk4_steps {
-            let fix = "lower plant_substeps, shorten duration_s or lengthen sample_time_s";
             let field = if self.plant_substeps > 1 {
                 "plant_substeps"
             } else {
                 "duration_s"
             };
-            return Some((
-                field,
-                over("RK4 steps", self.rk4_steps, LIMITS.rk4_steps, fix),
-            ));
+            return Some((field, Limit::Rk4Steps, self.rk4_steps));
         }
         if self.filter_steps > LIMITS.filter_steps {
-            let fix = "lower the filter's sub-steps or shorten duration_s";
             let field = filter_substeps_field(scenario).unwrap_or("duration_s");
-            let problem = over(
-                "filter sub-steps",
-                self.filter_steps,
-                LIMITS.filter_steps,
-                fix,
-            );
-            return Some((field, problem));
+            return Some((field, Limit::FilterSteps, self.filter_steps));
         }
         if self.output_bytes > LIMITS.output_bytes {
-            let problem = format!(
-                "the trajectory would take up to {} ({} rows), more than the limit of {}; \
-                 raise log_every or shorten duration_s",
-                bytes(self.output_bytes),
-                self.output_rows,
-                bytes(LIMITS.output_bytes)
-            );
-            return Some(("log_every", problem));
+            return Some(("log_every", Limit::OutputBytes, self.output_bytes));
         }
         None
     }

@@ -13,8 +13,10 @@
 //! What it does not do: it does not know what the command means; it filters any 3-vector.
 //!
 //! Cargo feature `serde` (default): `Serialize` and `Deserialize` for the parameter and scheme
-//! types ([`StageGains`], [`FilterScheme`]), so that configuration files can hold them. Without it
-//! (`default-features = false`) the crate does not depend on serde.
+//! types ([`StageGains`], [`FilterScheme`]), so that configuration files can hold them; each
+//! parameter is checked as it is read ([`cascade_core::de`]), so that a bad value is refused at
+//! its own place in the file. Without it (`default-features = false`) the crate does not depend
+//! on serde.
 //!
 //! Key design decision: the filter's output derivative ψ̇_k is the rate over the coming
 //! sample, ψ_{k+1} = ψ_k + h ψ̇_k. For the explicit scheme that is exactly the right-hand side
@@ -88,6 +90,9 @@ fn positive(name: &'static str, value: f64) -> Result<(), FilterError> {
 }
 
 /// Parameters of one stage of Eq. (51): κ, σ, μ_f.
+///
+/// Read from a configuration file (feature `serde`) as `(kappa, sigma, mu_s)`, each checked as
+/// it is read: κ (rad/s²) and σ (rad/s) finite and > 0, μ_f a finite time > 0 s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -96,10 +101,22 @@ fn positive(name: &'static str, value: f64) -> Result<(), FilterError> {
 )]
 pub struct StageGains {
     /// κ_w, gain of the finite-time term.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub kappa: f64,
     /// σ_w, small regularization of ‖e‖^{1/2}.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub sigma: f64,
-    /// μ_f, time constant of the linear term, s.
+    /// μ_f, time constant of the linear term, s (`mu_s` in files).
+    #[cfg_attr(
+        feature = "serde",
+        serde(rename = "mu_s", deserialize_with = "cascade_core::de::time_s")
+    )]
     pub mu: f64,
 }
 

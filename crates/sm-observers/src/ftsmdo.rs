@@ -8,6 +8,9 @@ use cascade_core::{unit, CascadeSample, DisturbanceEstimate, Observer, Power, Ve
 use crate::ObserverError;
 
 /// Gains of one loop of the observer: α, k₁, k₂ and the exponent pair p > q > 0.
+///
+/// Read from a configuration file (feature `serde`), each gain is checked as it is read (α
+/// finite and ≥ 0, the others finite and > 0); p > q is for [`validate`](Self::validate).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -16,14 +19,34 @@ use crate::ObserverError;
 )]
 pub struct FtsmdoGains {
     /// Switching gain α (units of the disturbance), condition (29): α ≥ d̄.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::non_negative")
+    )]
     pub alpha: f64,
     /// k₁ > 0, gain of sig^{p/q}.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub k1: f64,
     /// k₂ > 0, gain of sig^{q/p}; it alone sets the finite-time bound.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub k2: f64,
     /// p, with p > q > 0.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub p: f64,
     /// q.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub q: f64,
 }
 
@@ -108,6 +131,97 @@ pub struct LoopState {
     continuous: Vec3,
 }
 
+/// Checks the time constant of the optional smoothing: finite and > 0, or absent.
+fn check_smoothing(smoothing: Option<f64>) -> Result<(), ObserverError> {
+    match smoothing {
+        Some(tau) if !(tau.is_finite() && tau > 0.0) => Err(ObserverError::Gain {
+            name: "smoothing time constant",
+            value: tau,
+            requirement: "must be finite and > 0 (or absent)",
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// One loop of the observer as a configuration file writes it: the gains of Eqs. (27)–(31),
+/// how the switching term is sampled, and the optional smoothing of the estimate.
+///
+/// Read from a file (feature `serde`), each number is checked as it is read (α finite and
+/// ≥ 0, k₁, k₂, p, q finite and > 0, the smoothing a finite time > 0 s), so that a parser that
+/// locates its errors reports a bad value at the value; the condition between the gains
+/// (p > q) is [`validate`](Self::validate)'s, and [`build`](Self::build) makes the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
+pub struct FtsmdoLoopConfig {
+    /// Switching gain α ≥ 0 (condition (29): α ≥ d̄).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::non_negative")
+    )]
+    pub alpha: f64,
+    /// k₁ > 0, gain of sig^{p/q}.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
+    pub k1: f64,
+    /// k₂ > 0, gain of sig^{q/p}.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
+    pub k2: f64,
+    /// p, with p > q.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
+    pub p: f64,
+    /// q > 0.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
+    pub q: f64,
+    /// How the switching term is sampled.
+    pub discretization: Discretization,
+    /// Time constant of an optional first-order smoothing of the estimate, s (`None`: off).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, deserialize_with = "cascade_core::de::option_time_s")
+    )]
+    pub smoothing_tau_s: Option<f64>,
+}
+
+impl FtsmdoLoopConfig {
+    /// The loop's gains.
+    pub fn gains(&self) -> FtsmdoGains {
+        FtsmdoGains {
+            alpha: self.alpha,
+            k1: self.k1,
+            k2: self.k2,
+            p: self.p,
+            q: self.q,
+        }
+    }
+
+    /// Checks what [`FtsmdoLoop::new`] checks: the structural part of condition (29)
+    /// ([`FtsmdoGains::validate`]: signs and p > q > 0) and the smoothing's time constant.
+    pub fn validate(&self) -> Result<(), ObserverError> {
+        self.gains().validate()?;
+        check_smoothing(self.smoothing_tau_s)
+    }
+
+    /// The loop ([`FtsmdoLoop::new`] with these gains, discretization and smoothing).
+    pub fn build(&self) -> Result<FtsmdoLoop, ObserverError> {
+        FtsmdoLoop::new(self.gains(), self.discretization, self.smoothing_tau_s)
+    }
+}
+
 impl FtsmdoLoop {
     /// A loop with checked gains.
     pub fn new(
@@ -116,15 +230,7 @@ impl FtsmdoLoop {
         smoothing: Option<f64>,
     ) -> Result<Self, ObserverError> {
         gains.validate()?;
-        if let Some(tau) = smoothing {
-            if !(tau.is_finite() && tau > 0.0) {
-                return Err(ObserverError::Gain {
-                    name: "smoothing time constant",
-                    value: tau,
-                    requirement: "must be finite and > 0 (or absent)",
-                });
-            }
-        }
+        check_smoothing(smoothing)?;
         Ok(Self {
             gains,
             discretization,

@@ -14,8 +14,10 @@
 //! carries G_Ω, F_Ω, G_w, F_w.
 //!
 //! Cargo feature `serde` (default): `Serialize` and `Deserialize` for the gain and option types
-//! ([`FtsmdoGains`], [`Discretization`]), so that configuration files can hold them. Without it
-//! (`default-features = false`) the crate does not depend on serde.
+//! ([`FtsmdoGains`], [`FtsmdoLoopConfig`], [`Discretization`]), so that configuration files can
+//! hold them; each gain is checked as it is read ([`cascade_core::de`]), so that a bad value is
+//! refused at its own place in the file. Without it (`default-features = false`) the crate does
+//! not depend on serde.
 //!
 //! Key design decision: the paper defines the estimate as the injection term itself
 //! (d̂ = −α A/‖A‖ − k₁ sig^{p/q}(A) − k₂ sig^{q/p}(A)), which contains the discontinuous unit
@@ -58,7 +60,7 @@ mod linear;
 
 pub use ftsmdo::{
     audit_theorem1, propose_gains, settling_time_bound, Discretization, Ftsmdo, FtsmdoGains,
-    FtsmdoLoop, FtsmdoState, LoopState,
+    FtsmdoLoop, FtsmdoLoopConfig, FtsmdoState, LoopState,
 };
 pub use linear::{LinearDob, LinearDobState};
 

@@ -11,6 +11,10 @@ use crate::ControlError;
 
 /// Gains of a fast sliding surface, Eqs. (37) and (60):
 /// S = l₀ E + l₁ sig^{(m+n)/n}(E) + l₂ sig^{(n+m)/m}(E), with l₀, l₁, l₂ > 0 and m > n > 0.
+///
+/// Read from a configuration file (feature `serde`), each gain is checked as it is read (finite
+/// and > 0); m > n, the condition between them, is
+/// [`validate_exponents`](Self::validate_exponents)'s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -19,19 +23,42 @@ use crate::ControlError;
 )]
 pub struct SurfaceGains {
     /// l₀ > 0, gain of the linear term E.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub l0: f64,
     /// l₁ > 0, gain of sig^{(m+n)/n}(E).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub l1: f64,
     /// l₂ > 0, gain of sig^{(n+m)/m}(E).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub l2: f64,
     /// m, with m > n > 0.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub m: f64,
     /// n > 0.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub n: f64,
 }
 
 /// Gains of a multivariable super-twisting reaching law, Eqs. (38) and (61):
 /// Ṡ = −λ₁S − λ₂S/‖S‖^{1/2} + z, ż = −λ₃S − λ₄S/‖S‖.
+///
+/// Read from a configuration file (feature `serde`), each gain is checked as it is read (finite
+/// and > 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -40,12 +67,28 @@ pub struct SurfaceGains {
 )]
 pub struct ReachingGains {
     /// λ₁ > 0, gain of the linear term −λ₁S.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub lambda1: f64,
     /// λ₂ > 0, gain of −λ₂S/‖S‖^{1/2}.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub lambda2: f64,
     /// λ₃ > 0, gain of the linear term of the integrator, ż = −λ₃S − ….
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub lambda3: f64,
     /// λ₄ > 0, gain of the switching term of the integrator, −λ₄S/‖S‖.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub lambda4: f64,
 }
 
@@ -77,6 +120,22 @@ impl SurfaceGains {
             ("m", self.m, self.m > self.n, "must be finite and > n"),
         ];
         check_all(which, &checks)
+    }
+
+    /// Checks m > n, the one condition of the surfaces (37)/(60) between their gains, for gains
+    /// whose own ranges were checked as they were read (a configuration file's; [`validate`]
+    /// checks everything).
+    ///
+    /// [`validate`]: Self::validate
+    pub fn validate_exponents(&self) -> Result<(), ControlError> {
+        if self.m > self.n {
+            Ok(())
+        } else {
+            Err(ControlError::SurfaceExponents {
+                m: self.m,
+                n: self.n,
+            })
+        }
     }
 }
 
@@ -311,4 +370,27 @@ pub fn xi_matrices(g: &ReachingGains, b: f64) -> (Mat3, Mat3) {
         0.5,
     );
     (xi1, xi2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// m > n is checked on its own, with its own message; the published surfaces pass.
+    #[test]
+    fn surface_exponents_must_be_m_above_n() {
+        for g in [SurfaceGains::PAPER_OUTER, SurfaceGains::PAPER_INNER] {
+            assert_eq!(g.validate_exponents(), Ok(()));
+        }
+        let g = SurfaceGains {
+            m: 0.5,
+            ..SurfaceGains::PAPER_INNER
+        };
+        let e = g.validate_exponents().unwrap_err();
+        assert_eq!(e, ControlError::SurfaceExponents { m: 0.5, n: 0.75 });
+        assert_eq!(
+            e.to_string(),
+            "surface exponent m = 0.5 must exceed n = 0.75 (the fast surface needs m > n > 0)"
+        );
+    }
 }

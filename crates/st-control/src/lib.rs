@@ -25,10 +25,13 @@
 //! What it does not do: it knows no vehicle, and it does not estimate disturbances (pass the
 //! estimates of any [`cascade_core::Observer`]).
 //!
-//! Cargo feature `serde` (default): `Serialize` and `Deserialize` for the gain and option types
-//! ([`SurfaceGains`], [`ReachingGains`], [`SmcLoopGains`], [`SmcDesignSpec`], [`NdiLoopGains`],
+//! Cargo feature `serde` (default): `Serialize` and `Deserialize` for the gain, design and
+//! option types ([`SurfaceGains`], [`ReachingGains`], [`SmcLoopGains`], [`SmcDesignSpec`],
+//! [`NdiLoopGains`], the design inputs [`SmcLoopDesign`] and [`NdiLoopDesign`],
 //! [`SurfaceDerivative`], [`AlgebraicLoop`], [`FilterStart`]), so that configuration files can
-//! hold them. Without it (`default-features = false`) the crate does not depend on serde.
+//! hold them; each number is checked as it is read ([`cascade_core::de`]), so that a bad value is
+//! refused at its own place in the file. Without it (`default-features = false`) the crate does
+//! not depend on serde.
 //!
 //! Key design decisions (paper notes, items 11–13):
 //! - The derivative of the surface uses d/dE sig^{(m+n)/n}(E) = ((m+n)/n)|E|^{m/n}; the paper
@@ -95,11 +98,13 @@
 //! }
 //! ```
 
+mod design;
 mod gains;
 mod ndi;
 mod smc;
 mod supertwisting;
 
+pub use design::{NdiLoopDesign, SmcLoopDesign};
 pub use gains::{
     audit_theorem2, propose_reaching_gains, xi_matrices, LoopKind, ReachingGains, SurfaceGains,
 };
@@ -114,6 +119,8 @@ pub use supertwisting::{
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
 
+use cascade_core::fmt::Num;
+
 /// Why controller parameters are not usable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -127,6 +134,27 @@ pub enum ControlError {
         value: f64,
         /// What it must satisfy.
         requirement: &'static str,
+    },
+    /// The exponents of a fast surface, Eqs. (37) and (60), are not m > n.
+    #[error(
+        "surface exponent m = {} must exceed n = {} (the fast surface needs m > n > 0)",
+        Num(*.m),
+        Num(*.n)
+    )]
+    SurfaceExponents {
+        /// m.
+        m: f64,
+        /// n.
+        n: f64,
+    },
+    /// The layer margin c of a designed SMC loop ([`SmcLoopDesign`]) is above 1.
+    #[error(
+        "layer_margin = {} must be at most 1 (h (K + ρ/φ) ≤ 1 keeps the sampled layer from overshooting)",
+        Num(*.layer_margin)
+    )]
+    LayerMargin {
+        /// c.
+        layer_margin: f64,
     },
 }
 

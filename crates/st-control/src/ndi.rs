@@ -33,6 +33,10 @@ use crate::{invert, ControlError};
 
 /// Gains of one NDI-PI loop: the desired error dynamics ë + K_P ė + K_I e = 0 (with the
 /// integral state), and the integral's anti-windup limit.
+///
+/// Read from a configuration file (feature `serde`), K_P and K_I are checked as they are read
+/// (finite and > 0, finite and ≥ 0); a file that designs the loop from a bandwidth writes a
+/// [`NdiLoopDesign`](crate::NdiLoopDesign) instead.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -41,8 +45,16 @@ use crate::{invert, ControlError};
 )]
 pub struct NdiLoopGains {
     /// K_P > 0, the proportional gain (1/s).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub kp: f64,
     /// K_I ≥ 0, the integral gain (1/s²); 0 removes the integral action.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::non_negative")
+    )]
     pub ki: f64,
     /// L > 0, the clamp on each component of the integral state ∫e (units of the loop's
     /// state times s); ∞ (the default in configuration files) means no clamp.

@@ -46,6 +46,9 @@ use cascade_core::{
 use crate::{invert, ControlError};
 
 /// Gains of one SMC loop.
+///
+/// Read from a configuration file (feature `serde`), each gain is checked as it is read (finite
+/// and > 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -54,10 +57,22 @@ use crate::{invert, ControlError};
 )]
 pub struct SmcLoopGains {
     /// Linear gain K (1/s), the loop's bandwidth.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub k: f64,
     /// Switching gain ρ (units of the loop's rate).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub rho: f64,
     /// Boundary-layer width φ (units of the loop's state).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub phi: f64,
 }
 
@@ -142,6 +157,9 @@ impl SmcLoopGains {
 }
 
 /// What the design of one SMC loop starts from ([`SmcLoopGains::designed`]).
+///
+/// Read from a configuration file (feature `serde`), each number is checked as it is read (d̄
+/// finite and ≥ 0, the others finite and > 0); the conditions between them are the design's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -151,15 +169,35 @@ impl SmcLoopGains {
 pub struct SmcDesignSpec {
     /// d̄ ≥ 0, the bound on each component of the loop's unknown term (units of the loop's
     /// rate: rad/s for the outer loop, rad/s² for the inner one).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::non_negative")
+    )]
     pub bound: f64,
     /// η > 0, the reaching margin of σσ̇ ≤ −η|σ| (units of the loop's rate).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub eta: f64,
     /// K > 0, the loop's linear gain, its bandwidth (1/s).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub bandwidth: f64,
     /// h > 0, the sample time (s).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::time_s")
+    )]
     pub sample_time: f64,
     /// c ∈ (0, 1], the value the design gives h(K + ρ/φ); 1 is the thinnest layer without
     /// oscillation, smaller values thicken it.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "cascade_core::de::positive")
+    )]
     pub layer_margin: f64,
 }
 

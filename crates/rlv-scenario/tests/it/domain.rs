@@ -7,7 +7,7 @@ use crate::common::*;
 
 use rlv_dynamics::idx;
 use rlv_scenario::domain::{DomainPolicy, GridAxis};
-use rlv_scenario::{Scenario, ScenarioError};
+use rlv_scenario::{CommandedAngle, DomainProblem, InvalidScenario, Scenario, ScenarioError};
 use rlv_sim::run_scenario;
 
 /// paper.ron with each `(from, to)` replaced once (every `from` must be there).
@@ -256,16 +256,15 @@ fn grid_refusals_are_typed() {
     let s =
         Scenario::from_ron("x.ron", &edited(&[("alpha_deg: 5.62", "alpha_deg: 13.0")])).unwrap();
     let e = s.build("x.ron", &scenarios()).err().unwrap();
+    let ScenarioError::Domain { problem, .. } = &e else {
+        panic!("not a domain error: {e}")
+    };
     assert!(
-        matches!(
-            &e,
-            ScenarioError::Domain {
-                field: "initial.alpha_deg",
-                ..
-            }
-        ),
+        matches!(problem, DomainProblem::InitialAlpha { off } if off.axis == GridAxis::Alpha),
         "{e}"
     );
+    assert_eq!(problem.field(), "initial.alpha_deg");
+    assert_eq!(e.field(), Some("initial.alpha_deg"));
 }
 
 /// Under `domain: Clamp` what the grid checks refuse is accepted; the polynomials have no grid
@@ -296,8 +295,21 @@ fn the_clamp_policy_accepts_what_refuse_refuses() {
         MEANS,
         "mean_deg: (5.0, 89.5, -5.0), amplitude_deg: (1.0, 1.0, 2.0)",
     );
-    let e = build(&[singular, CLAMP]).err().unwrap();
-    assert!(e.contains("commanded β"), "{e}");
+    let s = Scenario::from_ron("x.ron", &edited(&[singular, CLAMP])).unwrap();
+    let e = s.build("x.ron", &scenarios()).err().unwrap();
+    assert!(
+        matches!(
+            e,
+            ScenarioError::Invalid {
+                problem: InvalidScenario::CommandedSpan {
+                    angle: CommandedAngle::Beta,
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 /// Bank, heading, longitude and the bank command's mean wrap to (−180°, 180°], each with a

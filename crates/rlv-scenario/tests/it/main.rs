@@ -1,6 +1,7 @@
 //! The integration tests of `rlv-scenario`, one binary: the dispatch over the blocks, the
 //! model's domain, the messages a user reads, overrides by path and the scenario files.
 
+mod bad_values;
 mod blocks;
 mod common;
 mod domain;

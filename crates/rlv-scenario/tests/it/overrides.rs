@@ -279,16 +279,17 @@ fn each_refusal_names_the_path_and_the_fix() {
     for &(file, text, value, fragment) in cases {
         let s = load(file);
         let p = path(text);
-        let e = s
-            .with_overrides(&[(p.clone(), value)])
-            .unwrap_err()
-            .to_string();
+        let refusal = s.with_overrides(&[(p.clone(), value)]).unwrap_err();
+        let e = refusal.to_string();
         assert!(
             e.contains(fragment),
             "{file} {text} = {value}:\n  got  {e}\n  want {fragment}"
         );
         // `get` refuses the same paths, except where only the value is wrong.
-        let value_only = e.starts_with("cannot set") || e.contains("is a whole number");
+        let value_only = matches!(
+            refusal,
+            OverrideError::Refused { .. } | OverrideError::NotAnInteger { .. }
+        );
         assert_eq!(
             s.get(&p).is_ok(),
             value_only,

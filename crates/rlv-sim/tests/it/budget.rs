@@ -1,6 +1,6 @@
 //! The cost estimate and the soft limits of a run.
 
-use rlv_sim::budget::{self, Budget};
+use rlv_sim::budget::{self, Budget, BudgetError, Limit};
 use rlv_sim::Scenario;
 
 use crate::common::scenarios;
@@ -50,18 +50,42 @@ fn the_output_limit_counts_a_trajectory_only_when_one_is_written() {
     let s = Scenario::from_ron("long.ron", &text).unwrap();
     let b = s.build("long.ron", &scenarios()).unwrap();
     let cost = budget::estimate(&s, &b);
-    let e = cost.check(&s, "long.ron", false).unwrap_err().to_string();
+    let e = cost.check(&s, "long.ron", false).unwrap_err();
     assert!(
-        e.contains("log_every") && e.contains("(`--allow-large`)"),
+        matches!(
+            e,
+            BudgetError::TooLarge {
+                field: "log_every",
+                limit: Limit::OutputBytes,
+                allow: "`--allow-large`",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .starts_with("long.ron: field `log_every`: the trajectory would take up to"),
         "{e}"
     );
     let e = cost
         .check_as(&s, "long.ron", false, "allow_large=True")
-        .unwrap_err()
-        .to_string();
+        .unwrap_err();
     assert!(
-        e.contains("(allow_large=True)") && !e.contains("--allow-large"),
+        matches!(
+            e,
+            BudgetError::TooLarge {
+                allow: "allow_large=True",
+                ..
+            }
+        ),
         "{e}"
+    );
+    let shown = e.to_string();
+    assert!(
+        shown.ends_with(", or allow large runs (allow_large=True)")
+            && !shown.contains("--allow-large"),
+        "{shown}"
     );
     let quiet = cost.without_trajectory();
     assert_eq!((quiet.output_rows, quiet.output_bytes), (0, 0));
@@ -74,9 +98,25 @@ fn the_output_limit_counts_a_trajectory_only_when_one_is_written() {
     let e = budget::estimate(&s, &b)
         .without_trajectory()
         .check(&s, "longer.ron", false)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("duration_s") && e.contains("samples"), "{e}");
+        .unwrap_err();
+    assert_eq!(
+        e,
+        BudgetError::TooLarge {
+            file: "longer.ron".to_owned(),
+            field: "duration_s",
+            limit: Limit::Samples,
+            needed: 20_000_000,
+            allowed: budget::LIMITS.samples,
+            rows: 0,
+            allow: "`--allow-large`",
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "longer.ron: field `duration_s`: the run needs 20000000 samples, more than the limit of \
+         10000000; shorten duration_s or lengthen sample_time_s, or allow large runs \
+         (`--allow-large`)"
+    );
 }
 
 /// The estimate of the paper's run, field by field.

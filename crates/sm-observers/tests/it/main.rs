@@ -1,4 +1,5 @@
 //! The integration tests of `sm-observers`, one binary.
 
+mod config;
 mod conformance;
 mod theorem1;
