@@ -1,14 +1,15 @@
 //! Which of the literal readings make the published design fail: every combination of the
 //! settings in which `paper-literal.ron` differs from `paper.ron`, run for [`DURATION_S`].
 
-use anyhow::{ensure, Context, Result};
 use rlv_scenario::{ControllerSpec, ObserverSpec};
 use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Scenario};
 use sm_observers::Discretization;
 use st_control::{AlgebraicLoop, FilterStart, SurfaceDerivative};
 
-use super::runs::{Run, Runs};
+use crate::cases::{Case, Runs};
+use crate::error::ReproduceError;
+use crate::runs::Run;
 
 /// Length of each ablation run, s.
 pub const DURATION_S: f64 = 5.0;
@@ -68,8 +69,9 @@ impl Variant {
         }
     }
 
-    /// Sets these settings in a scenario with the paper's controller and observer.
-    pub fn apply(&self, s: &mut Scenario) -> Result<()> {
+    /// Sets these settings in `s`, the scenario of `file`, which must have the paper's
+    /// controller and observer.
+    pub fn apply(&self, s: &mut Scenario, file: &str) -> Result<(), ReproduceError> {
         match (&mut s.controller, &mut s.observer) {
             (
                 ControllerSpec::SuperTwisting {
@@ -86,10 +88,7 @@ impl Variant {
                 attitude.discretization = self.attitude;
                 Ok(())
             }
-            _ => anyhow::bail!(
-                "scenario `{}` has no super-twisting controller with an FTSMDO; the ablation needs both",
-                s.name
-            ),
+            _ => Err(no_variant(file)),
         }
     }
 
@@ -135,45 +134,67 @@ pub fn same_design(a: &Scenario, b: &Scenario) -> bool {
     a == *b
 }
 
+/// The error of a scenario without the settings the ablation varies.
+fn no_variant(file: &str) -> ReproduceError {
+    ReproduceError::MissingBlock {
+        file: file.to_owned(),
+        needs: "super-twisting controller with an FTSMDO; the ablation needs both",
+    }
+}
+
+/// The settings of `r`'s scenario, or the error that says it has none.
+fn variant_of(r: &Run) -> Result<Variant, ReproduceError> {
+    Variant::of(&r.scenario).ok_or_else(|| no_variant(&r.file))
+}
+
 /// Runs every combination from `paper-literal.ron`.
-pub fn run(runs: &Runs) -> Result<Ablation> {
-    let (literal, paper) = (runs.get("paper-literal")?, runs.get("paper")?);
-    let no_variant = |r: &Run| {
-        format!(
-            "`{}` has no super-twisting controller with an FTSMDO",
-            r.file
-        )
-    };
-    let lv = Variant::of(&literal.scenario).with_context(|| no_variant(literal))?;
-    let pv = Variant::of(&paper.scenario).with_context(|| no_variant(paper))?;
+pub fn run(runs: &Runs) -> Result<Ablation, ReproduceError> {
+    let (literal, paper) = (&runs[Case::PaperLiteral], &runs[Case::Paper]);
+    let (lv, pv) = (variant_of(literal)?, variant_of(paper)?);
     let mut aligned = literal.scenario.clone();
-    pv.apply(&mut aligned)?;
-    ensure!(
-        same_design(&aligned, &paper.scenario),
-        "`{}` differs from `{}` in more than the ablated settings; the ablation (and the report's reading of it) assumes it does not",
-        literal.file,
-        paper.file
-    );
-    let base = literal
-        .path
-        .parent()
-        .context("a scenario file has a folder")?;
-    let mut rows = Vec::new();
-    for variant in Variant::all() {
-        let mut s = literal.scenario.clone();
-        s.duration_s = rlv_scenario::Seconds::new(DURATION_S)?;
-        s.name = format!("ablation {variant:?}");
-        variant.apply(&mut s)?;
-        let built = s.build(&literal.file, base)?;
-        let r = run_scenario(&s, &built, &mut ());
-        rows.push(Row {
-            variant,
-            summary: r.summary,
+    pv.apply(&mut aligned, &literal.file)?;
+    if !same_design(&aligned, &paper.scenario) {
+        return Err(ReproduceError::Unlike {
+            file: literal.file.clone(),
+            reference: paper.file.clone(),
+            beyond: "the ablated settings",
+            assumption: "the ablation (and the report's reading of it) assumes it does not",
         });
     }
+    let rows = Variant::all()
+        .into_iter()
+        .map(|variant| run_variant(literal, variant))
+        .collect::<Result<_, _>>()?;
     Ok(Ablation {
         differences: lv.differences(&pv),
         rows,
+    })
+}
+
+/// `literal` with the settings of `variant`, run for [`DURATION_S`].
+fn run_variant(literal: &Run, variant: Variant) -> Result<Row, ReproduceError> {
+    let mut s = literal.scenario.clone();
+    s.duration_s =
+        rlv_scenario::Seconds::new(DURATION_S).map_err(|source| ReproduceError::Value {
+            file: literal.file.clone(),
+            study: "ablation",
+            field: "duration_s",
+            source,
+        })?;
+    s.name = format!("ablation {variant:?}");
+    variant.apply(&mut s, &literal.file)?;
+    let built = s
+        .build(&literal.file, &literal.folder)
+        .map_err(|e| ReproduceError::Variant {
+            file: literal.file.clone(),
+            study: "ablation",
+            variant: s.name.clone(),
+            source: Box::new(e),
+        })?;
+    let r = run_scenario(&s, &built, &mut ());
+    Ok(Row {
+        variant,
+        summary: r.summary,
     })
 }
 

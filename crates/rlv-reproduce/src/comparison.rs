@@ -2,49 +2,90 @@
 //! comparison of a fresh reproduction with them, by the rules of `result-compare`: each
 //! quantity with a tolerance that fits it and its scenario's `sensitivity`.
 
-use std::path::Path;
+use std::fmt;
+use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
 use result_compare::{compare, compare_document, Difference, Results, Sensitivity};
 use rlv_sim::Summary;
 use serde_json::{json, Value};
 
-use super::runs::{Run, Runs};
+use crate::cases::Runs;
+use crate::error::{DataProblem, ReproduceError};
+use crate::files;
+use crate::runs::{Column, Run};
 
 /// Seconds between the trajectory samples kept in `docs/data/`.
 const DATA_EVERY_S: f64 = 1.0;
 
 /// The trajectory columns kept in `docs/data/`.
-const DATA_COLUMNS: [&str; 16] = [
-    "t_s",
-    "alpha_rad",
-    "beta_rad",
-    "mu_rad",
-    "p_radps",
-    "q_radps",
-    "r_radps",
-    "eta1",
-    "eta2",
-    "eta3",
-    "roll_moment_cmd_nm",
-    "pitch_moment_cmd_nm",
-    "yaw_moment_cmd_nm",
-    "d_w_hat1",
-    "d_w_hat2",
-    "d_w_hat3",
+const DATA_COLUMNS: [Column; 16] = [
+    column!("t_s"),
+    column!("alpha_rad"),
+    column!("beta_rad"),
+    column!("mu_rad"),
+    column!("p_radps"),
+    column!("q_radps"),
+    column!("r_radps"),
+    column!("eta1"),
+    column!("eta2"),
+    column!("eta3"),
+    column!("roll_moment_cmd_nm"),
+    column!("pitch_moment_cmd_nm"),
+    column!("yaw_moment_cmd_nm"),
+    column!("d_w_hat1"),
+    column!("d_w_hat2"),
+    column!("d_w_hat3"),
 ];
 
-/// At most this many differences are shown.
-const SHOWN_DIFFERENCES: usize = 40;
+/// A difference of a fresh reproduction from what is committed.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Finding {
+    /// A quantity of a run's data differs from its `docs/data/<scenario>.json` beyond its rule.
+    Data {
+        /// The scenario.
+        scenario: String,
+        /// The quantity (`summary.…`, `trajectory.…`), both values and the rule.
+        difference: Difference,
+    },
+    /// A committed data file whose scenario is no longer run.
+    StaleData {
+        /// The file's stem.
+        name: String,
+    },
+    /// A line of `docs/reproduction.md` that would read differently.
+    Report(Difference),
+}
+
+impl fmt::Display for Finding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Finding::Data {
+                scenario,
+                difference,
+            } => write!(f, "{scenario}: {difference}"),
+            Finding::StaleData { name } => {
+                write!(
+                    f,
+                    "docs/data/{name}.json: no scenario `{name}` is run any more"
+                )
+            }
+            Finding::Report(d) => d.fmt(f),
+        }
+    }
+}
 
 /// The deterministic data of a run kept in `docs/data/<name>.json`: the summary without the
 /// wall-clock performance, and the logged trajectory every [`DATA_EVERY_S`].
-pub fn data_of(r: &Run) -> Result<Value> {
-    let mut summary = serde_json::to_value(&r.summary)?;
+pub fn data_of(r: &Run) -> Result<Value, ReproduceError> {
+    let mut summary = serde_json::to_value(&r.summary).map_err(|source| ReproduceError::Json {
+        what: format!("the summary of {}", r.scenario.name),
+        source,
+    })?;
     if let Some(o) = summary.as_object_mut() {
         o.remove("performance");
     }
-    let t = r.logged.col("t_s");
+    let t = r.logged.col(column!("t_s"));
     let pick: Vec<usize> = (0..t.len())
         .filter(|&i| (t[i] / DATA_EVERY_S - (t[i] / DATA_EVERY_S).round()).abs() < 1e-9)
         .collect();
@@ -52,7 +93,7 @@ pub fn data_of(r: &Run) -> Result<Value> {
     for c in DATA_COLUMNS {
         let col = r.logged.col(c);
         traj.insert(
-            c.into(),
+            c.name().into(),
             json!(pick.iter().map(|&i| col[i]).collect::<Vec<_>>()),
         );
     }
@@ -65,12 +106,12 @@ pub fn data_of(r: &Run) -> Result<Value> {
 }
 
 /// The comparable results of a data file (as [`data_of`] writes it).
-fn results_of(data: &Value) -> Result<Results> {
-    let sensitivity: Sensitivity = serde_json::from_value(data["sensitivity"].clone())
-        .context("the data file names no `sensitivity`")?;
+fn results_of(data: &Value) -> Result<Results, DataProblem> {
+    let sensitivity: Sensitivity =
+        serde_json::from_value(data["sensitivity"].clone()).map_err(DataProblem::NoSensitivity)?;
     let traj = data["trajectory_every_1s"]
         .as_object()
-        .context("the data file has no `trajectory_every_1s`")?;
+        .ok_or(DataProblem::NoTrajectory)?;
     let columns: Vec<(&str, Vec<f64>)> = traj
         .iter()
         .map(|(k, v)| {
@@ -82,92 +123,108 @@ fn results_of(data: &Value) -> Result<Results> {
         })
         .collect();
     let borrowed: Vec<(&str, &[f64])> = columns.iter().map(|(k, v)| (*k, v.as_slice())).collect();
-    let summary: Summary = serde_json::from_value(data["summary"].clone())
-        .context("the data file's `summary` is not a run's summary")?;
+    let summary: Summary =
+        serde_json::from_value(data["summary"].clone()).map_err(DataProblem::NotASummary)?;
     // The summary is read through its schema: a file with values the schema does not hold (or
     // without some it holds) is one of another version, and is regenerated rather than read
     // in part.
-    let mut again = serde_json::to_value(&summary)?;
+    let mut again = serde_json::to_value(&summary).map_err(DataProblem::NotASummary)?;
     if let Some(o) = again.as_object_mut() {
         o.remove("performance");
     }
     if again != data["summary"] {
-        bail!("the data file's `summary` is not one of this version's summaries: run `cargo xtask reproduce`");
+        return Err(DataProblem::OtherVersion);
     }
     Ok(rlv_sim::summary::results(sensitivity, &summary, &borrowed))
 }
 
-/// Writes `docs/data/<name>.json` for every run.
-pub fn write_data(root: &Path, runs: &Runs) -> Result<()> {
-    let dir = root.join("docs/data");
-    std::fs::create_dir_all(&dir)?;
-    for (name, r) in &runs.0 {
-        let path = dir.join(format!("{name}.json"));
-        std::fs::write(&path, serde_json::to_string_pretty(&data_of(r)?)? + "\n")
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
-    Ok(())
+/// The path of the data file of scenario `name`.
+fn data_path(root: &Path, name: &str) -> PathBuf {
+    root.join("docs/data").join(format!("{name}.json"))
 }
 
-/// Compares the runs and the report with what is committed; fails listing the differences.
-pub fn check(root: &Path, runs: &Runs, report: &str) -> Result<()> {
-    let shown = differences(root, runs, report)?;
-    if !shown.is_empty() {
-        bail!(
-            "the reproduction differs from what is committed; {} difference(s):\n{}\nrun `cargo xtask reproduce` and review the change",
-            shown.len(),
-            shown[..shown.len().min(SHOWN_DIFFERENCES)].join("\n")
+/// Writes `docs/data/<name>.json` for every run; returns the files written.
+pub fn write_data(root: &Path, runs: &Runs) -> Result<Vec<PathBuf>, ReproduceError> {
+    files::create_dir(&root.join("docs/data"))?;
+    runs.iter()
+        .map(|r| {
+            let path = data_path(root, &r.scenario.name);
+            let text = serde_json::to_string_pretty(&data_of(r)?).map_err(|source| {
+                ReproduceError::Json {
+                    what: format!("the data of {}", r.scenario.name),
+                    source,
+                }
+            })?;
+            files::write(&path, text + "\n")?;
+            Ok(path)
+        })
+        .collect()
+}
+
+/// Every difference of the runs and the report from what is committed: the data of each run
+/// ([`data_differences`]), the committed data files no run writes any more, and the lines of
+/// `docs/reproduction.md`.
+pub fn differences(root: &Path, runs: &Runs, report: &str) -> Result<Vec<Finding>, ReproduceError> {
+    let mut found = data_differences(root, runs)?;
+    found.extend(stale_data_files(root, runs)?);
+    let old = std::fs::read_to_string(root.join("docs/reproduction.md")).unwrap_or_default();
+    found.extend(
+        compare_document("docs/reproduction.md", &old, report)
+            .into_iter()
+            .map(Finding::Report),
+    );
+    Ok(found)
+}
+
+/// Every difference of the data of `runs` from their committed `docs/data/<name>.json`, by the
+/// rules of `result-compare`, in run order.
+pub fn data_differences<'a>(
+    root: &Path,
+    runs: impl IntoIterator<Item = &'a Run>,
+) -> Result<Vec<Finding>, ReproduceError> {
+    let mut found = Vec::new();
+    for r in runs {
+        let path = data_path(root, &r.scenario.name);
+        let old = read_results(&path)?;
+        let now = results_of(&data_of(r)?).map_err(|problem| ReproduceError::Data {
+            path: path.clone(),
+            problem,
+        })?;
+        found.extend(
+            compare(&old, &now)
+                .into_iter()
+                .map(|difference| Finding::Data {
+                    scenario: r.scenario.name.clone(),
+                    difference,
+                }),
         );
     }
-    println!("the reproduction matches docs/data and docs/reproduction.md");
-    Ok(())
+    Ok(found)
 }
 
-/// Every difference of the runs and the report from what is committed, one line each
-/// (`<scenario>: <path>: committed …, now … (<rule>)`).
-pub fn differences(root: &Path, runs: &Runs, report: &str) -> Result<Vec<String>> {
-    let dir = root.join("docs/data");
-    let mut diffs = Vec::new();
-    for (name, r) in &runs.0 {
-        let path = dir.join(format!("{name}.json"));
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("reading {}", path.display()))?;
-        let old: Value =
-            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
-        let old = results_of(&old).with_context(|| format!("reading {}", path.display()))?;
-        let now = results_of(&data_of(r)?)?;
-        diffs.extend(compare(&old, &now).into_iter().map(|d| Difference {
-            path: format!("{name}: {}", d.path),
-            ..d
-        }));
-    }
-    let mut shown: Vec<String> = diffs.iter().map(ToString::to_string).collect();
-    stale_data_files(&dir, runs, &mut shown)?;
-    let old = std::fs::read_to_string(root.join("docs/reproduction.md")).unwrap_or_default();
-    shown.extend(
-        compare_document("docs/reproduction.md", &old, report)
-            .iter()
-            .map(ToString::to_string),
-    );
-    Ok(shown)
+/// The results of the committed data file `path`.
+fn read_results(path: &Path) -> Result<Results, ReproduceError> {
+    let text = files::read(path)?;
+    let data = |problem| ReproduceError::Data {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let old: Value = serde_json::from_str(&text).map_err(|e| data(DataProblem::NotJson(e)))?;
+    results_of(&old).map_err(data)
 }
 
-/// A committed data file whose scenario is no longer run is a difference.
-fn stale_data_files(dir: &Path, runs: &Runs, diffs: &mut Vec<String>) -> Result<()> {
-    let entries = std::fs::read_dir(dir).with_context(|| format!("listing {}", dir.display()))?;
-    let mut stale: Vec<String> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+/// The committed data files whose scenario is no longer run, by name.
+fn stale_data_files(root: &Path, runs: &Runs) -> Result<Vec<Finding>, ReproduceError> {
+    let mut stale: Vec<String> = files::list(&root.join("docs/data"), "json")?
+        .into_iter()
         .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
-        .filter(|name| !runs.0.contains_key(name))
+        .filter(|name| !runs.contains(name))
         .collect();
     stale.sort();
-    diffs.extend(
-        stale
-            .into_iter()
-            .map(|n| format!("docs/data/{n}.json: no scenario `{n}` is run any more")),
-    );
-    Ok(())
+    Ok(stale
+        .into_iter()
+        .map(|name| Finding::StaleData { name })
+        .collect())
 }
 
 #[cfg(test)]

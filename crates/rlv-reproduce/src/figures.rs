@@ -7,13 +7,20 @@
 //! it as a false slower wave. The gain-study figure draws every sample of the first
 //! [`FULL_RATE_S`] seconds as lines.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use anyhow::{bail, ensure, Result};
 use svg_figures::{render, Figure, Panel, Scale, Series, Trace};
 
-use super::report::{ms, plain};
-use super::runs::{Columns, Envelope, Envelopes, Run, Runs, FULL_RATE_S};
+use crate::cases::{Case, Runs};
+use crate::envelopes::{Envelope, Envelopes};
+use crate::error::ReproduceError;
+use crate::files;
+use crate::report::{ms, plain};
+use crate::runs::{Columns, Run, FULL_RATE_S};
+
+/// What the figures return: a figure, a series or panels, or the error of a channel not
+/// recorded.
+type Result<T> = std::result::Result<T, ReproduceError>;
 
 /// Every figure written, by file stem (`docs/figures/<stem>.svg`), in report order.
 pub const FIGURES: [&str; 10] = [
@@ -41,11 +48,11 @@ const DISTURBANCE_RANGE_FROM_S: f64 = 1.0;
 
 /// The attitude-observer variants of the gain-study figure: scenario, label, colour, one row
 /// of panels each.
-pub const GAIN_STUDY: [(&str, &str, &str); 4] = [
-    ("attitude-explicit", "explicit (published)", "#d62728"),
-    ("attitude-smoothed", "explicit + smoothing", "#9467bd"),
-    ("attitude-alpha-sized", "explicit, α_Ω = d̄_Ω", "#2ca02c"),
-    ("paper", "implicit (paper.ron)", "#1f77b4"),
+pub const GAIN_STUDY: [(Case, &str, &str); 4] = [
+    (Case::AttitudeExplicit, "explicit (published)", "#d62728"),
+    (Case::AttitudeSmoothed, "explicit + smoothing", "#9467bd"),
+    (Case::AttitudeAlphaSized, "explicit, α_Ω = d̄_Ω", "#2ca02c"),
+    (Case::Paper, "implicit (paper.ron)", "#1f77b4"),
 ];
 
 const BLUE: &str = "#1f77b4";
@@ -83,22 +90,19 @@ pub struct Sources<'a> {
 impl<'a> Sources<'a> {
     /// The sources in these runs; Fig. 2 needs both runs on the same time axis.
     pub fn of(runs: &'a Runs) -> Result<Self> {
-        let (p, smc) = (runs.get("paper")?, runs.get("paper-smc")?);
+        let (p, smc) = (&runs[Case::Paper], &runs[Case::PaperSmc]);
         let (duration_s, sampled) = (p.built.timing.duration, sampling(p));
-        ensure!(
-            smc.built.timing.duration == duration_s && sampling(smc) == sampled,
-            "Fig. 2 draws `{}` and `{}` on one time axis, but one runs {} s ({}) and the other {} s ({}); give them the same duration_s, sample_time_s",
-            p.file,
-            smc.file,
-            plain(duration_s, 3),
-            sampled,
-            plain(smc.built.timing.duration, 3),
-            sampling(smc)
-        );
+        if smc.built.timing.duration != duration_s || sampling(smc) != sampled {
+            return Err(ReproduceError::TimeAxes {
+                files: [p.file.clone(), smc.file.clone()],
+                durations_s: [duration_s, smc.built.timing.duration],
+                sampling: [sampled, sampling(smc)],
+            });
+        }
         let variants = GAIN_STUDY
             .iter()
-            .map(|(name, ..)| Ok(&runs.get(name)?.full_rate))
-            .collect::<Result<_>>()?;
+            .map(|(case, ..)| &runs[*case].full_rate)
+            .collect();
         Ok(Self {
             paper: &p.envelopes,
             smc: &smc.envelopes,
@@ -111,16 +115,22 @@ impl<'a> Sources<'a> {
 }
 
 /// Writes every figure of [`FIGURES`] to `docs/figures/` as SVG (the caller renders the
-/// README's, [`README_PNG`], as PNG).
-pub fn write(root: &Path, runs: &Runs) -> Result<()> {
+/// README's, [`README_PNG`], as PNG); returns the files written.
+pub fn write(root: &Path, runs: &Runs) -> Result<Vec<PathBuf>> {
     let dir = root.join("docs/figures");
-    std::fs::create_dir_all(&dir)?;
+    files::create_dir(&dir)?;
     let src = Sources::of(runs)?;
-    for stem in FIGURES {
-        let svg = render(&figure(stem, &src)?);
-        std::fs::write(dir.join(format!("{stem}.svg")), &svg)?;
-    }
-    Ok(())
+    FIGURES
+        .iter()
+        .map(|stem| write_svg(&dir, stem, &render(&figure(stem, &src)?)))
+        .collect()
+}
+
+/// Writes `<dir>/<stem>.svg`; returns its path.
+pub fn write_svg(dir: &Path, stem: &str, svg: &str) -> Result<PathBuf> {
+    let path = dir.join(format!("{stem}.svg"));
+    files::write(&path, svg)?;
+    Ok(path)
 }
 
 /// The figure `stem` of [`FIGURES`].
@@ -222,7 +232,12 @@ pub fn figure(stem: &str, src: &Sources<'_>) -> Result<Figure> {
             )?,
         ),
         "gain-study" => gain_study(src)?,
-        other => bail!("no figure `{other}`; the figures are {FIGURES:?}"),
+        other => {
+            return Err(ReproduceError::UnknownFigure {
+                stem: other.to_owned(),
+                figures: FIGURES.to_vec(),
+            })
+        }
     })
 }
 
@@ -272,7 +287,7 @@ fn band(
 
 /// The largest |value| in each column of one channel's envelope, times `scale` (> 0), as a
 /// line (for a log axis).
-pub(super) fn peak_abs(
+pub fn peak_abs(
     env: &Envelopes,
     channel: &str,
     scale: f64,
@@ -383,7 +398,7 @@ fn tracking_errors(src: &Sources<'_>) -> Result<Figure> {
     .enumerate()
     {
         let both = |f: fn(&Envelopes, &str, f64, &str, &'static str, bool) -> Result<Series>| {
-            Ok::<_, anyhow::Error>(vec![
+            Ok::<_, ReproduceError>(vec![
                 f(src.paper, ch, deg, "proposed", BLUE, false)?,
                 f(src.smc, ch, deg, "conventional SMC", ORANGE, true)?,
             ])
@@ -419,15 +434,15 @@ fn gain_study(src: &Sources<'_>) -> Result<Figure> {
     let mut panels = Vec::new();
     for ((_, label, color), c) in GAIN_STUDY.into_iter().zip(&src.variants) {
         for (ylabel, column) in [
-            ("N̄ command (N·m)", "yaw_moment_cmd_nm"),
-            ("d̂_Ω,3 (rad/s)", "d_omega_hat3"),
+            ("N̄ command (N·m)", column!("yaw_moment_cmd_nm")),
+            ("d̂_Ω,3 (rad/s)", column!("d_omega_hat3")),
         ] {
             let series = vec![Series {
                 label: label.into(),
                 color,
                 dashed: false,
                 trace: Trace::Line {
-                    x: c.col("t_s").to_vec(),
+                    x: c.col(column!("t_s")).to_vec(),
                     y: c.col(column).to_vec(),
                 },
             }];
@@ -452,10 +467,8 @@ fn gain_study(src: &Sources<'_>) -> Result<Figure> {
 
 #[cfg(test)]
 mod tests {
-    use std::collections::BTreeMap;
-
     use super::*;
-    use crate::runs::{DERIVED, ENVELOPE_BINS};
+    use crate::envelopes::{DERIVED, ENVELOPE_BINS};
     use rlv_output::COLUMNS;
     use svg_figures::layout;
 
@@ -479,10 +492,10 @@ mod tests {
 
     fn columns() -> Columns {
         let t: Vec<f64> = (0..1000).map(|k| f64::from(k) * 1e-3).collect();
-        let mut map: BTreeMap<&'static str, Vec<f64>> =
-            COLUMNS.iter().map(|c| (*c, vec![0.5; t.len()])).collect();
-        map.insert("t_s", t);
-        map.into_iter().collect()
+        Columns::from_fn(|name| match name {
+            "t_s" => t.clone(),
+            _ => vec![0.5; t.len()],
+        })
     }
 
     fn with_sources<T>(f: impl FnOnce(&Sources<'_>) -> T) -> T {

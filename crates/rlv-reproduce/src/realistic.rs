@@ -1,204 +1,96 @@
 //! The loop as it would fly: the scenarios of `scenarios/realistic/` side by side with their
-//! ideal counterparts, and the sample-time study.
+//! ideal counterparts, the sample-time study, the baselines at no more effort and the
+//! surface-mode study.
 //!
-//! The study runs each design of [`STUDY_DESIGNS`] on its scenario with the paper's ideal loop
-//! (exact sensors, no delay, no actuator dynamics: sampling is the only change) at every sample
-//! time of [`SAMPLE_TIMES_S`], the plant integrated with RK4 at the sample time up to
+//! The sample-time study ([`sample_time`]) runs each design on its scenario with the paper's
+//! ideal loop (exact sensors, no delay, no actuator dynamics: sampling is the only change) at
+//! every sample time, the plant integrated with RK4 at the sample time up to
 //! [`PLANT_STEP_S`] and at that fixed step beyond (`plant_substeps` = h / 1 ms). A design whose
 //! gains depend on the sample time (the designed SMC's boundary layer) is designed again at
-//! each; where its design has no solution the point says so. Each point ends by its outcome:
-//! the tracking metrics, or the time the run left the model's domain.
+//! each; where its design has no solution the point says so. Each point ends by its
+//! [`Outcome`]: the tracking metrics, or the time the run left the model's domain.
 
-use anyhow::{Context, Result};
-use rlv_scenario::{Count, DevicesSpec, Seconds};
+mod effort;
+mod figures;
+mod sample_time;
+mod surfaces;
+
+use rlv_scenario::{DevicesSpec, ScenarioError};
 use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Scenario};
 
-use super::report::{ms, plain};
-use super::runs::{Run, Runs};
+pub use effort::EqualEffort;
+pub use figures::write_figures;
+#[cfg(test)]
+pub use figures::FIGURES;
+pub use sample_time::{Point, PLANT_STEP_S};
+pub use surfaces::ScaledPoint;
 
-/// The sample times of the study, s.
-pub const SAMPLE_TIMES_S: [f64; 8] = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2];
+use crate::cases::{Case, Runs};
+use crate::error::ReproduceError;
+use crate::progress::Progress;
+use crate::report::{ms, plain};
+use crate::runs::Run;
 
-/// The plant's integration step where the sample time is longer, s (the paper's 1 ms).
-pub const PLANT_STEP_S: f64 = 1e-3;
-
-/// The designs of the study: label and the scenario whose design it runs.
-pub const STUDY_DESIGNS: [(&str, &str); 4] = [
-    ("proposed", "paper"),
-    ("SMC, designed", "realistic-smc-designed"),
-    ("NDI-PI", "realistic-ndi"),
-    ("SMC, hand-set", "paper-smc"),
-];
-
-/// The realistic scenarios and the ideal run each is compared with (itself: the same scenario
-/// run again without its devices; none for `realistic-surfaces`, whose ideal loop is chaotic:
-/// a last-bit change decides whether it holds, so no single run stands for it).
-pub const REALISTIC: [(&str, Option<&str>); 7] = [
-    ("realistic-proposed", Some("paper")),
-    ("realistic-smc", Some("paper-smc")),
-    ("realistic-smc-designed", Some("realistic-smc-designed")),
-    ("realistic-ndi", Some("realistic-ndi")),
-    ("realistic-surfaces", None),
-    (
-        "realistic-surfaces-smc-designed",
-        Some("realistic-surfaces-smc-designed"),
-    ),
-    ("realistic-surfaces-ndi", Some("realistic-surfaces-ndi")),
-];
-
-/// The surface-mode scenarios, one per design: label and scenario. Each is run again with its
-/// one speed knob ([`with_speed_scaled`]) scaled by each of [`surface_scales`].
-pub const SURFACE_DESIGNS: [(&str, &str); 3] = [
-    ("proposed", "realistic-surfaces"),
-    ("SMC, designed", "realistic-surfaces-smc-designed"),
-    ("NDI-PI", "realistic-surfaces-ndi"),
-];
-
-/// The scales of the surface-mode study: 2^(i/2) for i from −4 to 2 (¼ to 2).
-pub fn surface_scales() -> impl Iterator<Item = f64> {
-    (-4..=2).map(|i| 2f64.powf(f64::from(i) / 2.0))
+/// How a variant of a scenario ended: it ran, or its design was refused (a gain that has no
+/// solution at this sample time or scale).
+pub enum Outcome {
+    /// It was built and ran (to its end or to a stop): its summary.
+    Ran(Box<Summary>),
+    /// It could not be built.
+    Refused(Box<ScenarioError>),
 }
 
-/// One run of the surface-mode study: the scale and the run's summary (or why the design
-/// could not be built at that scale).
-pub struct ScaledPoint {
-    /// The scale of the design's speed knob.
-    pub k: f64,
-    /// The run's summary, or why the design could not be built.
-    pub outcome: std::result::Result<Summary, String>,
+impl Outcome {
+    /// The summary of a run that was built.
+    pub fn summary(&self) -> Option<&Summary> {
+        match self {
+            Outcome::Ran(s) => Some(s),
+            Outcome::Refused(_) => None,
+        }
+    }
+
+    /// The summary of a run that was built, owned.
+    pub fn into_summary(self) -> Option<Summary> {
+        match self {
+            Outcome::Ran(s) => Some(*s),
+            Outcome::Refused(_) => None,
+        }
+    }
+}
+
+/// `s`, a variant of `run`'s scenario, built from `run`'s file and folder and run.
+fn run_variant(run: &Run, s: &Scenario) -> Outcome {
+    match s.build(&run.file, &run.folder) {
+        Ok(built) => Outcome::Ran(Box::new(run_scenario(s, &built, &mut ()).summary)),
+        Err(e) => Outcome::Refused(Box::new(e)),
+    }
+}
+
+/// Why a design was refused, in a few words: for a gain its controller refused, what the
+/// requirement says to do (the advice after its colon: "lower the bandwidth or the sample
+/// time"); otherwise the innermost cause.
+fn refusal(e: &ScenarioError) -> String {
+    if let ScenarioError::Controller {
+        source: st_control::ControlError::Gain { requirement, .. },
+        ..
+    } = e
+    {
+        return requirement
+            .rsplit_once(": ")
+            .map_or(*requirement, |(_, advice)| advice)
+            .to_owned();
+    }
+    let mut cause: &dyn std::error::Error = e;
+    while let Some(inner) = cause.source() {
+        cause = inner;
+    }
+    cause.to_string()
 }
 
 /// Whether a run holds the case: it completes and every channel settles in its band.
 pub fn holds(s: &Summary) -> bool {
     s.completed && s.channels.iter().all(|c| c.settle_time_s.value().is_some())
-}
-
-/// `scenario` with its design's one speed knob scaled by `k`: both loops' bandwidths of a
-/// baseline ([`with_bandwidths_scaled`]), or the reaching-law gains λ₁…λ₄ of both loops of the
-/// proposed design ((38) and (61)).
-pub fn with_speed_scaled(scenario: &Scenario, k: f64) -> Result<Scenario> {
-    use rlv_scenario::{ControllerSpec, Positive};
-    let mut s = scenario.clone();
-    let ControllerSpec::SuperTwisting {
-        outer_reaching,
-        inner_reaching,
-        ..
-    } = &mut s.controller
-    else {
-        return with_bandwidths_scaled(scenario, k);
-    };
-    for r in [outer_reaching, inner_reaching] {
-        for g in [
-            &mut r.lambda1,
-            &mut r.lambda2,
-            &mut r.lambda3,
-            &mut r.lambda4,
-        ] {
-            *g = Positive::new(g.get() * k)?;
-        }
-    }
-    Ok(s)
-}
-
-/// The surface-mode study: each of [`SURFACE_DESIGNS`] at each of [`surface_scales`].
-pub fn surface_study(runs: &Runs) -> Result<Vec<Study<ScaledPoint>>> {
-    SURFACE_DESIGNS
-        .iter()
-        .map(|&(label, name)| {
-            let run = runs.get(name)?;
-            let points = surface_scales()
-                .map(|k| {
-                    let outcome = run_variant(run, &with_speed_scaled(&run.scenario, k)?)?;
-                    Ok(ScaledPoint { k, outcome })
-                })
-                .collect::<Result<Vec<_>>>()?;
-            println!("  surface-mode study of {name}: {} points", points.len());
-            Ok(Study {
-                label,
-                scenario: name,
-                points,
-            })
-        })
-        .collect()
-}
-
-/// `s`, a variant of `run`'s scenario, built from `run`'s file and folder and run: its summary,
-/// or why it could not be built.
-fn run_variant(run: &Run, s: &Scenario) -> Result<std::result::Result<Summary, String>> {
-    let base = run.path.parent().context("a scenario file has a folder")?;
-    Ok(match s.build(&run.file, base) {
-        Ok(built) => Ok(run_scenario(s, &built, &mut ()).summary),
-        Err(e) => Err(error_chain(&e)),
-    })
-}
-
-/// An error and its sources, joined by ": ".
-fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
-    std::iter::successors(Some(e), |e| e.source())
-        .map(ToString::to_string)
-        .collect::<Vec<_>>()
-        .join(": ")
-}
-
-/// A surface-mode point in words: "holds" with the worst RMS error, the worst RMS error of a
-/// run that completes without settling, or when it stopped.
-fn scaled_text(p: &ScaledPoint) -> String {
-    outcome_words(&p.outcome, |s, e| {
-        if holds(s) {
-            format!("holds, {e:.3}°")
-        } else {
-            format!("unsettled, {e:.3}°")
-        }
-    })
-}
-
-/// The surface-mode study as a Markdown table: one row per scale, one column per design.
-fn surface_table(study: &[Study<ScaledPoint>]) -> String {
-    let mut out = String::from("| scale k |");
-    for s in study {
-        out.push_str(&format!(" {} (`{}`) |", s.label, s.scenario));
-    }
-    out.push_str("\n|---|");
-    out.push_str(&"---|".repeat(study.len()));
-    for (i, k) in surface_scales().enumerate() {
-        out.push_str(&format!("\n| × {} |", plain(k, 3)));
-        for s in study {
-            out.push_str(&format!(" {} |", scaled_text(&s.points[i])));
-        }
-    }
-    out
-}
-
-/// Which scales of the study hold the case, per design, in words.
-fn surface_holding(study: &[Study<ScaledPoint>]) -> String {
-    let per: Vec<String> = study
-        .iter()
-        .map(|Study { label, points, .. }| {
-            let held: Vec<String> = points
-                .iter()
-                .filter(|p| p.outcome.as_ref().is_ok_and(holds))
-                .map(|p| format!("× {}", plain(p.k, 3)))
-                .collect();
-            if held.is_empty() {
-                format!("{label} at none of the scales tried")
-            } else {
-                format!("{label} at {}", held.join(", "))
-            }
-        })
-        .collect();
-    format!(
-        "The scales at which each design holds the case: {}.",
-        per.join("; ")
-    )
-}
-
-/// One point of the study.
-pub struct Point {
-    /// Sample time, s.
-    pub h: f64,
-    /// The run's summary, or why the design could not be built at this sample time.
-    pub outcome: std::result::Result<Summary, String>,
 }
 
 /// The study of one design: one point per sample time ([`Point`]) or per scale
@@ -207,42 +99,9 @@ pub struct Study<P = Point> {
     /// Its label.
     pub label: &'static str,
     /// Its scenario.
-    pub scenario: &'static str,
+    pub scenario: Case,
     /// One point per sample time or scale.
     pub points: Vec<P>,
-}
-
-/// `scenario` with the ideal loop, sampled every `h` s.
-pub fn at_sample_time(scenario: &Scenario, h: f64) -> Result<Scenario> {
-    let mut s = scenario.clone();
-    s.devices = DevicesSpec::default();
-    s.sample_time_s = Seconds::new(h)?;
-    let substeps = (h / PLANT_STEP_S).round().max(1.0) as u32;
-    s.plant_substeps = Count::new(substeps)?;
-    Ok(s)
-}
-
-/// Runs the study.
-pub fn sample_time_study(runs: &Runs) -> Result<Vec<Study>> {
-    STUDY_DESIGNS
-        .iter()
-        .map(|&(label, name)| {
-            let run = runs.get(name)?;
-            let points = SAMPLE_TIMES_S
-                .iter()
-                .map(|&h| {
-                    let outcome = run_variant(run, &at_sample_time(&run.scenario, h)?)?;
-                    Ok(Point { h, outcome })
-                })
-                .collect::<Result<Vec<_>>>()?;
-            println!("  sample-time study of {name}: {} points", points.len());
-            Ok(Study {
-                label,
-                scenario: name,
-                points,
-            })
-        })
-        .collect()
 }
 
 /// The largest RMS tracking error over α, β, μ, deg, of a completed run.
@@ -256,20 +115,12 @@ pub fn worst_rms_deg(s: &Summary) -> Option<f64> {
         .try_fold(0.0f64, |m, v| v.map(|v| m.max(v)))
 }
 
-/// A point's outcome in words: the worst RMS error, or when and why it stopped.
-pub fn outcome_text(p: &Point) -> String {
-    outcome_words(&p.outcome, |_, e| format!("{e:.3}°"))
-}
-
 /// An outcome in words: why the design could not be built, `completed(summary, worst RMS
 /// error)` for a completed run, or when the run stopped.
-fn outcome_words(
-    outcome: &std::result::Result<Summary, String>,
-    completed: impl Fn(&Summary, f64) -> String,
-) -> String {
+fn outcome_words(outcome: &Outcome, completed: impl Fn(&Summary, f64) -> String) -> String {
     match outcome {
-        Err(e) => format!("not designable ({})", first_clause(e)),
-        Ok(s) => match (worst_rms_deg(s), &s.stop) {
+        Outcome::Refused(e) => format!("not designable ({})", refusal(e)),
+        Outcome::Ran(s) => match (worst_rms_deg(s), &s.stop) {
             (Some(e), _) => completed(s, e),
             (None, Some(stop)) => format!("left at {} s", plain(stop.t_s, 2)),
             (None, None) => "no metrics".to_owned(),
@@ -277,52 +128,20 @@ fn outcome_words(
     }
 }
 
-/// The part of an error message after its file and field prefix, up to the first ';'.
-fn first_clause(message: &str) -> String {
-    let tail = message.rsplit(": ").next().unwrap_or(message);
-    tail.split(';').next().unwrap_or(tail).trim().to_owned()
-}
-
-/// The study as a Markdown table: one row per sample time, one column per design.
-pub fn study_table(studies: &[Study]) -> String {
-    let mut out = String::from("| h (ms) | plant steps per sample |");
-    for s in studies {
-        out.push_str(&format!(" {} (`{}`) |", s.label, s.scenario));
+/// The control activity of a run: the largest `variation_rate_after_1s_nmps` over the three
+/// moments, N·m/s (∞ for a run that did not complete).
+pub fn activity(s: &Summary) -> f64 {
+    if !s.completed {
+        return f64::INFINITY;
     }
-    out.push_str("\n|---|---|");
-    out.push_str(&"---|".repeat(studies.len()));
-    for (i, &h) in SAMPLE_TIMES_S.iter().enumerate() {
-        let substeps = (h / PLANT_STEP_S).round().max(1.0);
-        out.push_str(&format!("\n| {} | {} |", ms(h), plain(substeps, 0)));
-        for s in studies {
-            out.push_str(&format!(" {} |", outcome_text(&s.points[i])));
-        }
-    }
-    out
-}
-
-/// The longest sample time at which a design still completes the run with its worst RMS
-/// error within `factor` of its error at 1 ms.
-pub fn longest_holding(study: &Study, factor: f64) -> Option<f64> {
-    let at_1ms = study
-        .points
+    s.moments
         .iter()
-        .find(|p| p.h == 1e-3)
-        .and_then(|p| p.outcome.as_ref().ok())
-        .and_then(worst_rms_deg)?;
-    study
-        .points
-        .iter()
-        .filter(|p| p.h >= 1e-3)
-        .take_while(|p| {
-            p.outcome
-                .as_ref()
-                .ok()
-                .and_then(worst_rms_deg)
-                .is_some_and(|e| e <= factor * at_1ms)
+        .map(|m| {
+            m.variation_rate_after_1s_nmps
+                .value()
+                .unwrap_or(f64::INFINITY)
         })
-        .last()
-        .map(|p| p.h)
+        .fold(0.0, f64::max)
 }
 
 /// The RMS errors α / β / μ of a completed run, deg, or when it stopped.
@@ -351,6 +170,29 @@ fn activity_text(s: &Summary) -> String {
     }
 }
 
+/// The ideal run a realistic scenario is compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ideal {
+    /// Another scenario's run.
+    Run(Case),
+    /// The same scenario run again without its devices.
+    WithoutDevices,
+    /// None: the ideal loop is chaotic (a last-bit change decides whether it holds), so no
+    /// single run stands for it.
+    Chaotic,
+}
+
+/// The realistic scenarios and the ideal run each is compared with.
+pub const REALISTIC: [(Case, Ideal); 7] = [
+    (Case::RealisticProposed, Ideal::Run(Case::Paper)),
+    (Case::RealisticSmc, Ideal::Run(Case::PaperSmc)),
+    (Case::RealisticSmcDesigned, Ideal::WithoutDevices),
+    (Case::RealisticNdi, Ideal::WithoutDevices),
+    (Case::RealisticSurfaces, Ideal::Chaotic),
+    (Case::RealisticSurfacesSmcDesigned, Ideal::WithoutDevices),
+    (Case::RealisticSurfacesNdi, Ideal::WithoutDevices),
+];
+
 /// One row of the realistic comparison: the realistic run beside its ideal counterpart.
 pub fn realistic_row(real: &Summary, ideal: Option<&Summary>, name: &str) -> String {
     let none = || "—".to_owned();
@@ -371,40 +213,45 @@ pub fn realistic_row(real: &Summary, ideal: Option<&Summary>, name: &str) -> Str
     )
 }
 
-/// What this section runs besides the scenarios: the sample-time study and the equal-effort
-/// tuning of the baselines.
+/// What this section runs besides the scenarios: the studies and the equal-effort tuning.
 pub struct Section {
-    /// One study per design of [`STUDY_DESIGNS`].
+    /// One study per design of the sample-time study.
     pub studies: Vec<Study>,
-    /// One per baseline of [`EQUAL_EFFORT`].
+    /// One per baseline of the equal-effort tuning.
     pub efforts: Vec<EqualEffort>,
     /// The realistic scenarios compared with themselves without devices, run so.
-    pub ideal: Vec<(&'static str, Summary)>,
-    /// The surface-mode study: one per design of [`SURFACE_DESIGNS`].
+    pub ideal: Vec<(Case, Summary)>,
+    /// The surface-mode study: one per design.
     pub surfaces: Vec<Study<ScaledPoint>>,
 }
 
-/// Runs the study and the tuning.
-pub fn run(runs: &Runs) -> Result<Section> {
-    let studies = sample_time_study(runs)?;
-    let target = effort_target(runs)?;
-    anyhow::ensure!(
-        target.is_finite(),
-        "`realistic-proposed` did not complete, so it sets no activity for the baselines"
-    );
-    let efforts = equal_effort(runs, target)?;
+impl Section {
+    /// The run of `case` without its devices.
+    pub fn ideal_of(&self, case: Case) -> Result<&Summary, ReproduceError> {
+        self.ideal
+            .iter()
+            .find(|(c, _)| *c == case)
+            .map(|(_, s)| s)
+            .ok_or(ReproduceError::NoIdealRun { name: case.name() })
+    }
+}
+
+/// Runs the studies and the tuning, telling `progress` of each design done.
+pub fn run(runs: &Runs, progress: &mut dyn FnMut(Progress<'_>)) -> Result<Section, ReproduceError> {
+    let studies = sample_time::study(runs, progress)?;
+    let target = effort::target(runs);
+    if !target.is_finite() {
+        return Err(ReproduceError::NoActivity {
+            name: effort::TARGET.name(),
+        });
+    }
+    let efforts = effort::equal_effort(runs, target, progress)?;
     let ideal = REALISTIC
         .iter()
-        .filter(|(real, ideal)| Some(*real) == *ideal)
-        .map(|&(name, _)| {
-            let run = runs.get(name)?;
-            let mut s = run.scenario.clone();
-            s.devices = DevicesSpec::default();
-            let summary = run_variant(run, &s)?.map_err(anyhow::Error::msg)?;
-            Ok((name, summary))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let surfaces = surface_study(runs)?;
+        .filter(|(_, ideal)| *ideal == Ideal::WithoutDevices)
+        .map(|&(case, _)| Ok((case, without_devices(&runs[case])?)))
+        .collect::<Result<Vec<_>, ReproduceError>>()?;
+    let surfaces = surfaces::study(runs, progress)?;
     Ok(Section {
         studies,
         efforts,
@@ -413,56 +260,19 @@ pub fn run(runs: &Runs) -> Result<Section> {
     })
 }
 
-/// The activity the baselines are held to: the proposed design's in `realistic-proposed`.
-fn effort_target(runs: &Runs) -> Result<f64> {
-    Ok(activity(&runs.get("realistic-proposed")?.summary))
-}
-
-/// The equal-effort comparison as a Markdown table, the proposed design first.
-fn effort_table(runs: &Runs, section: &Section) -> Result<String> {
-    let proposed = &runs.get("realistic-proposed")?.summary;
-    let mut rows = vec![format!(
-        "| proposed (`realistic-proposed`) | as published | {} | {} |",
-        activity_text(proposed),
-        rms_text(proposed)
-    )];
-    for e in &section.efforts {
-        rows.push(match (&e.scale, &e.summary) {
-            (Some(k), Some(s)) => format!(
-                "| {} (`{}`) | × {} | {} | {} |",
-                e.label,
-                e.scenario,
-                plain(*k, 3),
-                activity_text(s),
-                rms_text(s)
-            ),
-            _ => format!(
-                "| {} (`{}`) | none of the scales tried completes within the activity | — | — |",
-                e.label, e.scenario
-            ),
-        });
+/// `run`'s scenario run again without its devices.
+fn without_devices(run: &Run) -> Result<Summary, ReproduceError> {
+    let mut s = run.scenario.clone();
+    s.devices = DevicesSpec::default();
+    match run_variant(run, &s) {
+        Outcome::Ran(summary) => Ok(*summary),
+        Outcome::Refused(source) => Err(ReproduceError::Variant {
+            file: run.file.clone(),
+            study: "ideal-loop comparison",
+            variant: format!("{} without its devices", s.name),
+            source,
+        }),
     }
-    Ok(rows.join("\n"))
-}
-
-/// How much of the activity cap each baseline's chosen scale uses: where it is well below the
-/// cap, the cap did not decide the scale.
-fn effort_binding(runs: &Runs, section: &Section) -> Result<String> {
-    let target = effort_target(runs)?;
-    let shares: Vec<String> = section
-        .efforts
-        .iter()
-        .filter_map(|e| e.summary.as_ref().map(|s| (e.label, activity(s))))
-        .map(|(label, a)| format!("{label} {} %", plain(100.0 * a / target, 1)))
-        .collect();
-    Ok(if shares.is_empty() {
-        "No baseline completes within the cap at any scale tried.".to_owned()
-    } else {
-        format!(
-            "The chosen scales use this share of the proposed design's activity: {}; where the share is well below 100 %, the cap did not bind and the scale is the baseline's best over the range tried.",
-            shares.join(", ")
-        )
-    })
 }
 
 /// The report's values of this section.
@@ -483,270 +293,68 @@ pub struct Values {
 }
 
 /// The values for these runs and this study.
-pub fn values(runs: &Runs, section: &Section) -> Result<Values> {
+pub fn values(runs: &Runs, section: &Section) -> Result<Values, ReproduceError> {
     let studies = &section.studies;
-    let realistic_rows = REALISTIC
-        .iter()
-        .map(|&(real, ideal)| {
-            let Some(ideal) = ideal else {
-                return Ok(realistic_row(&runs.get(real)?.summary, None, real));
-            };
-            let ideal_summary = if real == ideal {
-                section
-                    .ideal
-                    .iter()
-                    .find(|(n, _)| *n == real)
-                    .map(|(_, s)| s.clone())
-                    .with_context(|| format!("no ideal run of `{real}`"))?
-            } else {
-                runs.get(ideal)?.summary.clone()
-            };
-            Ok(realistic_row(
-                &runs.get(real)?.summary,
-                Some(&ideal_summary),
-                real,
-            ))
-        })
-        .collect::<Result<Vec<_>>>()?
-        .join("\n");
-    let holding = studies
-        .iter()
-        .map(|s| match longest_holding(s, HOLDING_FACTOR) {
-            Some(h) => format!("{} up to {} ms", s.label, ms(h)),
-            None => format!("{} at no sample time from 1 ms on", s.label),
-        })
-        .collect::<Vec<_>>();
+    let listed = |scales: &mut dyn Iterator<Item = f64>| {
+        scales.map(|k| plain(k, 3)).collect::<Vec<_>>().join(", ")
+    };
     Ok(Values {
-        realistic_rows,
-        sample_time_rows: study_table(studies),
-        sample_time_holding: format!(
-            "Longest sample time from 1 ms on at which each design completes the run with its worst RMS error within a factor {} of its own at 1 ms: {}.",
-            plain(HOLDING_FACTOR, 0),
-            holding.join("; ")
-        ),
-        study_h_min: ms(SAMPLE_TIMES_S[0]),
-        study_h_max: ms(SAMPLE_TIMES_S[SAMPLE_TIMES_S.len() - 1]),
+        realistic_rows: realistic_rows(runs, section)?,
+        sample_time_rows: sample_time::table(studies),
+        sample_time_holding: sample_time::holding(studies),
+        study_h_min: ms(sample_time::SAMPLE_TIMES_S[0]),
+        study_h_max: ms(sample_time::SAMPLE_TIMES_S[sample_time::SAMPLE_TIMES_S.len() - 1]),
         plant_step: ms(PLANT_STEP_S),
-        effort_rows: effort_table(runs, section)?,
-        effort_binding: effort_binding(runs, section)?,
-        effort_scales: effort_scales()
-            .map(|k| plain(k, 3))
-            .collect::<Vec<_>>()
-            .join(", "),
-        surface_rows: surface_table(&section.surfaces),
-        surface_holding: surface_holding(&section.surfaces),
-        surface_scales: surface_scales()
-            .map(|k| plain(k, 3))
-            .collect::<Vec<_>>()
-            .join(", "),
+        effort_rows: effort::table(runs, section),
+        effort_binding: effort::binding(runs, section),
+        effort_scales: listed(&mut effort::effort_scales()),
+        surface_rows: surfaces::table(&section.surfaces),
+        surface_holding: surfaces::holding(&section.surfaces),
+        surface_scales: listed(&mut surfaces::surface_scales()),
     })
 }
 
-/// How much a design's worst RMS error may grow over its own at 1 ms and still count as
-/// holding.
-pub const HOLDING_FACTOR: f64 = 2.0;
-
-/// The baselines tuned to the proposed design's control activity: realistic scenario, label.
-pub const EQUAL_EFFORT: [(&str, &str); 2] = [
-    ("realistic-smc-designed", "SMC, designed"),
-    ("realistic-ndi", "NDI-PI"),
-];
-
-/// The bandwidth scales tried: 2^(i/2) for i from −4 to 8 (¼ to 16).
-pub fn effort_scales() -> impl Iterator<Item = f64> {
-    (-4..=8).map(|i| 2f64.powf(f64::from(i) / 2.0))
-}
-
-/// The control activity of a run: the largest `variation_rate_after_1s_nmps` over the three
-/// moments, N·m/s (∞ for a run that did not complete).
-pub fn activity(s: &Summary) -> f64 {
-    if !s.completed {
-        return f64::INFINITY;
-    }
-    s.moments
+/// The rows of the realistic comparison, one per scenario of [`REALISTIC`].
+fn realistic_rows(runs: &Runs, section: &Section) -> Result<String, ReproduceError> {
+    let rows = REALISTIC
         .iter()
-        .map(|m| {
-            m.variation_rate_after_1s_nmps
-                .value()
-                .unwrap_or(f64::INFINITY)
+        .map(|&(real, ideal)| {
+            let ideal = match ideal {
+                Ideal::Run(case) => Some(&runs[case].summary),
+                Ideal::WithoutDevices => Some(section.ideal_of(real)?),
+                Ideal::Chaotic => None,
+            };
+            Ok(realistic_row(&runs[real].summary, ideal, real.name()))
         })
-        .fold(0.0, f64::max)
+        .collect::<Result<Vec<_>, ReproduceError>>()?;
+    Ok(rows.join("\n"))
 }
 
-/// `scenario` with both loops' bandwidths scaled by `k` (a baseline's one tuning knob).
-pub fn with_bandwidths_scaled(scenario: &Scenario, k: f64) -> Result<Scenario> {
-    use rlv_scenario::{ControllerSpec, Positive};
-    let mut s = scenario.clone();
-    let scale = |p: Positive| Positive::new(p.get() * k);
-    match &mut s.controller {
-        ControllerSpec::DesignedSmc { outer, inner } => {
-            outer.bandwidth_radps = scale(outer.bandwidth_radps)?;
-            inner.bandwidth_radps = scale(inner.bandwidth_radps)?;
-        }
-        ControllerSpec::Ndi { outer, inner, .. } => {
-            outer.bandwidth_radps = scale(outer.bandwidth_radps)?;
-            inner.bandwidth_radps = scale(inner.bandwidth_radps)?;
-        }
-        _ => anyhow::bail!("`{}` has no bandwidth to scale", s.name),
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A refused gain is told by its requirement's advice, as the study's table shows it;
+    /// another refusal by its innermost cause.
+    #[test]
+    fn a_refused_gain_reads_as_its_advice() {
+        let e = ScenarioError::Controller {
+            file: "x.ron".into(),
+            source: st_control::ControlError::Gain {
+                name: "K·h (bandwidth × sample_time)".into(),
+                value: 1.5,
+                requirement: "must be below layer_margin: lower the bandwidth or the sample time",
+            },
+        };
+        let words = outcome_words(&Outcome::Refused(Box::new(e)), |_, _| String::new());
+        assert_eq!(
+            words,
+            "not designable (lower the bandwidth or the sample time)"
+        );
+        let e = ScenarioError::Io {
+            file: "x.ron".into(),
+            source: std::io::Error::other("no such design"),
+        };
+        assert_eq!(refusal(&e), "no such design");
     }
-    Ok(s)
-}
-
-/// A baseline at the proposed design's activity.
-pub struct EqualEffort {
-    /// Its label.
-    pub label: &'static str,
-    /// Its scenario.
-    pub scenario: &'static str,
-    /// The bandwidth scale chosen (`None`: no scale tried completes within the activity).
-    pub scale: Option<f64>,
-    /// The run at that scale.
-    pub summary: Option<Summary>,
-}
-
-/// The tuning: for each baseline, of the bandwidth scales k of [`effort_scales`] (both loops
-/// scaled), the one with the smallest worst RMS tracking error among the runs that complete
-/// with an activity at most `target` (the best tracking at no more effort).
-pub fn equal_effort(runs: &Runs, target: f64) -> Result<Vec<EqualEffort>> {
-    EQUAL_EFFORT
-        .iter()
-        .map(|&(name, label)| {
-            let run = runs.get(name)?;
-            let mut best: Option<(f64, f64, Summary)> = None;
-            for k in effort_scales() {
-                let Ok(summary) = run_variant(run, &with_bandwidths_scaled(&run.scenario, k)?)?
-                else {
-                    continue;
-                };
-                let Some(err) = worst_rms_deg(&summary) else {
-                    continue;
-                };
-                if activity(&summary) <= target && best.as_ref().is_none_or(|b| err < b.1) {
-                    best = Some((k, err, summary));
-                }
-            }
-            let scale = best.as_ref().map(|b| b.0);
-            println!("  equal effort: {name} at bandwidth scale {scale:?}");
-            Ok(EqualEffort {
-                label,
-                scenario: name,
-                scale,
-                summary: best.map(|b| b.2),
-            })
-        })
-        .collect()
-}
-
-/// The figures of this section, by file stem (`docs/figures/<stem>.svg`).
-pub const FIGURES: [&str; 2] = ["realistic-tracking", "sample-time-study"];
-
-/// The realistic runs drawn in `realistic-tracking`: scenario, label, colour, dashed.
-const TRACKED: [(&str, &str, &str, bool); 3] = [
-    ("realistic-proposed", "proposed", "#1f77b4", false),
-    ("realistic-smc-designed", "SMC, designed", "#ff7f0e", true),
-    ("realistic-ndi", "NDI-PI", "#2ca02c", false),
-];
-
-/// Colours of the designs of the study, in [`STUDY_DESIGNS`] order.
-const STUDY_COLORS: [&str; 4] = ["#1f77b4", "#ff7f0e", "#2ca02c", "#7f7f7f"];
-
-/// The figure `stem` of [`FIGURES`].
-pub fn figure(stem: &str, runs: &Runs, section: &Section) -> Result<svg_figures::Figure> {
-    use svg_figures::{Figure, Panel, Scale, Series, Trace};
-    let deg = 180.0 / std::f64::consts::PI;
-    match stem {
-        "realistic-tracking" => {
-            let first = runs.get(TRACKED[0].0)?;
-            let panels = [
-                ("alpha_error_rad", "α"),
-                ("beta_error_rad", "β"),
-                ("mu_error_rad", "μ"),
-            ]
-            .iter()
-            .map(|&(ch, sym)| {
-                let series = TRACKED
-                    .iter()
-                    .map(|&(name, label, color, dashed)| {
-                        super::figures::peak_abs(
-                            &runs.get(name)?.envelopes,
-                            ch,
-                            deg,
-                            label,
-                            color,
-                            dashed,
-                        )
-                    })
-                    .collect::<Result<Vec<_>>>()?;
-                Ok(Panel {
-                    scale: Scale::Log,
-                    ..Panel::new(format!("|{sym} error| (deg)"), series)
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-            Ok(Figure {
-                title: "Tracking errors with sensors, actuators and delays".into(),
-                subtitle: Some(format!(
-                    "scenarios/realistic/: peak |error| per column, {}",
-                    super::figures::sampling(first)
-                )),
-                xlabel: "t (s)".into(),
-                x_range: (0.0, first.built.timing.duration),
-                columns: 1,
-                panels,
-            })
-        }
-        "sample-time-study" => {
-            let x: Vec<f64> = SAMPLE_TIMES_S.iter().map(|h| (h / 1e-3).log10()).collect();
-            let series = section
-                .studies
-                .iter()
-                .zip(STUDY_COLORS)
-                .map(|(s, color)| Series {
-                    label: s.label.into(),
-                    color,
-                    dashed: false,
-                    trace: Trace::Line {
-                        x: x.clone(),
-                        y: s.points
-                            .iter()
-                            .map(|p| {
-                                p.outcome
-                                    .as_ref()
-                                    .ok()
-                                    .and_then(worst_rms_deg)
-                                    .unwrap_or(f64::NAN)
-                            })
-                            .collect(),
-                    },
-                })
-                .collect();
-            Ok(Figure {
-                title: "Sample-time study: worst RMS tracking error against the sample time".into(),
-                subtitle: Some(format!(
-                    "ideal loop; h from {} to {} ms; a line ends where the run leaves the domain or the design has no gains",
-                    ms(SAMPLE_TIMES_S[0]),
-                    ms(SAMPLE_TIMES_S[SAMPLE_TIMES_S.len() - 1])
-                )),
-                xlabel: "log₁₀(h / 1 ms)".into(),
-                x_range: (x[0], x[x.len() - 1]),
-                columns: 1,
-                panels: vec![Panel {
-                    scale: Scale::Log,
-                    ..Panel::new("worst RMS error over α, β, μ (deg)", series)
-                }],
-            })
-        }
-        other => anyhow::bail!("no figure `{other}`; the figures are {FIGURES:?}"),
-    }
-}
-
-/// Writes the figures of [`FIGURES`] to `docs/figures/`.
-pub fn write_figures(root: &std::path::Path, runs: &Runs, section: &Section) -> Result<()> {
-    let dir = root.join("docs/figures");
-    std::fs::create_dir_all(&dir)?;
-    for stem in FIGURES {
-        let svg = svg_figures::render(&figure(stem, runs, section)?);
-        std::fs::write(dir.join(format!("{stem}.svg")), svg)?;
-    }
-    Ok(())
 }

@@ -5,199 +5,112 @@
 //! the scenario asks), every sample of the first [`FULL_RATE_S`] seconds (for the gain-study
 //! figure), the min and max of every channel at every sample per figure column
 //! ([`Envelopes`], for the other figures), and, when writing, the CSV trajectory and
-//! `summary.json` under `out/`.
+//! `summary.json` under the trajectories' folder.
 
-use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result};
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use rlv_dynamics::{RlvInput, RlvPlant, State};
 use rlv_output::{CsvRecorder, MemoryRecorder, TrajectoryRow, COLUMNS};
 use rlv_sim::summary::Summary;
 use rlv_sim::{run_scenario, Built, Scenario};
 
+use crate::cases::Case;
+use crate::envelopes::{Envelopes, DERIVED};
+use crate::error::ReproduceError;
+use crate::files;
+use crate::progress::Progress;
+
 /// The scenarios in the reproduction, besides every file in `scenarios/gain-study/` and
 /// `scenarios/realistic/`.
-const MAIN_SCENARIOS: [&str; 4] = ["paper", "paper-literal", "paper-smc", "paper-surfaces"];
+const MAIN_SCENARIOS: [Case; 4] = [
+    Case::Paper,
+    Case::PaperLiteral,
+    Case::PaperSmc,
+    Case::PaperSurfaces,
+];
 
 /// Seconds at the start of every run that are also kept at every sample: a decimated log would
 /// alias the period-2 chatter of the explicit observer into a constant offset (paper notes,
 /// item 25).
 pub const FULL_RATE_S: f64 = 1.0;
 
-/// Columns of a figure's time axis over the planned duration of a run: the recorder keeps the
-/// min and max of every channel over the samples of each (with 1 ms samples over 40 s, 20
-/// samples a column), so that a figure drawn from them shows every sample's extent and the
-/// ≈65 Hz limit cycle of the loop is a band, not the false low-frequency wave a 10 ms log
-/// draws (its Nyquist frequency is 50 Hz).
-pub const ENVELOPE_BINS: usize = 2000;
+/// A trajectory column: its index in [`COLUMNS`], found when the crate is compiled (by the
+/// crate's `column!` macro), so that reading a column cannot fail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Column(usize);
 
-/// A channel computed from a trajectory row.
-pub type RowChannel = fn(&TrajectoryRow) -> f64;
-
-/// Channels computed from a trajectory row besides its columns, by name: the tracking errors
-/// of Fig. 2, rad (the envelope of a difference is not the difference of the envelopes).
-pub const DERIVED: [(&str, RowChannel); 3] = [
-    ("alpha_error_rad", |r| r.alpha_rad - r.alpha_cmd_rad),
-    ("beta_error_rad", |r| r.beta_rad - r.beta_cmd_rad),
-    ("mu_error_rad", |r| r.mu_rad - r.mu_cmd_rad),
-];
-
-/// The min and max of a fixed set of channels at every sample, per column of a time axis
-/// divided into equal numbers of planned samples: O(columns) memory, whatever the run's length.
-#[derive(Debug, Clone)]
-pub struct Envelopes {
-    names: Vec<&'static str>,
-    planned_samples: u64,
-    count: Vec<u32>,
-    /// First and last sample time in each column, s.
-    t: Vec<(f64, f64)>,
-    /// Per column, per channel (column-major: `[bin * names.len() + channel]`).
-    lo: Vec<f64>,
-    hi: Vec<f64>,
-}
-
-/// One channel's envelope, per column: where no sample fell in a column (a run that stopped
-/// early), its time and bounds are NaN.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Envelope {
-    /// Middle of the column's first and last sample times, s.
-    pub t: Vec<f64>,
-    pub min: Vec<f64>,
-    pub max: Vec<f64>,
-    /// Samples in each column.
-    pub count: Vec<u32>,
-}
-
-impl Envelopes {
-    /// Empty envelopes of `names` over `planned_samples` samples in `bins` columns (fewer when
-    /// the run has fewer samples, so that every column of a finished run holds one).
-    pub fn new(names: Vec<&'static str>, planned_samples: u64, bins: usize) -> Self {
-        let planned = planned_samples.max(1);
-        let bins = bins.clamp(1, usize::try_from(planned).unwrap_or(usize::MAX));
-        let n = names.len();
-        Self {
-            names,
-            planned_samples: planned,
-            count: vec![0; bins],
-            t: vec![(f64::NAN, f64::NAN); bins],
-            lo: vec![f64::INFINITY; bins * n],
-            hi: vec![f64::NEG_INFINITY; bins * n],
-        }
-    }
-
-    /// The envelopes of the trajectory columns and [`DERIVED`] for a run of this timing.
-    fn of_run(planned_samples: u64) -> Self {
-        let names = COLUMNS
-            .iter()
-            .copied()
-            .chain(DERIVED.iter().map(|(n, _)| *n))
-            .collect();
-        Self::new(names, planned_samples, ENVELOPE_BINS)
-    }
-
-    /// Number of columns.
-    pub fn bins(&self) -> usize {
-        self.count.len()
-    }
-
-    /// Planned samples per column.
-    pub fn samples_per_bin(&self) -> f64 {
-        self.planned_samples as f64 / self.bins() as f64
-    }
-
-    /// Adds sample `k` at time `t`, with one value per channel in the order of the names
-    /// (non-finite values are left out of the bounds; a sample past the plan goes to the last
-    /// column).
-    pub fn add(&mut self, k: u64, t: f64, values: impl IntoIterator<Item = f64>) {
-        let bins = self.bins();
-        let bin = (u128::from(k) * bins as u128 / u128::from(self.planned_samples)) as usize;
-        let bin = bin.min(bins - 1);
-        let n = self.names.len();
-        self.count[bin] += 1;
-        let span = &mut self.t[bin];
-        if self.count[bin] == 1 {
-            span.0 = t;
-        }
-        span.1 = t;
-        let (lo, hi) = (&mut self.lo[bin * n..][..n], &mut self.hi[bin * n..][..n]);
-        for ((l, h), v) in lo.iter_mut().zip(hi.iter_mut()).zip(values) {
-            if v.is_finite() {
-                *l = l.min(v);
-                *h = h.max(v);
+impl Column {
+    /// The column `name`. Only for constants (through the crate's `column!` macro): a name
+    /// that is not one of [`COLUMNS`] then fails the build.
+    pub const fn named(name: &str) -> Self {
+        let mut i = 0;
+        while i < COLUMNS.len() {
+            if same(COLUMNS[i].as_bytes(), name.as_bytes()) {
+                return Column(i);
             }
+            i += 1;
         }
+        panic!("not a trajectory column")
     }
 
-    /// One channel by name.
-    pub fn channel(&self, name: &str) -> Result<Envelope> {
-        let j = self
-            .names
-            .iter()
-            .position(|c| *c == name)
-            .with_context(|| {
-                format!(
-                    "no envelope channel `{name}`; the channels are {:?}",
-                    self.names
-                )
-            })?;
-        let n = self.names.len();
-        let bound = |v: &[f64], b: usize| {
-            let x = v[b * n + j];
-            if self.count[b] > 0 && x.is_finite() {
-                x
-            } else {
-                f64::NAN
-            }
-        };
-        let bins = 0..self.bins();
-        Ok(Envelope {
-            t: self.t.iter().map(|(a, b)| 0.5 * (a + b)).collect(),
-            min: bins.clone().map(|b| bound(&self.lo, b)).collect(),
-            max: bins.map(|b| bound(&self.hi, b)).collect(),
-            count: self.count.clone(),
-        })
+    /// Its name in [`COLUMNS`].
+    pub fn name(self) -> &'static str {
+        COLUMNS[self.0]
     }
 }
 
-/// Logged columns by name.
-pub struct Columns(BTreeMap<&'static str, Vec<f64>>);
+/// Whether two byte strings are equal (`==` is not `const`).
+const fn same(a: &[u8], b: &[u8]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// Logged columns, in [`COLUMNS`] order.
+pub struct Columns(Vec<Vec<f64>>);
 
 impl Columns {
+    /// The columns of the rows `rec` kept.
     fn of(rec: &MemoryRecorder<'_>) -> Self {
-        Self(
-            COLUMNS
-                .iter()
-                .map(|c| (*c, rec.column(c).unwrap_or_default()))
-                .collect(),
-        )
-    }
-
-    /// One column. The names are those of [`COLUMNS`]; another name is a bug in this crate.
-    pub fn col(&self, name: &str) -> &[f64] {
-        match self.0.get(name) {
-            Some(c) => c,
-            None => panic!("no trajectory column `{name}`; the columns are {COLUMNS:?}"),
+        let mut columns = vec![Vec::with_capacity(rec.rows.len()); COLUMNS.len()];
+        for row in &rec.rows {
+            for (c, v) in columns.iter_mut().zip(row.values()) {
+                c.push(v);
+            }
         }
+        Self(columns)
     }
-}
 
-impl FromIterator<(&'static str, Vec<f64>)> for Columns {
-    fn from_iter<I: IntoIterator<Item = (&'static str, Vec<f64>)>>(columns: I) -> Self {
-        Self(columns.into_iter().collect())
+    /// Columns made by `f` from each column's name (for tests).
+    #[cfg(test)]
+    pub fn from_fn(f: impl Fn(&str) -> Vec<f64>) -> Self {
+        Self(COLUMNS.iter().map(|c| f(c)).collect())
+    }
+
+    /// One column.
+    pub fn col(&self, c: Column) -> &[f64] {
+        &self.0[c.0]
     }
 }
 
 /// A finished run.
 pub struct Run {
-    /// The scenario file, relative to the workspace root.
+    /// The scenario file, relative to the checkout.
     pub file: String,
-    /// Its path.
-    pub path: PathBuf,
+    /// The folder its relative paths are resolved against.
+    pub folder: PathBuf,
     /// The scenario as loaded.
     pub scenario: Scenario,
     /// What it built (the plant, the blocks, the timing as the scenario states it).
@@ -224,107 +137,125 @@ impl Run {
     }
 }
 
-/// Disturbance inputs scaled by `factor` in the scenarios named (all when `only` is `None`).
-#[derive(Debug, Clone)]
+/// Disturbance inputs scaled by `factor` in every scenario run: the sensitivity probe of the
+/// comparison (`1 + 1e-12` must leave every result within its rule; `1.01` must not, for a
+/// smooth run).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Perturbation {
-    /// The scale of `f_omega_fraction` and `d_w_amplitude_ftlbf`.
+    /// The scale of `disturbances.f_omega_fraction` and `disturbances.d_w_amplitude_ftlbf`
+    /// ([`Scenario::scale_disturbances`]).
     pub factor: f64,
-    /// The one scenario perturbed, or every one.
-    pub only: Option<String>,
 }
 
-impl Perturbation {
-    fn applies_to(&self, name: &str) -> bool {
-        self.only.as_deref().is_none_or(|o| o == name)
-    }
+/// How the scenarios are run: perturbed or not, and where the trajectories go.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunSettings<'a> {
+    /// The perturbation of every scenario's disturbance inputs.
+    pub perturbation: Option<Perturbation>,
+    /// The folder of `<name>/trajectory.csv` and `<name>/summary.json`, if they are written.
+    pub trajectories: Option<&'a Path>,
 }
 
-/// The finished runs by scenario name.
-pub struct Runs(pub BTreeMap<String, Run>);
-
-impl Runs {
-    /// The run of scenario `name`.
-    pub fn get(&self, name: &str) -> Result<&Run> {
-        self.0.get(name).with_context(|| {
-            format!("the reproduction needs the scenario `{name}`, which is not among those run")
-        })
-    }
-}
-
-/// The scenario files of the reproduction, in run order.
-fn scenario_files(root: &Path) -> Result<Vec<PathBuf>> {
-    let mut files: Vec<PathBuf> = MAIN_SCENARIOS
-        .iter()
-        .map(|n| root.join("scenarios").join(format!("{n}.ron")))
-        .collect();
+/// The scenario files of the reproduction, in run order: `paper`, `paper-literal`,
+/// `paper-smc` and `paper-surfaces`, then every `.ron` file of `scenarios/gain-study/` and
+/// `scenarios/realistic/`, each folder sorted.
+pub fn scenario_files(root: &Path) -> Result<Vec<PathBuf>, ReproduceError> {
+    let mut found: Vec<PathBuf> = MAIN_SCENARIOS.iter().map(|c| root.join(c.file())).collect();
     for folder in ["gain-study", "realistic"] {
-        let dir = root.join("scenarios").join(folder);
-        let mut found: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .with_context(|| format!("listing {}", dir.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-            .collect();
-        found.sort();
-        files.extend(found);
+        found.extend(files::list(&root.join("scenarios").join(folder), "ron")?);
     }
-    Ok(files)
+    Ok(found)
 }
 
-/// Runs every scenario once; with `out_dir`, also writes `<out_dir>/<name>/trajectory.csv`
-/// and `summary.json`.
-/// With `perturbation`, the scenarios it names have their disturbance inputs scaled first
-/// (the sensitivity probe of the `--check` tests).
-pub fn run_all(
-    root: &Path,
-    out_dir: Option<&Path>,
-    perturbation: Option<&Perturbation>,
-) -> Result<Runs> {
-    let files = scenario_files(root)?;
-    println!("running the {} reproduction scenarios", files.len());
-    let mut runs = BTreeMap::new();
-    for path in files {
-        let r = run_one(root, &path, out_dir, perturbation)?;
-        runs.insert(r.scenario.name.clone(), r);
-    }
-    Ok(Runs(runs))
+/// A scenario file, loaded and perturbed, not yet built.
+pub struct Loaded {
+    /// The file, relative to the checkout.
+    pub file: String,
+    /// Its folder.
+    pub folder: PathBuf,
+    /// The scenario.
+    pub scenario: Scenario,
 }
 
-fn run_one(
+/// Loads every file of `files` (perturbed as `settings` asks), without building or running it.
+pub fn load_all(
     root: &Path,
-    path: &Path,
-    out_dir: Option<&Path>,
-    perturbation: Option<&Perturbation>,
-) -> Result<Run> {
+    files: &[PathBuf],
+    settings: &RunSettings<'_>,
+) -> Result<Vec<Loaded>, ReproduceError> {
+    files.iter().map(|p| load(root, p, settings)).collect()
+}
+
+fn load(root: &Path, path: &Path, settings: &RunSettings<'_>) -> Result<Loaded, ReproduceError> {
     let file = path
         .strip_prefix(root)
         .unwrap_or(path)
         .display()
         .to_string();
-    let mut scenario = Scenario::load(path)?;
-    if let Some(p) = perturbation.filter(|p| p.applies_to(&scenario.name)) {
+    let mut scenario = Scenario::load(path).map_err(|e| ReproduceError::Scenario {
+        file: file.clone(),
+        source: Box::new(e),
+    })?;
+    if let Some(p) = settings.perturbation {
         scenario
             .scale_disturbances(p.factor)
-            .with_context(|| format!("perturbing {file}"))?;
+            .map_err(|source| ReproduceError::Perturbation {
+                file: file.clone(),
+                factor: p.factor,
+                source,
+            })?;
     }
-    let mut built = scenario.build(&file, path.parent().unwrap_or(root))?;
+    let folder = path.parent().unwrap_or(root).to_path_buf();
+    Ok(Loaded {
+        file,
+        folder,
+        scenario,
+    })
+}
+
+/// Builds and runs every loaded scenario once, in order, telling `progress` of each.
+pub fn run_all(
+    loaded: Vec<Loaded>,
+    settings: &RunSettings<'_>,
+    progress: &mut dyn FnMut(Progress<'_>),
+) -> Result<Vec<Run>, ReproduceError> {
+    progress(Progress::Scenarios {
+        count: loaded.len(),
+    });
+    let mut runs = Vec::with_capacity(loaded.len());
+    for l in loaded {
+        let r = run_one(l, settings.trajectories)?;
+        progress(Progress::Ran {
+            scenario: &r.scenario.name,
+            samples: r.summary.samples,
+            stop: r.summary.stop.as_ref().map(|s| s.message.as_str()),
+        });
+        runs.push(r);
+    }
+    Ok(runs)
+}
+
+/// Builds and runs one scenario; with `trajectories`, writes its CSV trajectory and summary
+/// under `<trajectories>/<name>/`.
+fn run_one(l: Loaded, trajectories: Option<&Path>) -> Result<Run, ReproduceError> {
+    let Loaded {
+        file,
+        folder,
+        scenario,
+    } = l;
+    let mut built = scenario
+        .build(&file, &folder)
+        .map_err(|e| ReproduceError::Scenario {
+            file: file.clone(),
+            source: Box::new(e),
+        })?;
     let (timing, log_every) = (built.timing, built.log_every);
     // The recorder sees every sample and decimates itself, so that one run gives the log at
     // the scenario's rate and the full-rate start. Recording does not change the run.
     built.log_every = 1;
-    let out = match out_dir {
-        Some(dir) => {
-            let dir = dir.join(&scenario.name);
-            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-            Some(dir)
-        }
-        None => None,
-    };
+    let out = trajectories.map(|dir| dir.join(&scenario.name));
     let csv = match &out {
-        Some(dir) => {
-            let f = File::create(dir.join("trajectory.csv"))
-                .with_context(|| format!("creating {}/trajectory.csv", dir.display()))?;
-            Some(CsvRecorder::new(&built.plant, BufWriter::new(f)))
-        }
+        Some(dir) => Some(csv_writer(dir)?),
         None => None,
     };
     let mut rec = RunRecorder {
@@ -334,7 +265,7 @@ fn run_one(
         full_rate_samples: (FULL_RATE_S / timing.sample_time).round() as u64,
         logged: MemoryRecorder::new(&built.plant),
         full_rate: MemoryRecorder::new(&built.plant),
-        csv,
+        csv: csv.map(|w| CsvRecorder::new(&built.plant, w)),
     };
     let t0 = Instant::now();
     let report = run_scenario(&scenario, &built, &mut rec);
@@ -342,34 +273,18 @@ fn run_one(
     let (logged, full_rate) = (Columns::of(&rec.logged), Columns::of(&rec.full_rate));
     let envelopes = rec.envelopes;
     if let Some(csv) = rec.csv {
-        csv.finish().context("writing the trajectory CSV")?;
+        csv.finish().map_err(|source| ReproduceError::Trajectory {
+            file: file.clone(),
+            source,
+        })?;
     }
     if let Some(dir) = &out {
-        let mut s = report.summary.clone();
-        s.performance.wall_time_s = wall_s;
-        s.performance.real_time_factor = s.simulated_time_s / wall_s.max(1e-9);
-        std::fs::write(
-            dir.join("summary.json"),
-            serde_json::to_string_pretty(&s)? + "\n",
-        )?;
+        write_summary(dir, &report.summary, wall_s)?;
     }
     built.log_every = log_every;
-    println!(
-        "  {:28} {:>6} samples  {}",
-        scenario.name,
-        report.summary.samples,
-        report
-            .summary
-            .stop
-            .as_ref()
-            .map_or("completed".to_owned(), |s| format!(
-                "STOPPED: {}",
-                s.message
-            ))
-    );
     Ok(Run {
         file,
-        path: path.to_path_buf(),
+        folder,
         scenario,
         built,
         summary: report.summary,
@@ -377,6 +292,24 @@ fn run_one(
         full_rate,
         envelopes,
     })
+}
+
+/// Creates `dir` and its `trajectory.csv`.
+fn csv_writer(dir: &Path) -> Result<BufWriter<File>, ReproduceError> {
+    files::create_dir(dir)?;
+    Ok(BufWriter::new(files::create(&dir.join("trajectory.csv"))?))
+}
+
+/// Writes `<dir>/summary.json`: the summary with the run's wall time and real-time factor.
+fn write_summary(dir: &Path, summary: &Summary, wall_s: f64) -> Result<(), ReproduceError> {
+    let mut s = summary.clone();
+    s.performance.wall_time_s = wall_s;
+    s.performance.real_time_factor = s.simulated_time_s / wall_s.max(1e-9);
+    let text = serde_json::to_string_pretty(&s).map_err(|source| ReproduceError::Json {
+        what: format!("the summary of {}", s.scenario),
+        source,
+    })?;
+    files::write(&dir.join("summary.json"), text + "\n")
 }
 
 /// Called at every sample: keeps every `log_every`-th sample (in memory and in the CSV), every
@@ -414,58 +347,12 @@ impl Probe<State, RlvInput> for RunRecorder<'_> {
 mod tests {
     use super::*;
 
-    /// A 65 Hz sine sampled at 1 kHz and binned into 20 ms columns is a band from −A to +A in
-    /// every column, where every 10th sample of it (the 10 ms log) swings far less in many of
-    /// them: the alias the envelope avoids.
     #[test]
-    fn a_limit_cycle_above_the_log_nyquist_frequency_is_a_full_band() {
-        let (a, f, h) = (0.3, 65.0, 1e-3);
-        let (samples, bins) = (40_000u64, 2000);
-        let mut env = Envelopes::new(vec!["x", "decimated"], samples, bins);
-        let mut logged = 0.0;
-        for k in 0..=samples {
-            let t = k as f64 * h;
-            let x = a * (2.0 * std::f64::consts::PI * f * t).sin();
-            if k % 10 == 0 {
-                logged = x;
-            }
-            env.add(k, t, [x, logged]);
-        }
-        let (x, d) = (env.channel("x").unwrap(), env.channel("decimated").unwrap());
-        assert_eq!(env.samples_per_bin(), 20.0);
-        assert_eq!(x.count.iter().sum::<u32>() as u64, samples + 1);
-        for b in 0..bins {
-            assert!(
-                x.min[b] <= -0.97 * a && x.max[b] >= 0.97 * a,
-                "column {b}: {x:?}"
-            );
-            let t = (b as f64 + 0.5) * 20.0 * h;
-            assert!(
-                (x.t[b] - t).abs() < 1e-3,
-                "column {b} centred at {}",
-                x.t[b]
-            );
-        }
-        let narrow = (0..bins).filter(|&b| d.max[b] - d.min[b] < a).count();
-        assert!(
-            narrow > bins / 4,
-            "{narrow} of {bins} decimated columns are narrow"
-        );
-    }
-
-    /// Columns no sample reached are NaN; an unknown channel is an error naming the channels.
-    #[test]
-    fn empty_columns_and_unknown_channels() {
-        let mut env = Envelopes::new(vec!["x"], 100, 10);
-        for k in 0..35 {
-            env.add(k, k as f64, [k as f64]);
-        }
-        let x = env.channel("x").unwrap();
-        assert_eq!((x.min[0], x.max[0], x.count[0]), (0.0, 9.0, 10));
-        assert_eq!((x.min[3], x.max[3], x.count[3]), (30.0, 34.0, 5));
-        assert!(x.min[4].is_nan() && x.max[9].is_nan() && x.t[4].is_nan());
-        let err = env.channel("y").unwrap_err().to_string();
-        assert!(err.contains("`y`") && err.contains("\"x\""), "{err}");
-        assert_eq!(Envelopes::new(vec!["x"], 5, 2000).bins(), 5);
+    fn columns_are_found_by_name_when_compiled() {
+        assert_eq!(column!("t_s").name(), "t_s");
+        assert_eq!(column!("sat_t").name(), "sat_t");
+        let c = Columns::from_fn(|n| vec![f64::from(u8::from(n == "eta2"))]);
+        assert_eq!(c.col(column!("eta2")), [1.0]);
+        assert_eq!(c.col(column!("eta1")), [0.0]);
     }
 }

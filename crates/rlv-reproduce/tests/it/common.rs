@@ -1,10 +1,15 @@
 //! Helpers shared by this crate's integration tests.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use rlv_dynamics::{RlvInput, State};
 use rlv_sim::{run_scenario, Scenario};
+
+/// The root of the checkout this crate is in (the tests run its scenarios).
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
 
 /// The first record of `scenarios/paper.ron` (the run asked to stop there).
 pub fn first_record() -> Record<State, RlvInput> {
@@ -15,7 +20,7 @@ pub fn first_record() -> Record<State, RlvInput> {
             Ok(Flow::Stop)
         }
     }
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper.ron");
+    let file = root().join("scenarios/paper.ron");
     let (scenario, built) = Scenario::load_and_build(&file).unwrap();
     let mut first = First(None);
     run_scenario(&scenario, &built, &mut first);
