@@ -37,7 +37,7 @@ pub fn run(s: &Scenario) -> Traced {
         .build(&s.name, &root().join("scenarios"))
         .unwrap_or_else(|e| panic!("{e}"));
     let mut rec = MemoryRecorder::new(&b.plant);
-    let r = run_scenario(s, &b, &mut rec);
+    let r = run_scenario(&b, &mut rec);
     Traced {
         summary: r.summary,
         rows: rec.rows.iter().map(|row| row.values()).collect(),

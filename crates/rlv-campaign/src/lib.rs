@@ -15,11 +15,13 @@
 //! - [`shard`]: a campaign split into shards (Slurm array tasks), their [`merge`] into the
 //!   single-process results byte for byte, and the [`resume`] of missing runs.
 //! - [`error`]: [`CampaignError`] and the typed problems its variants carry.
+//! - [`check`]: what checking a campaign reports ([`CampaignCheck`]), as text and as JSON.
 //!
 //! Determinism: run *i* is a function of the campaign file, the scenario files and *i*
 //! alone. The runs are computed on `jobs` threads in chunks of [`CHUNK_RUNS`] and written in
 //! run order, so the tables are the same bytes whatever the thread count.
 
+pub mod check;
 pub mod error;
 pub mod run;
 pub mod sample;
@@ -28,6 +30,7 @@ pub mod spec;
 pub mod table;
 
 pub use cascade_core::fmt::chain;
+pub use check::CampaignCheck;
 pub use error::CampaignError;
 pub use run::{
     read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, ShardEntry,

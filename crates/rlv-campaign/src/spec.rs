@@ -362,8 +362,8 @@ impl Prepared {
                     index: i,
                     source: Box::new(source),
                 })?;
-            rlv_sim::budget::estimate(&scenario, &built)
-                .check(&scenario, &sname, false)
+            rlv_sim::budget::estimate(&built)
+                .check(&sname, false)
                 .map_err(|source| CampaignError::Budget {
                     file: file.clone(),
                     index: i,

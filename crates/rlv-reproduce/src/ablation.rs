@@ -191,7 +191,7 @@ fn run_variant(literal: &Run, variant: Variant) -> Result<Row, ReproduceError> {
             variant: s.name.clone(),
             source: Box::new(e),
         })?;
-    let r = run_scenario(&s, &built, &mut ());
+    let r = run_scenario(&built, &mut ());
     Ok(Row {
         variant,
         summary: r.summary,

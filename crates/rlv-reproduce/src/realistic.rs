@@ -62,7 +62,7 @@ impl Outcome {
 /// `s`, a variant of `run`'s scenario, built from `run`'s file and folder and run.
 fn run_variant(run: &Run, s: &Scenario) -> Outcome {
     match s.build(&run.file, &run.folder) {
-        Ok(built) => Outcome::Ran(Box::new(run_scenario(s, &built, &mut ()).summary)),
+        Ok(built) => Outcome::Ran(Box::new(run_scenario(&built, &mut ()).summary)),
         Err(e) => Outcome::Refused(Box::new(e)),
     }
 }

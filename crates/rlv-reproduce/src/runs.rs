@@ -268,7 +268,7 @@ fn run_one(l: Loaded, trajectories: Option<&Path>) -> Result<Run, ReproduceError
         csv: csv.map(|w| CsvRecorder::new(&built.plant, w)),
     };
     let t0 = Instant::now();
-    let report = run_scenario(&scenario, &built, &mut rec);
+    let report = run_scenario(&built, &mut rec);
     let wall_s = t0.elapsed().as_secs_f64();
     let (logged, full_rate) = (Columns::of(&rec.logged), Columns::of(&rec.full_rate));
     let envelopes = rec.envelopes;

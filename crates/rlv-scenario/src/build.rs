@@ -48,6 +48,17 @@ pub struct Built {
     /// What the build changed in the scenario's values, one sentence each (e.g. a bank angle
     /// wrapped to (−180°, 180°]); empty when it took every value as written.
     pub notes: Vec<String>,
+    /// The scenario these objects were built from, kept with them so that a run reads its
+    /// name, bounds, metric settings and domain policy from the scenario that made its plant
+    /// and blocks, never from another.
+    scenario: Scenario,
+}
+
+impl Built {
+    /// The scenario these objects were built from.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
 }
 
 impl Scenario {
@@ -71,6 +82,7 @@ impl Scenario {
             devices: self.devices(file)?,
             log_every: self.log_every.get(),
             notes,
+            scenario: self.clone(),
         })
     }
 

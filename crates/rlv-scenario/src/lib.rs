@@ -100,11 +100,10 @@ impl Scenario {
 
     /// Reads, parses, checks and builds a scenario file. Relative vehicle and aero paths are
     /// resolved against the file's folder.
-    pub fn load_and_build(path: &Path) -> Result<(Self, Built), ScenarioError> {
+    pub fn load_and_build(path: &Path) -> Result<Built, ScenarioError> {
         let (file, text) = read(path)?;
         let s = Self::from_ron(&file, &text)?;
-        let built = s.build(&file, path.parent().unwrap_or(Path::new(".")))?;
-        Ok((s, built))
+        s.build(&file, path.parent().unwrap_or(Path::new(".")))
     }
 
     /// Scales the disturbance inputs (`disturbances.f_omega_fraction` and

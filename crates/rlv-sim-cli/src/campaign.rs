@@ -128,7 +128,7 @@ fn sample_cost(p: &Prepared) -> Result<Vec<f64>> {
         let file = d.file.display().to_string();
         let built = short.build(&file, d.file.parent().unwrap_or(Path::new(".")))?;
         let t0 = Instant::now();
-        let _ = rlv_sim::run_scenario(&short, &built, &mut ());
+        let _ = rlv_sim::run_scenario(&built, &mut ());
         costs.push(t0.elapsed().as_secs_f64() / samples);
     }
     Ok(costs)
@@ -171,54 +171,11 @@ fn estimate(p: &Prepared, runs: u64, jobs: usize) -> Result<String> {
 
 pub fn check(path: &Path, console: &mut Console) -> Result<u8> {
     let p = Prepared::load(path)?;
-    let file = path.display().to_string();
-    let c = &p.campaign;
+    let checked = campaign::CampaignCheck::of(&path.display().to_string(), &p);
+    console.out(format_args!("{checked}"));
     console.out(format_args!(
-        "{file}: valid campaign `{}`: {} runs, master seed {}, {:?} sampling\n",
-        c.name,
-        c.runs.get(),
-        c.seed,
-        c.sampling
-    ));
-    for d in &p.designs {
-        console.out(format_args!(
-            "  design `{}` ({}): {} s at {} ms\n",
-            d.name,
-            d.file.display(),
-            d.scenario.duration_s.get(),
-            d.scenario.sample_time_s.get() * 1e3
-        ));
-    }
-    for d in &c.dispersions {
-        console.out(format_args!(
-            "  dispersion `{}`: {} ~ {}{}\n",
-            d.name,
-            d.path,
-            d.distribution,
-            if d.only.is_empty() {
-                String::new()
-            } else {
-                format!(" (only {})", d.only.join(", "))
-            }
-        ));
-    }
-    for (r, pat) in c.requirements.iter().zip(&p.patterns) {
-        let n = pat.as_ref().map_or(0, |p| p.columns.len());
-        console.out(format_args!(
-            "  requirement `{}`: {}{}\n",
-            r.name(),
-            r.describe(),
-            if n > 0 {
-                format!(" ({n} metrics)")
-            } else {
-                String::new()
-            }
-        ));
-    }
-    console.out(format_args!(
-        "  {} summary metrics per run; every path accepts both ends of its distribution\n  cost: {}\n",
-        p.metrics.len(),
-        estimate(&p, u64::from(c.runs.get()), threads(None))?
+        "  cost: {}\n",
+        estimate(&p, u64::from(p.campaign.runs.get()), threads(None))?
     ));
     Ok(0)
 }

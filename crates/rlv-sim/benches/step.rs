@@ -144,11 +144,11 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed loop");
     g.sample_size(20);
     g.bench_function("1000 samples (1 s of paper.ron)", |bench| {
-        bench.iter(|| black_box(run_scenario(&short, &bs, &mut ()).summary.samples))
+        bench.iter(|| black_box(run_scenario(&bs, &mut ()).summary.samples))
     });
     g.sample_size(10);
     g.bench_function("paper.ron, 40 s", |bench| {
-        bench.iter(|| black_box(run_scenario(&s, &b, &mut ()).summary.samples))
+        bench.iter(|| black_box(run_scenario(&b, &mut ()).summary.samples))
     });
     g.finish();
 }

@@ -3,7 +3,7 @@
 //!
 //! Two kinds of limit:
 //!
-//! - **Hard bounds**, checked by [`Scenario::build`] ([`rlv_scenario::limits`]): every sub-step
+//! - **Hard bounds**, checked by [`Scenario::build`](rlv_scenario::Scenario::build) ([`rlv_scenario::limits`]): every sub-step
 //!   count is at most [`MAX_SUBSTEPS`](rlv_scenario::limits::MAX_SUBSTEPS) and the sample time
 //!   at least [`MIN_SAMPLE_TIME_S`](rlv_scenario::limits::MIN_SAMPLE_TIME_S). No flag lifts
 //!   them: a value beyond them is a typing slip, not a study.
@@ -19,7 +19,7 @@
 use std::fmt;
 
 use rlv_scenario::limits::{filter_substeps, filter_substeps_field};
-use rlv_scenario::{Built, Scenario};
+use rlv_scenario::Built;
 
 use crate::trajectory::COLUMNS;
 
@@ -74,10 +74,14 @@ pub struct Budget {
     pub output_bytes: u64,
     /// Bytes of memory, at most.
     pub memory_bytes: u64,
+    /// The scenario field that sets the filter's sub-steps, if it has them (the field a
+    /// refusal names when the filter's sub-steps make the run large).
+    filter_field: Option<&'static str>,
 }
 
 /// The cost of a built scenario.
-pub fn estimate(scenario: &Scenario, built: &Built) -> Budget {
+pub fn estimate(built: &Built) -> Budget {
+    let scenario = built.scenario();
     let samples = built.timing.samples();
     let plant_substeps = built.timing.substeps.max(1);
     let filter_substeps = filter_substeps(scenario);
@@ -96,6 +100,7 @@ pub fn estimate(scenario: &Scenario, built: &Built) -> Budget {
             .saturating_mul(row_bytes)
             .saturating_add(header_bytes),
         memory_bytes: MEMORY_BYTES_FIXED,
+        filter_field: filter_substeps_field(scenario),
     }
 }
 
@@ -178,20 +183,14 @@ fn excess(limit: Limit, needed: u64, rows: u64) -> String {
 impl Budget {
     /// Refuses a run above the soft [`LIMITS`] unless `allow_large`; the error names the field
     /// that makes the run large and what to change. `file` names the scenario.
-    pub fn check(
-        &self,
-        scenario: &Scenario,
-        file: &str,
-        allow_large: bool,
-    ) -> Result<(), BudgetError> {
-        self.check_as(scenario, file, allow_large, "`--allow-large`")
+    pub fn check(&self, file: &str, allow_large: bool) -> Result<(), BudgetError> {
+        self.check_as(file, allow_large, "`--allow-large`")
     }
 
     /// [`Self::check`] for a caller whose way to allow large runs is `allow` (the Python
     /// package's `allow_large=True`), which the error names instead of the command's flag.
     pub fn check_as(
         &self,
-        scenario: &Scenario,
         file: &str,
         allow_large: bool,
         allow: &'static str,
@@ -199,7 +198,7 @@ impl Budget {
         if allow_large {
             return Ok(());
         }
-        match self.excess(scenario) {
+        match self.excess() {
             None => Ok(()),
             Some((field, limit, needed)) => Err(BudgetError::TooLarge {
                 file: file.to_owned(),
@@ -225,7 +224,7 @@ impl Budget {
     }
 
     /// The first soft limit exceeded: the field to change, the limit and what the run needs.
-    fn excess(&self, scenario: &Scenario) -> Option<(&'static str, Limit, u64)> {
+    fn excess(&self) -> Option<(&'static str, Limit, u64)> {
         if self.samples > LIMITS.samples {
             return Some(("duration_s", Limit::Samples, self.samples));
         }
@@ -238,7 +237,7 @@ impl Budget {
             return Some((field, Limit::Rk4Steps, self.rk4_steps));
         }
         if self.filter_steps > LIMITS.filter_steps {
-            let field = filter_substeps_field(scenario).unwrap_or("duration_s");
+            let field = self.filter_field.unwrap_or("duration_s");
             return Some((field, Limit::FilterSteps, self.filter_steps));
         }
         if self.output_bytes > LIMITS.output_bytes {

@@ -58,13 +58,14 @@
 //!     let built = scenario.build("short.ron", std::path::Path::new("."))?;
 //!     let conditions = rlv_scenario::audit::audit(&scenario); // Theorems 1–4 at the scenario's bounds
 //!     assert!(!conditions.is_empty());
-//!     let report = run_scenario(&scenario, &built, &mut ()); // no trajectory recorder
+//!     let report = run_scenario(&built, &mut ()); // no trajectory recorder
 //!     assert!(report.summary.completed && report.summary.samples == 200);
 //!     Ok(())
 //! }
 //! ```
 
 pub mod budget;
+pub mod check;
 pub mod metrics;
 pub mod run;
 pub mod summary;

@@ -7,7 +7,7 @@ use crate::metrics::{ObserverLoop, RlvMetrics};
 use crate::Summary;
 use rlv_scenario::blocks::AnyObserver;
 use rlv_scenario::domain::GridProbe;
-use rlv_scenario::{Built, Scenario};
+use rlv_scenario::Built;
 
 /// What a run produced: the summary (complete or up to the stop), the final state, and why the
 /// run stopped early, typed (the summary keeps its message).
@@ -22,7 +22,8 @@ pub struct RunReport {
 
 /// The full-rate metrics of a scenario, with the observer's loops for Theorem 1's convergence
 /// (the scenario's bounds d̄_Ω, d̄_w and, for an FTSMDO, its gains).
-pub fn metrics_for(scenario: &Scenario, built: &Built) -> RlvMetrics {
+pub fn metrics_for(built: &Built) -> RlvMetrics {
+    let scenario = built.scenario();
     let gains = match &built.observer {
         AnyObserver::Ftsmdo(o) => [Some(*o.attitude.gains()), Some(*o.rate.gains())],
         _ => [None, None],
@@ -45,25 +46,20 @@ pub fn metrics_for(scenario: &Scenario, built: &Built) -> RlvMetrics {
 
 /// Runs a built scenario, showing every `log_every`-th sample to `recorder`. The summary's
 /// `domain` counts the samples off each aerodynamic table's grid ([`GridProbe`]).
-pub fn run_scenario(
-    scenario: &Scenario,
-    built: &Built,
-    recorder: &mut impl Probe<State, RlvInput>,
-) -> RunReport {
-    run_scenario_watched(scenario, built, recorder, &mut ())
+pub fn run_scenario(built: &Built, recorder: &mut impl Probe<State, RlvInput>) -> RunReport {
+    run_scenario_watched(built, recorder, &mut ())
 }
 
 /// [`run_scenario`] with a `watch` shown every sample, after the metrics and the recorder: a
 /// probe that ends the run ([`cascade_sim::Flow::Interrupt`] on a signal, for instance) does so
 /// with the sample complete, measured and recorded.
 pub fn run_scenario_watched(
-    scenario: &Scenario,
     built: &Built,
     recorder: &mut impl Probe<State, RlvInput>,
     watch: &mut impl Probe<State, RlvInput>,
 ) -> RunReport {
     let mut probes = RunProbes {
-        metrics: metrics_for(scenario, built),
+        metrics: metrics_for(built),
         grid: GridProbe::new(&built.plant),
         recorder: Every::new(built.log_every.into(), recorder),
         watch,
@@ -77,6 +73,7 @@ pub fn run_scenario_watched(
     let outcome = Simulation::builder(parts, built.timing, built.x0)
         .devices(built.devices)
         .run(&mut probes);
+    let scenario = built.scenario();
     let mut summary = probes.metrics.summary(&scenario.name);
     summary.domain = probes.grid.report(scenario.domain);
     RunReport {

@@ -69,9 +69,10 @@ fn observing_samples_allocates_nothing() {
 fn a_step_of_the_realistic_loop_allocates_nothing() {
     const SAMPLES: u64 = 3_000;
     let file = common::scenarios().join("realistic/proposed.ron");
-    let (scenario, built) = Scenario::load_and_build(&file).unwrap();
+    let built = Scenario::load_and_build(&file).unwrap();
+    let scenario = built.scenario().clone();
     assert!(!scenario.devices.is_ideal());
-    let mut metrics = metrics_for(&scenario, &built);
+    let mut metrics = metrics_for(&built);
     let mut sim = built.simulation().expect("starts");
     let region = Region::new(GLOBAL);
     for _ in 0..SAMPLES {

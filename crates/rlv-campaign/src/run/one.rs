@@ -91,7 +91,7 @@ pub(crate) fn run_one(
         rows: Vec::new(),
     };
     let report = match trajectory {
-        None => run_scenario_watched(&s, &built, &mut (), &mut series),
+        None => run_scenario_watched(&built, &mut (), &mut series),
         Some(path) => {
             let io = |source| CampaignError::Io {
                 path: path.display().to_string(),
@@ -104,7 +104,7 @@ pub(crate) fn run_one(
                 source: TableError::Trajectory(e),
             };
             let mut rec = ParquetRecorder::new(&built.plant, f, &s.name).map_err(recorder)?;
-            let report = run_scenario_watched(&s, &built, &mut (), &mut (&mut series, &mut rec));
+            let report = run_scenario_watched(&built, &mut (), &mut (&mut series, &mut rec));
             let f = rec.finish().map_err(recorder)?;
             f.commit().map_err(io)?;
             report

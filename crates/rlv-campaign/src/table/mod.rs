@@ -45,7 +45,7 @@ pub(crate) fn probe_metrics(
         &file.display().to_string(),
         file.parent().unwrap_or(Path::new(".")),
     )?;
-    let report = rlv_sim::run_scenario(&probe, &built, &mut ());
+    let report = rlv_sim::run_scenario(&built, &mut ());
     Ok(flatten(&report.summary)
         .into_iter()
         .map(|(k, _)| k)

@@ -21,11 +21,11 @@ fn scenarios() -> PathBuf {
 }
 
 /// `paper.ron`, shortened to `seconds`, and built.
-fn short_paper(seconds: f64) -> (Scenario, Built) {
+fn short_paper(seconds: f64) -> Built {
     let mut s = Scenario::load(&scenarios().join("paper.ron")).unwrap();
     s.duration_s = rlv_scenario::Seconds::new(seconds).unwrap();
     let b = s.build("paper.ron", &scenarios()).unwrap();
-    (s, b)
+    b
 }
 
 fn temp(name: &str) -> PathBuf {
@@ -135,12 +135,12 @@ fn assert_same_rows(batches: &[RecordBatch], rows: &[TrajectoryRow]) {
 
 #[test]
 fn every_csv_value_reads_back_to_the_same_bits() {
-    let (s, b) = short_paper(0.3);
+    let b = short_paper(0.3);
     let mut both = (
         MemoryRecorder::new(&b.plant),
         CsvRecorder::new(&b.plant, Vec::new()),
     );
-    let report = run_scenario(&s, &b, &mut both);
+    let report = run_scenario(&b, &mut both);
     assert!(report.stop.is_none());
     let (memory, csv) = both;
     let rows = csv_rows(&csv.finish().unwrap());
@@ -162,9 +162,9 @@ fn every_csv_value_reads_back_to_the_same_bits() {
 /// buffer's hand-overs, and a header alone for a run without rows.
 #[test]
 fn csv_bytes_are_those_of_the_csv_crate() {
-    let (s, b) = short_paper(3.0);
+    let b = short_paper(3.0);
     let mut memory = MemoryRecorder::new(&b.plant);
-    let report = run_scenario(&s, &b, &mut memory);
+    let report = run_scenario(&b, &mut memory);
     assert!(report.stop.is_none());
     let mut rows = memory.rows;
     assert!(
@@ -192,16 +192,16 @@ fn csv_bytes_are_those_of_the_csv_crate() {
 
 #[test]
 fn parquet_has_the_csv_columns_typed_with_units_and_the_same_bits() {
-    let (s, b) = short_paper(0.3);
+    let b = short_paper(0.3);
     let mut probes = (
         MemoryRecorder::new(&b.plant),
         TrajectoryRecorders::new(
             &b.plant,
             Some(CsvRecorder::new(&b.plant, Vec::new())),
-            Some(ParquetRecorder::new(&b.plant, Vec::new(), &s.name).unwrap()),
+            Some(ParquetRecorder::new(&b.plant, Vec::new(), &b.scenario().name).unwrap()),
         ),
     );
-    let report = run_scenario(&s, &b, &mut probes);
+    let report = run_scenario(&b, &mut probes);
     assert!(report.stop.is_none());
     let (memory, files) = probes;
     let (csv, parquet) = files.finish().unwrap();
@@ -218,7 +218,7 @@ fn parquet_has_the_csv_columns_typed_with_units_and_the_same_bits() {
             .find(|(k, _)| k == key)
             .map(|(_, v)| v.clone())
     };
-    assert_eq!(kv(SCENARIO_KEY), Some(s.name.clone()));
+    assert_eq!(kv(SCENARIO_KEY), Some(b.scenario().name.clone()));
     assert_eq!(kv(VERSION_KEY).as_deref(), Some(env!("CARGO_PKG_VERSION")));
     // A few units spelled out, against a mistake in the declaration.
     for (column, unit) in [
@@ -238,9 +238,9 @@ fn parquet_has_the_csv_columns_typed_with_units_and_the_same_bits() {
 
 #[test]
 fn parquet_is_written_in_bounded_row_groups_as_rows_arrive() {
-    let (s, b) = short_paper(0.01);
+    let b = short_paper(0.01);
     let mut memory = MemoryRecorder::new(&b.plant);
-    run_scenario(&s, &b, &mut memory);
+    run_scenario(&b, &mut memory);
     let template = memory.rows[0];
     let mut recorder = ParquetRecorder::new(&b.plant, Vec::new(), "rows").unwrap();
     let total = 2 * ROW_GROUP_ROWS + 5;
@@ -268,7 +268,7 @@ fn parquet_is_written_in_bounded_row_groups_as_rows_arrive() {
 
 #[test]
 fn an_empty_parquet_trajectory_is_a_valid_file_with_the_schema() {
-    let (_, b) = short_paper(0.01);
+    let b = short_paper(0.01);
     let bytes = ParquetRecorder::new(&b.plant, Vec::new(), "empty")
         .unwrap()
         .finish()

@@ -180,7 +180,7 @@ fn paper_run_has_the_new_metrics() {
     let text = text.replace("duration_s: 40.0", "duration_s: 12.0");
     let scenario = Scenario::from_ron("paper.ron", &text).unwrap();
     let built = scenario.build("paper.ron", &dir).unwrap();
-    let s = run_scenario(&scenario, &built, &mut ()).summary;
+    let s = run_scenario(&built, &mut ()).summary;
     assert_eq!(s.observer_convergence.len(), 2);
     assert_eq!(s.deflections.len(), 3);
     for e in &s.elastic {

@@ -21,8 +21,8 @@ pub fn first_record() -> Record<State, RlvInput> {
         }
     }
     let file = root().join("scenarios/paper.ron");
-    let (scenario, built) = Scenario::load_and_build(&file).unwrap();
+    let built = Scenario::load_and_build(&file).unwrap();
     let mut first = First(None);
-    run_scenario(&scenario, &built, &mut first);
+    run_scenario(&built, &mut first);
     first.0.unwrap()
 }

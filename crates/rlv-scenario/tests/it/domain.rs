@@ -8,7 +8,6 @@ use crate::common::*;
 use rlv_dynamics::idx;
 use rlv_scenario::domain::{DomainPolicy, GridAxis};
 use rlv_scenario::{CommandedAngle, DomainProblem, InvalidScenario, Scenario, ScenarioError};
-use rlv_sim::run_scenario;
 
 /// paper.ron with each `(from, to)` replaced once (every `from` must be there).
 fn edited(edits: &[(&str, &str)]) -> String {
@@ -21,10 +20,9 @@ fn edited(edits: &[(&str, &str)]) -> String {
 }
 
 /// paper.ron edited, parsed and built: the printed error (with its causes) if it is refused.
-fn build(edits: &[(&str, &str)]) -> Result<(Scenario, rlv_scenario::Built), String> {
+fn build(edits: &[(&str, &str)]) -> Result<rlv_scenario::Built, String> {
     let s = Scenario::from_ron("x.ron", &edited(edits)).map_err(|e| chain(&e))?;
-    let b = s.build("x.ron", &scenarios()).map_err(|e| chain(&e))?;
-    Ok((s, b))
+    s.build("x.ron", &scenarios()).map_err(|e| chain(&e))
 }
 
 const LOG: &str = "log_every: 10,";
@@ -287,8 +285,8 @@ fn the_clamp_policy_accepts_what_refuse_refuses() {
     ];
     for edit in off_grid {
         assert!(build(&[edit]).is_err(), "{edit:?}");
-        let (s, _) = build(&[edit, CLAMP]).unwrap_or_else(|e| panic!("{edit:?}: {e}"));
-        assert_eq!(s.domain, DomainPolicy::Clamp);
+        let b = build(&[edit, CLAMP]).unwrap_or_else(|e| panic!("{edit:?}: {e}"));
+        assert_eq!(b.scenario().domain, DomainPolicy::Clamp);
         build(&[edit, POLYNOMIALS]).unwrap_or_else(|e| panic!("{edit:?}: {e}"));
     }
     let singular = (
@@ -316,7 +314,7 @@ fn the_clamp_policy_accepts_what_refuse_refuses() {
 /// note that says so; values already there are taken to the bit, without a note.
 #[test]
 fn out_of_range_angles_wrap_with_a_note() {
-    let (_, b) = build(&[
+    let b = build(&[
         ("bank_deg: -5.46", "bank_deg: 3600.0"),
         ("heading_deg: 0.0", "heading_deg: 270.0"),
         ("longitude_deg: 0.0", "longitude_deg: -540.0"),
@@ -344,7 +342,7 @@ fn out_of_range_angles_wrap_with_a_note() {
     ] {
         assert!(notes.contains(f), "`{f}` not in: {notes}");
     }
-    let (_, paper) = build(&[]).unwrap();
+    let paper = build(&[]).unwrap();
     assert!(paper.notes.is_empty(), "{:?}", paper.notes);
     assert_eq!(
         paper.x0[idx::MU].to_bits(),
@@ -359,63 +357,8 @@ fn every_committed_scenario_loads_on_the_grid() {
     let files = ron_files(&scenarios());
     assert!(files.len() >= 14, "{files:?}");
     for f in files {
-        let (s, b) = Scenario::load_and_build(&f).unwrap_or_else(|e| panic!("{}", chain(&e)));
-        assert_eq!(s.domain, DomainPolicy::Refuse, "{}", f.display());
+        let b = Scenario::load_and_build(&f).unwrap_or_else(|e| panic!("{}", chain(&e)));
+        assert_eq!(b.scenario().domain, DomainPolicy::Refuse, "{}", f.display());
         assert!(b.notes.is_empty(), "{}: {:?}", f.display(), b.notes);
     }
-}
-
-/// The run counts the samples off each table's grid: none for the paper's scenario; for a start
-/// above the α grid (accepted under `Clamp`), every table's α axis from t = 0, and nothing on
-/// the Mach or deflection axes; nothing counted, and no grid, for the polynomials.
-#[test]
-fn samples_off_the_grid_are_counted_per_table_and_axis() {
-    const SHORT: (&str, &str) = ("duration_s: 40.0", "duration_s: 0.05");
-    let run = |edits: &[(&str, &str)]| {
-        let (s, b) = build(edits).unwrap();
-        run_scenario(&s, &b, &mut ()).summary
-    };
-    let paper = run(&[SHORT]);
-    assert!(paper.completed);
-    assert_eq!(paper.domain.policy, DomainPolicy::Refuse);
-    assert!(paper.domain.gridded);
-    assert_eq!(paper.domain.out_of_grid, vec![]);
-
-    let high = run(&[
-        SHORT,
-        ("alpha_deg: 5.62", "alpha_deg: 14.0"),
-        (LOG, "log_every: 10, domain: Clamp,"),
-    ]);
-    assert_eq!(high.domain.policy, DomainPolicy::Clamp);
-    let entries = &high.domain.out_of_grid;
-    assert_eq!(entries.len(), 21, "{entries:#?}");
-    for e in entries {
-        assert_eq!(e.axis, GridAxis::Alpha, "{e:?}");
-        assert_eq!(e.first_t_s, 0.0, "{e:?}");
-        assert!(e.samples >= 1 && e.samples <= high.samples, "{e:?}");
-        assert_eq!(e.samples, entries[0].samples, "{e:?}");
-    }
-    assert_eq!(entries[0].table, "CL_alpha");
-    let json = serde_json::to_value(&high).unwrap();
-    assert_eq!(json["domain"]["policy"], "Clamp");
-    assert_eq!(json["domain"]["out_of_grid"][0]["axis"], "alpha");
-    assert_eq!(json["domain"]["out_of_grid"][0]["first_t_s"], 0.0);
-
-    let poly = run(&[
-        SHORT,
-        ("alpha_deg: 5.62", "alpha_deg: 14.0"),
-        (LOG, "log_every: 10, aero: WingedConePolynomials,"),
-    ]);
-    assert!(!poly.domain.gridded && poly.domain.out_of_grid.is_empty());
-}
-
-/// A summary written before the domain was reported still reads, with an empty report.
-#[test]
-fn older_summaries_read_without_a_domain() {
-    let (s, b) = build(&[("duration_s: 40.0", "duration_s: 0.01")]).unwrap();
-    let summary = run_scenario(&s, &b, &mut ()).summary;
-    let mut json = serde_json::to_value(&summary).unwrap();
-    json.as_object_mut().unwrap().remove("domain");
-    let back: rlv_sim::summary::Summary = serde_json::from_value(json).unwrap();
-    assert_eq!(back.domain, rlv_scenario::domain::DomainReport::default());
 }

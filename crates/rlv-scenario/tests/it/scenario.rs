@@ -15,7 +15,7 @@ fn text(name: &str) -> String {
 
 #[test]
 fn paper_scenario_converts_degrees_and_feet_once() {
-    let (_, b) = Scenario::load_and_build(&scenarios().join("paper.ron")).unwrap();
+    let b = Scenario::load_and_build(&scenarios().join("paper.ron")).unwrap();
     assert!((b.x0[idx::BETA] - 28.65f64.to_radians()).abs() < 1e-15);
     assert!((b.x0[idx::ALPHA] - 0.098_087).abs() < 1e-6);
     assert_eq!(b.x0[idx::H], 30_000.0);
@@ -34,7 +34,8 @@ fn paper_scenario_converts_degrees_and_feet_once() {
 /// the override is what the allocator gets.
 #[test]
 fn the_surface_limit_is_the_vehicles_unless_overridden() {
-    let (mut s, b) = Scenario::load_and_build(&scenarios().join("paper.ron")).unwrap();
+    let b = Scenario::load_and_build(&scenarios().join("paper.ron")).unwrap();
+    let mut s = b.scenario().clone();
     let vehicle_limit = b.plant.vehicle().surface_limit;
     assert_eq!(vehicle_limit, 20f64.to_radians());
     assert_eq!(b.plant.allocator().limits, [vehicle_limit; 3]);
@@ -240,24 +241,6 @@ fn causes_are_not_repeated() {
     );
     assert_eq!(full.matches("gone.vehicle.ron").count(), 1, "{full}");
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-/// A built scenario steps one sample at a time on the engine, and stepping gives the same bits
-/// as the whole run.
-#[test]
-fn a_built_scenario_steps_like_it_runs() {
-    let path = scenarios().join("paper.ron");
-    let mut s = Scenario::load(&path).unwrap();
-    s.duration_s = rlv_scenario::Seconds::new(0.2).unwrap();
-    let b = s.build("paper.ron", &scenarios()).unwrap();
-    let whole = rlv_sim::run_scenario(&s, &b, &mut ());
-    assert!(whole.stop.is_none());
-    let mut sim = b.simulation().unwrap();
-    assert_eq!(sim.run_until(0.1, &mut ()), cascade_sim::Status::Running);
-    while sim.step() == cascade_sim::Status::Running {}
-    assert_eq!(sim.sample_index(), 200);
-    let bits = |x: &rlv_dynamics::State| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(sim.state()), bits(&whole.final_state));
 }
 
 /// Every realistic scenario flies the same devices (the comparison is between designs, not

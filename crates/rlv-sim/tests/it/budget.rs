@@ -22,9 +22,9 @@ fn shipped() -> Vec<std::path::PathBuf> {
 #[test]
 fn shipped_scenarios_are_inside_the_limits() {
     for p in shipped() {
-        let (s, b) = Scenario::load_and_build(&p).unwrap();
-        let cost = budget::estimate(&s, &b);
-        cost.check(&s, "x.ron", false)
+        let b = Scenario::load_and_build(&p).unwrap();
+        let cost = budget::estimate(&b);
+        cost.check("x.ron", false)
             .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     }
     let text = std::fs::read_to_string(scenarios().join("paper.ron"))
@@ -33,9 +33,7 @@ fn shipped_scenarios_are_inside_the_limits() {
         .replace("log_every: 10", "log_every: 1");
     let s = Scenario::from_ron("long.ron", &text).unwrap();
     let b = s.build("long.ron", &scenarios()).unwrap();
-    assert!(budget::estimate(&s, &b)
-        .check(&s, "long.ron", false)
-        .is_ok());
+    assert!(budget::estimate(&b).check("long.ron", false).is_ok());
 }
 
 /// A run over the output limit only by its trajectory is refused when it writes one and
@@ -49,8 +47,8 @@ fn the_output_limit_counts_a_trajectory_only_when_one_is_written() {
         .replace("log_every: 10", "log_every: 1");
     let s = Scenario::from_ron("long.ron", &text).unwrap();
     let b = s.build("long.ron", &scenarios()).unwrap();
-    let cost = budget::estimate(&s, &b);
-    let e = cost.check(&s, "long.ron", false).unwrap_err();
+    let cost = budget::estimate(&b);
+    let e = cost.check("long.ron", false).unwrap_err();
     assert!(
         matches!(
             e,
@@ -69,7 +67,7 @@ fn the_output_limit_counts_a_trajectory_only_when_one_is_written() {
         "{e}"
     );
     let e = cost
-        .check_as(&s, "long.ron", false, "allow_large=True")
+        .check_as("long.ron", false, "allow_large=True")
         .unwrap_err();
     assert!(
         matches!(
@@ -90,14 +88,14 @@ fn the_output_limit_counts_a_trajectory_only_when_one_is_written() {
     let quiet = cost.without_trajectory();
     assert_eq!((quiet.output_rows, quiet.output_bytes), (0, 0));
     assert_eq!(quiet.samples, cost.samples);
-    assert!(quiet.check(&s, "long.ron", false).is_ok());
+    assert!(quiet.check("long.ron", false).is_ok());
     // The other limits still hold without a trajectory.
     let longer = text.replace("duration_s: 3000.0", "duration_s: 20000.0");
     let s = Scenario::from_ron("longer.ron", &longer).unwrap();
     let b = s.build("longer.ron", &scenarios()).unwrap();
-    let e = budget::estimate(&s, &b)
+    let e = budget::estimate(&b)
         .without_trajectory()
-        .check(&s, "longer.ron", false)
+        .check("longer.ron", false)
         .unwrap_err();
     assert_eq!(
         e,
@@ -129,7 +127,7 @@ fn the_estimate_counts_samples_steps_rows_and_bytes() {
         .replace("scheme: Explicit", "scheme: Substeps(4)");
     let s = Scenario::from_ron("x.ron", &text).unwrap();
     let b = s.build("x.ron", &scenarios()).unwrap();
-    let cost: Budget = budget::estimate(&s, &b);
+    let cost: Budget = budget::estimate(&b);
     let header: u64 = rlv_sim::trajectory::COLUMNS
         .iter()
         .map(|c| c.len() as u64 + 1)
@@ -157,5 +155,5 @@ fn the_estimate_counts_samples_steps_rows_and_bytes() {
     );
     assert_eq!(got, expected);
     assert_eq!(rlv_sim::trajectory::COLUMNS.len(), 50);
-    assert!(cost.check(&s, "x.ron", false).is_ok());
+    assert!(cost.check("x.ron", false).is_ok());
 }

@@ -22,8 +22,8 @@ pub fn first_record() -> (Record<State, RlvInput>, Summary) {
             Ok(Flow::Stop)
         }
     }
-    let (scenario, built) = Scenario::load_and_build(&scenarios().join("paper.ron")).unwrap();
+    let built = Scenario::load_and_build(&scenarios().join("paper.ron")).unwrap();
     let mut first = First(None);
-    let report = run_scenario(&scenario, &built, &mut first);
+    let report = run_scenario(&built, &mut first);
     (first.0.unwrap(), report.summary)
 }

@@ -4,4 +4,5 @@
 mod budget;
 mod common;
 mod metrics;
+mod run;
 mod summary;

@@ -454,9 +454,8 @@ fn the_stop_is_typed() {
 /// A real run that leaves the model's domain records a plant stop during integration.
 #[test]
 fn a_diverging_run_records_a_plant_stop() {
-    let (scenario, built) =
-        Scenario::load_and_build(&scenarios().join("paper-literal.ron")).unwrap();
-    let report = run_scenario(&scenario, &built, &mut ());
+    let built = Scenario::load_and_build(&scenarios().join("paper-literal.ron")).unwrap();
+    let report = run_scenario(&built, &mut ());
     let stop = report.summary.stop.unwrap();
     assert_eq!(
         (stop.kind, stop.stage),
@@ -551,7 +550,7 @@ fn a_run_shorter_than_the_default_estimate_window_reports_no_estimate() {
     let mut s = Scenario::load(&scenarios().join("paper.ron")).unwrap();
     s.duration_s = rlv_scenario::Seconds::new(0.3).unwrap();
     let built = s.build("paper.ron", &scenarios()).unwrap();
-    let summary = run_scenario(&s, &built, &mut ()).summary;
+    let summary = run_scenario(&built, &mut ()).summary;
     assert!(summary.completed);
     let reason = summary.d_w_estimate.rms_error.reason().unwrap_or_default();
     assert!(reason.contains("estimate_from_s = 1 s"), "{reason}");

@@ -17,7 +17,7 @@ fn full_summary() -> Summary {
     let mut s = Scenario::load(&scenarios().join("paper.ron")).unwrap();
     s.duration_s = rlv_scenario::Seconds::new(6.0).unwrap();
     let b = s.build("paper.ron", &scenarios()).unwrap();
-    let mut summary = run_scenario(&s, &b, &mut ()).summary;
+    let mut summary = run_scenario(&b, &mut ()).summary;
     let stop = cascade_sim::Stop::<std::io::Error> {
         t: 5.5,
         k: 5500,
