@@ -140,10 +140,14 @@ fn the_msrv_computation_sees_the_dependencies() {
 }
 
 /// Category slugs of crates.io that the packages may use (a subset of crates.io's list).
-const CATEGORIES: [&str; 8] = [
+const CATEGORIES: [&str; 12] = [
     "aerospace",
     "aerospace::simulation",
     "command-line-utilities",
+    "config",
+    "development-tools::testing",
+    "encoding",
+    "filesystem",
     "mathematics",
     "science",
     "science::robotics",
@@ -155,7 +159,8 @@ const CATEGORIES: [&str; 8] = [
 fn every_published_crate_has_complete_package_metadata() {
     let meta = full_metadata();
     let ids = published(&meta);
-    assert_eq!(ids.len(), 10, "the ten crates under crates/ are published");
+    let crates = std::fs::read_dir(root().join("crates")).unwrap().count();
+    assert_eq!(ids.len(), crates, "every crate under crates/ is published");
     let mut problems = Vec::new();
     for p in meta["packages"].as_array().expect("packages") {
         if !ids.contains(&p["id"].as_str().unwrap_or_default()) {
@@ -194,8 +199,10 @@ fn every_published_crate_has_complete_package_metadata() {
         }
         // A path dependency without a version cannot be published (dev-dependencies would be
         // dropped silently).
+        // (A crate's dev-dependency on itself, which turns on a feature for its own tests, is
+        // the exception: it is meant to be dropped from the published manifest.)
         for d in p["dependencies"].as_array().into_iter().flatten() {
-            if d["path"].is_string() && d["req"] == "*" {
+            if d["path"].is_string() && d["req"] == "*" && d["name"] != name {
                 problem(&format!(
                     "dependency {} has a path but no version",
                     d["name"]
