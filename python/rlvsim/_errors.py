@@ -1,14 +1,54 @@
-"""The exceptions of a run that stopped before its end.
+"""The exceptions of rlvsim: what failed, typed, and the runs that stopped before their end.
 
 Bad input (a malformed scenario, an unknown override path, a value out of its range) raises
-``ValueError`` (``FileNotFoundError`` for a missing file) with the message ``rlv-sim`` prints.
+``ValueError`` with the message ``rlv-sim`` prints; a missing file raises ``FileNotFoundError``
+(another file that cannot be read or written ``PermissionError`` or ``OSError``), an argument of
+the wrong Python type ``TypeError``, a trajectory too large for memory ``MemoryError``. Every one
+of these carries what failed as attributes, to tell failures apart by instead of the message:
+
+``kind``
+    The error type and its variant, ``"<type>.<variant>"`` (a stable name):
+
+    - ``scenario.*``: a scenario file (``io``, ``input``, ``parse``, ``invalid``, ``domain``,
+      ``vehicle``, ``aero``, ``plant``, ``initial``, ``observer``, ``filter``, ``controller``);
+    - ``override.*``: an override (``bad_path``, ``unknown_field``, ``wrong_variant``,
+      ``not_a_container``, ``index_out_of_range``, ``not_a_number``, ``not_set``,
+      ``not_an_integer``, ``refused``, ``unrepresentable``);
+    - ``budget.too_large``: a run above the size limits (``allow_large=True`` allows it);
+    - ``campaign.*``: a campaign (``input``, ``parse``, ``invalid``, ``scenario``,
+      ``scenario_file``, ``budget``, ``dispersion``, ``io``, ``table``, ``results``, ``runs``,
+      ``missing_runs``, ``selection``, ``threads``);
+    - ``file.*``: a file read before it is known to be a scenario or a campaign (``io``,
+      ``not_regular``, ``too_large``, ``not_utf8``);
+    - ``reproduce.*``: the reproduction's check (``scenario``, ``perturbation``, ``io``,
+      ``data``, ``not_a_checkout``, …);
+    - ``argument.*``: an argument of the call, checked in Python: ``type`` (a value of the wrong
+      type, ``TypeError``), ``value`` (a value out of what the argument takes), ``controller``
+      (a call the simulation's controller does not take), ``no_trajectory`` (a trajectory asked
+      of a run or simulation that keeps none);
+    - ``memory.trajectory``: a trajectory that does not fit in memory (``MemoryError``);
+    - ``simulation.*``: a use of a :class:`rlvsim.Simulation` it refuses: ``in_use`` (a
+      ``RuntimeError``: another call is stepping it), ``copy`` (a ``TypeError``).
+``file``
+    The file the failure is in, as the error names it; ``None`` when none is known.
+``field``
+    The field: its path in the file's schema (``observer.Ftsmdo.attitude.k1``), an override's
+    path, or the argument's name (``n``, ``u``, ``jobs``); ``None`` when none is known.
+``line``, ``column``
+    Where in ``file`` (1-based) for a located parse error (and a file that is not UTF-8), of the
+    innermost such error of the failure's causes: a campaign naming a malformed scenario gives
+    the scenario's ``file``, ``line``, ``column`` and ``field``; ``None`` otherwise.
+
+The kind is that of the failure of the call (a campaign whose scenario does not parse is
+``campaign.scenario_file``); the place is where the text must change.
+
 A run that stops early raises a subclass of :class:`RunStopped` (a ``RuntimeError``) that carries
 the typed reason and everything computed up to the stop.
 """
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, Optional, Type, TypeVar, Union
 
 __all__ = [
     "RunStopped",
@@ -18,6 +58,36 @@ __all__ = [
     "RunInterrupted",
     "CampaignInterrupted",
 ]
+
+E = TypeVar("E", bound=BaseException)
+
+
+def described(
+    cls: Type[E],
+    message: str,
+    kind: str,
+    field: Optional[str] = None,
+    file: Optional[str] = None,
+) -> E:
+    """The exception ``cls(message)`` with the attributes of what failed (the module's
+    documentation): ``kind``, ``file``, ``field``, and ``line`` and ``column`` (``None``)."""
+    e = cls(message)
+    e.kind = kind  # type: ignore[attr-defined]
+    e.file = file  # type: ignore[attr-defined]
+    e.field = field  # type: ignore[attr-defined]
+    e.line = None  # type: ignore[attr-defined]
+    e.column = None  # type: ignore[attr-defined]
+    return e
+
+
+def argument_type(message: str, field: str) -> TypeError:
+    """A ``TypeError`` for the argument ``field`` (kind ``argument.type``)."""
+    return described(TypeError, message, "argument.type", field)
+
+
+def argument_value(message: str, field: Optional[str], kind: str = "argument.value") -> ValueError:
+    """A ``ValueError`` for the argument ``field`` (kind ``argument.value`` unless given)."""
+    return described(ValueError, message, kind, field)
 
 
 class _Stop:
@@ -72,7 +142,6 @@ class RunStopped(_Stop, RuntimeError):
             ``trajectory()``, ``state`` and ``last`` hold the run up to the stop); ``None``
             otherwise.
     """
-
 
 
 class PlantStopped(RunStopped):

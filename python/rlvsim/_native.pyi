@@ -1,9 +1,16 @@
-"""Type stubs of the extension module ``rlvsim._native`` (python/src/lib.rs).
+"""Type stubs of the extension module ``rlvsim._native`` (python/src/).
 
 The public API is :mod:`rlvsim`; these functions are what it wraps.
+
+Every exception these functions raise for bad input (``ValueError``, ``FileNotFoundError``,
+``PermissionError``, ``OSError``, ``MemoryError``) carries what failed as attributes (see
+:mod:`rlvsim._errors`): ``kind: str`` (the error type and its variant, ``"scenario.parse"``,
+``"override.unknown_field"``, ``"budget.too_large"``, ``"campaign.selection"``, …), and
+``file: Optional[str]``, ``field: Optional[str]``, ``line: Optional[int]``,
+``column: Optional[int]`` (``None`` where the error does not know them).
 """
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -25,13 +32,26 @@ def check(
     path: str,
     overrides: Sequence[Tuple[str, float]] = ...,
     allow_large: bool = ...,
-) -> Dict[str, Any]:
-    """The check of a scenario (``kind == "scenario"``, with ``audits``) or a campaign."""
+) -> str:
+    """The JSON text of the check of a scenario or a campaign (``rlv_sim::check::ScenarioCheck``,
+    ``rlv_campaign::CampaignCheck``) with ``"kind"`` (``"scenario"`` or ``"campaign"``) and
+    ``"text"`` (what ``rlv-sim check`` prints; a campaign's without its measured cost). A
+    scenario's ``"cost"`` is the budget's fields: ``samples``, ``plant_substeps``,
+    ``rk4_steps``, ``filter_substeps``, ``filter_steps``, ``output_rows``, ``output_bytes``,
+    ``memory_bytes``. Each audit has ``theorem``, ``bounds``, ``holds``, ``invalid_bounds``
+    and ``conditions`` (a value that is not a finite number is ``null``)."""
 
 def run_campaign(
-    path: str, out: str, jobs: int = ..., runs: Optional[int] = ...
+    path: str,
+    out: str,
+    jobs: int = ...,
+    runs: Optional[int] = ...,
+    progress: Optional[Callable[[int, int, int], Any]] = ...,
 ) -> Tuple[str, bool]:
-    """Runs a campaign into ``out``; returns the results folder and whether Ctrl-C stopped it."""
+    """Runs a campaign into ``out``; returns the results folder and whether Ctrl-C stopped it.
+    ``progress(done, total, failed)`` is called on the caller's thread after each chunk of runs,
+    the campaign waiting for it to return; an exception it raises stops the campaign there and
+    is raised (a ``KeyboardInterrupt`` as the stopped result: ``(folder, True)``)."""
 
 def start_simulation(
     path: str,
@@ -40,6 +60,16 @@ def start_simulation(
     allow_large: bool = ...,
 ) -> Tuple[Optional[NativeSimulation], Optional[str]]:
     """``(simulation, None)``, or ``(None, stop JSON)`` when the loop cannot start."""
+
+def reproduction_check(
+    root: Optional[str] = ...,
+    scenarios: Optional[Sequence[str]] = ...,
+    perturbation: Optional[float] = ...,
+) -> List[Dict[str, Optional[str]]]:
+    """The findings of the reproduction's check of ``root`` (``None``: the nearest folder from
+    the current one up holding ``scenarios/paper.ron``), each ``{"kind", "text", "scenario",
+    "path", "committed", "now", "rule"}``: the whole check, or with ``scenarios`` (files
+    relative to ``root``) their data alone, their disturbances scaled by ``perturbation``."""
 
 class NativeSimulation:
     @property

@@ -16,8 +16,8 @@ const GENERATED: [&str; 0] = [];
 /// summary's schema and the run's budget, nothing else.
 const RLV_SIM_MAX_LINES: usize = 3000;
 
-/// Every `.rs` file under `dir`, except build output.
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+/// Every file with one of the `extensions` under `dir`, except build output.
+fn files_with(dir: &Path, extensions: &[&str], out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
@@ -25,26 +25,44 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
         let p = entry.unwrap().path();
         let name = p.file_name().unwrap_or_default().to_string_lossy();
         if p.is_dir() && name != "target" && !name.starts_with('.') {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "rs") {
+            files_with(&p, extensions, out);
+        } else if p
+            .extension()
+            .is_some_and(|e| extensions.iter().any(|x| e == *x))
+        {
             out.push(p);
         }
     }
 }
 
-/// The workspace's sources (the crates, xtask, the workspace tests, the Python package, the
-/// outside examples, workspace-hack).
+/// Every `.rs` file under `dir`, except build output.
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    files_with(dir, &["rs"], out);
+}
+
+/// The workspace's Rust sources (the crates, xtask, the workspace tests, the Python package's
+/// extension, the outside examples, workspace-hack).
 fn workspace_sources() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in [
         "crates",
         "xtask",
         "tests",
-        "python/src",
+        "python",
         "examples",
         "workspace-hack",
     ] {
         rust_files(&root().join(dir), &mut files);
+    }
+    files.sort();
+    files
+}
+
+/// The workspace's Python sources (the package, its tests, the examples, the test helpers).
+fn python_sources() -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for dir in ["python", "examples", "tests"] {
+        files_with(&root().join(dir), &["py"], &mut files);
     }
     files.sort();
     files
@@ -60,8 +78,11 @@ fn relative(p: &Path) -> String {
 
 #[test]
 fn no_source_file_is_over_600_lines() {
-    let files = workspace_sources();
+    let mut files = workspace_sources();
     assert!(files.len() > 100, "{} files found", files.len());
+    let python = python_sources();
+    assert!(python.len() > 3, "{} Python files found", python.len());
+    files.extend(python);
     let long: Vec<String> = files
         .iter()
         .filter(|p| !GENERATED.contains(&relative(p).as_str()))

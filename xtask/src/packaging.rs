@@ -56,7 +56,12 @@ pub(crate) fn msrv() -> Result<()> {
 }
 
 /// The workspace packages that are not published.
-const UNPUBLISHED: [&str; 4] = ["xtask", "workspace-tests", "rlvsim-python", "workspace-hack"];
+const UNPUBLISHED: [&str; 4] = [
+    "xtask",
+    "workspace-tests",
+    "rlvsim-python",
+    "workspace-hack",
+];
 
 /// The crates the outside example depends on, as a user from crates.io would.
 const OUTSIDE_DEPENDENCIES: [&str; 6] = [

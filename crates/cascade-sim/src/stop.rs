@@ -66,7 +66,7 @@ pub enum Status {
     Running,
     /// Every sample of the run's duration is done.
     Finished,
-    /// The run stopped early; [`Simulation::stop`] says why.
+    /// The run stopped early; [`Simulation::stop`](crate::Simulation::stop) says why.
     Stopped,
 }
 

@@ -70,6 +70,18 @@ pub enum FileError {
 }
 
 impl FileError {
+    /// The variant's stable name in snake case (`"io"`, `"not_regular"`, `"too_large"`,
+    /// `"not_utf8"`): what a caller that cannot match on the enum tells failures apart by. A
+    /// name keeps its meaning; a new variant gets a new one.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            FileError::Io { .. } => "io",
+            FileError::NotRegular { .. } => "not_regular",
+            FileError::TooLarge { .. } => "too_large",
+            FileError::NotUtf8 { .. } => "not_utf8",
+        }
+    }
+
     /// The file the error is about.
     pub fn path(&self) -> &Path {
         match self {

@@ -214,6 +214,59 @@ pub enum ReproduceError {
     },
 }
 
+impl ReproduceError {
+    /// The variant's stable name in snake case (`"scenario"`, `"missing_scenario"`,
+    /// `"time_axes"`, …): what a caller that cannot match on the enum tells failures apart by.
+    /// A name keeps its meaning; a new variant gets a new one.
+    pub fn kind(&self) -> &'static str {
+        use ReproduceError as R;
+        match self {
+            R::Scenario { .. } => "scenario",
+            R::Variant { .. } => "variant",
+            R::Value { .. } => "value",
+            R::Perturbation { .. } => "perturbation",
+            R::Io { .. } => "io",
+            R::Trajectory { .. } => "trajectory",
+            R::Json { .. } => "json",
+            R::Data { .. } => "data",
+            R::MissingScenario { .. } => "missing_scenario",
+            R::DuplicateScenario { .. } => "duplicate_scenario",
+            R::MissingBlock { .. } => "missing_block",
+            R::Unlike { .. } => "unlike",
+            R::NoObserverVariants { .. } => "no_observer_variants",
+            R::ShortLog { .. } => "short_log",
+            R::NoActivity { .. } => "no_activity",
+            R::NoIdealRun { .. } => "no_ideal_run",
+            R::TimeAxes { .. } => "time_axes",
+            R::Dynamics { .. } => "dynamics",
+            R::UnknownFigure { .. } => "unknown_figure",
+            R::UnknownChannel { .. } => "unknown_channel",
+            R::Template(_) => "template",
+            R::NotText { .. } => "not_text",
+        }
+    }
+
+    /// The scenario file (relative to the checkout) or the file the error is about, when it
+    /// names one.
+    pub fn file(&self) -> Option<String> {
+        use ReproduceError as R;
+        match self {
+            R::Scenario { file, .. }
+            | R::Variant { file, .. }
+            | R::Value { file, .. }
+            | R::Perturbation { file, .. }
+            | R::Trajectory { file, .. }
+            | R::MissingBlock { file, .. }
+            | R::Unlike { file, .. }
+            | R::NoObserverVariants { file, .. }
+            | R::ShortLog { file, .. } => Some(file.clone()),
+            R::MissingScenario { file, .. } => Some((*file).to_owned()),
+            R::Io { path, .. } | R::Data { path, .. } => Some(path.display().to_string()),
+            _ => None,
+        }
+    }
+}
+
 /// Why a committed data file cannot be read.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -233,4 +286,89 @@ pub enum DataProblem {
     /// Its summary is one of another version of the schema.
     #[error("its `summary` is not one of this version's summaries; write the data again (`cargo xtask reproduce`)")]
     OtherVersion,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A variant's kind is its name in snake case, so that kinds are distinct and stable.
+    #[test]
+    fn a_kind_is_the_variant_name_in_snake_case() {
+        let s = String::new;
+        let all = [
+            ReproduceError::Perturbation {
+                file: s(),
+                factor: 2.0,
+                source: ValueError {
+                    value: -1.0,
+                    requirement: "finite",
+                },
+            },
+            ReproduceError::Io {
+                path: PathBuf::new(),
+                action: "read",
+                source: io::Error::other("x"),
+            },
+            ReproduceError::Json {
+                what: s(),
+                source: serde_json::from_str::<f64>("x").unwrap_err(),
+            },
+            ReproduceError::Data {
+                path: PathBuf::new(),
+                problem: DataProblem::NoTrajectory,
+            },
+            ReproduceError::MissingScenario {
+                name: "paper",
+                file: "scenarios/paper.ron",
+                available: vec![],
+            },
+            ReproduceError::DuplicateScenario {
+                name: s(),
+                files: [s(), s()],
+            },
+            ReproduceError::MissingBlock {
+                file: s(),
+                needs: "x",
+            },
+            ReproduceError::NoObserverVariants { file: s() },
+            ReproduceError::ShortLog {
+                file: s(),
+                samples: 1,
+                needed: 2,
+                needs: "x",
+            },
+            ReproduceError::NoActivity { name: "paper" },
+            ReproduceError::NoIdealRun { name: "paper" },
+            ReproduceError::UnknownFigure {
+                stem: s(),
+                figures: vec![],
+            },
+            ReproduceError::UnknownChannel {
+                name: s(),
+                channels: vec![],
+            },
+            ReproduceError::NotText {
+                name: s(),
+                value: s(),
+            },
+        ];
+        for e in &all {
+            let debug = format!("{e:?}");
+            let name: String = debug
+                .chars()
+                .take_while(char::is_ascii_alphabetic)
+                .collect();
+            let mut snake = String::new();
+            for (i, c) in name.chars().enumerate() {
+                if c.is_ascii_uppercase() && i > 0 {
+                    snake.push('_');
+                }
+                snake.push(c.to_ascii_lowercase());
+            }
+            assert_eq!(e.kind(), snake, "{debug}");
+        }
+        assert_eq!(all[4].file().as_deref(), Some("scenarios/paper.ron"));
+        assert_eq!(all[11].file(), None);
+    }
 }

@@ -152,4 +152,143 @@ impl ScenarioError {
             ScenarioError::Io { .. } | ScenarioError::Plant { .. } => None,
         }
     }
+
+    /// The variant's stable name in snake case: `"io"`, `"input"`, `"parse"`, `"invalid"`,
+    /// `"domain"`, `"vehicle"`, `"aero"`, `"plant"`, `"initial"`, `"observer"`, `"filter"`,
+    /// `"controller"`. What a caller that cannot match on the enum tells the failures apart by
+    /// (the Python package's exceptions carry it as `kind`, `"scenario.parse"`); a name keeps
+    /// its meaning, and a new variant gets a new one.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ScenarioError::Io { .. } => "io",
+            ScenarioError::Input { .. } => "input",
+            ScenarioError::Parse(_) => "parse",
+            ScenarioError::Invalid { .. } => "invalid",
+            ScenarioError::Domain { .. } => "domain",
+            ScenarioError::Vehicle { .. } => "vehicle",
+            ScenarioError::Aero { .. } => "aero",
+            ScenarioError::Plant { .. } => "plant",
+            ScenarioError::Initial { .. } => "initial",
+            ScenarioError::Observer { .. } => "observer",
+            ScenarioError::Filter { .. } => "filter",
+            ScenarioError::Controller { .. } => "controller",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::{GridAxis, OffGrid};
+
+    /// One error of each variant.
+    fn one_of_each() -> Vec<ScenarioError> {
+        let file = || "s.ron".to_owned();
+        let parse = || {
+            rlv_aero::ron_text::from_str::<f64>("x")
+                .unwrap_err()
+                .in_file("s.ron")
+        };
+        let dynamics = || rlv_dynamics::DynamicsError::NonFinite {
+            quantity: "h",
+            value: f64::NAN,
+        };
+        let off = OffGrid {
+            table: "CL",
+            axis: GridAxis::Alpha,
+            asked: (0.5, 0.5),
+            grid: (0.0, 0.4),
+        };
+        vec![
+            ScenarioError::Io {
+                file: file(),
+                source: std::io::Error::from(std::io::ErrorKind::NotFound),
+            },
+            ScenarioError::Input {
+                file: file(),
+                field: Some("vehicle"),
+                path: "v.ron".to_owned(),
+                source: rlv_files::FileError::NotRegular {
+                    path: "v.ron".into(),
+                    kind: "directory",
+                },
+            },
+            ScenarioError::Parse(parse()),
+            ScenarioError::Invalid {
+                file: file(),
+                problem: InvalidScenario::SampleTimeTooShort {
+                    sample_time_s: 1e-12,
+                },
+            },
+            ScenarioError::Domain {
+                file: file(),
+                problem: DomainProblem::InitialAlpha { off },
+            },
+            ScenarioError::Vehicle {
+                file: file(),
+                source: dynamics(),
+            },
+            ScenarioError::Aero {
+                file: file(),
+                source: Box::new(rlv_aero::DatabaseError::Parse(parse())),
+            },
+            ScenarioError::Plant {
+                file: file(),
+                source: dynamics(),
+            },
+            ScenarioError::Initial {
+                file: file(),
+                source: dynamics(),
+            },
+            ScenarioError::Observer {
+                file: file(),
+                source: sm_observers::ObserverError::Gain {
+                    name: "k1",
+                    value: -1.0,
+                    requirement: "k1 > 0",
+                },
+            },
+            ScenarioError::Filter {
+                file: file(),
+                source: sm_filters::FilterError::Parameter {
+                    name: "kappa",
+                    value: -1.0,
+                    requirement: "kappa > 0",
+                },
+            },
+            ScenarioError::Controller {
+                file: file(),
+                source: st_control::ControlError::Gain {
+                    name: "l0".to_owned(),
+                    value: -1.0,
+                    requirement: "l0 > 0",
+                },
+            },
+        ]
+    }
+
+    /// Every variant has its own name, the documented one.
+    #[test]
+    fn every_variant_has_a_distinct_kind() {
+        let kinds: Vec<&str> = one_of_each().iter().map(ScenarioError::kind).collect();
+        let distinct: std::collections::BTreeSet<&str> = kinds.iter().copied().collect();
+        assert_eq!(distinct.len(), kinds.len(), "{kinds:?}");
+        assert_eq!(
+            kinds,
+            [
+                "io",
+                "input",
+                "parse",
+                "invalid",
+                "domain",
+                "vehicle",
+                "aero",
+                "plant",
+                "initial",
+                "observer",
+                "filter",
+                "controller"
+            ]
+        );
+    }
 }

@@ -150,6 +150,27 @@ pub enum OverrideError {
     },
 }
 
+impl OverrideError {
+    /// The variant's stable name, its own in snake case (`"bad_path"`, `"unknown_field"`,
+    /// `"not_an_integer"`, …): what a caller that cannot match on the enum tells failures
+    /// apart by (the Python package's exceptions carry it as `kind`, `"override.refused"`). A
+    /// name keeps its meaning; a new variant gets a new one.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            OverrideError::BadPath { .. } => "bad_path",
+            OverrideError::UnknownField { .. } => "unknown_field",
+            OverrideError::WrongVariant { .. } => "wrong_variant",
+            OverrideError::NotAContainer { .. } => "not_a_container",
+            OverrideError::IndexOutOfRange { .. } => "index_out_of_range",
+            OverrideError::NotANumber { .. } => "not_a_number",
+            OverrideError::NotSet { .. } => "not_set",
+            OverrideError::NotAnInteger { .. } => "not_an_integer",
+            OverrideError::Refused { .. } => "refused",
+            OverrideError::Unrepresentable { .. } => "unrepresentable",
+        }
+    }
+}
+
 /// Why a scenario could not be serialized to apply overrides (see
 /// [`OverrideError::Unrepresentable`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -513,5 +534,66 @@ mod tests {
         assert!(under("a", "a"));
         assert!(!under("ab", "a"));
         assert!(!under("a", "a.b"));
+    }
+
+    /// Every variant has its own name, the documented one.
+    #[test]
+    fn every_variant_has_a_distinct_kind() {
+        let s = String::new;
+        let all = [
+            OverrideError::BadPath {
+                text: s(),
+                at: 1,
+                problem: PathProblem::Empty,
+            },
+            OverrideError::UnknownField {
+                path: s(),
+                at: s(),
+                field: s(),
+                fields: vec![],
+            },
+            OverrideError::WrongVariant {
+                path: s(),
+                at: s(),
+                variant: s(),
+                field: s(),
+                fields: vec![],
+            },
+            OverrideError::NotAContainer {
+                path: s(),
+                at: s(),
+                found: s(),
+                wanted: s(),
+            },
+            OverrideError::IndexOutOfRange {
+                path: s(),
+                at: s(),
+                index: 3,
+                len: 3,
+            },
+            OverrideError::NotANumber {
+                path: s(),
+                found: s(),
+            },
+            OverrideError::NotSet { path: s(), at: s() },
+            OverrideError::NotAnInteger {
+                path: s(),
+                value: 0.5,
+            },
+            OverrideError::Refused {
+                path: s(),
+                field: s(),
+                message: s(),
+            },
+            OverrideError::Unrepresentable {
+                problem: SerializeProblem::EnumWithoutVariant,
+            },
+        ];
+        let kinds: Vec<&str> = all.iter().map(OverrideError::kind).collect();
+        let distinct: std::collections::BTreeSet<&str> = kinds.iter().copied().collect();
+        assert_eq!(distinct.len(), kinds.len(), "{kinds:?}");
+        let expected = "bad_path unknown_field wrong_variant not_a_container index_out_of_range \
+                        not_a_number not_set not_an_integer refused unrepresentable";
+        assert_eq!(kinds.join(" "), expected);
     }
 }

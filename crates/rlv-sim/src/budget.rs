@@ -155,6 +155,17 @@ pub enum BudgetError {
     },
 }
 
+impl BudgetError {
+    /// The variant's stable name in snake case (`"too_large"`): what a caller that cannot
+    /// match on the enum tells failures apart by (the Python package's exceptions carry it as
+    /// `kind`, `"budget.too_large"`). A name keeps its meaning; a new variant gets a new one.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            BudgetError::TooLarge { .. } => "too_large",
+        }
+    }
+}
+
 /// What is over the limit and what to change, without the way to allow it.
 fn excess(limit: Limit, needed: u64, rows: u64) -> String {
     let allowed = limit.value();
@@ -281,5 +292,28 @@ impl fmt::Display for Budget {
             bytes(self.output_bytes),
             bytes(self.memory_bytes)
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every variant has its own name, the documented one.
+    #[test]
+    fn every_variant_has_a_distinct_kind() {
+        let all = [BudgetError::TooLarge {
+            file: "s.ron".to_owned(),
+            field: "duration_s",
+            limit: Limit::Samples,
+            needed: LIMITS.samples + 1,
+            allowed: LIMITS.samples,
+            rows: 0,
+            allow: "`--allow-large`",
+        }];
+        let kinds: Vec<&str> = all.iter().map(BudgetError::kind).collect();
+        let distinct: std::collections::BTreeSet<&str> = kinds.iter().copied().collect();
+        assert_eq!(distinct.len(), kinds.len(), "{kinds:?}");
+        assert_eq!(kinds, ["too_large"]);
     }
 }

@@ -163,3 +163,152 @@ pub enum CampaignError {
         error: rayon::ThreadPoolBuildError,
     },
 }
+
+impl CampaignError {
+    /// The variant's stable name in snake case: `"input"`, `"parse"`, `"invalid"`,
+    /// `"scenario"`, `"scenario_file"`, `"budget"`, `"dispersion"`, `"io"`, `"table"`,
+    /// `"results"`, `"runs"`, `"missing_runs"`, `"selection"`, `"threads"`. What a caller that
+    /// cannot match on the enum tells failures apart by (the Python package's exceptions carry
+    /// it as `kind`, `"campaign.selection"`). A name keeps its meaning; a new variant gets a
+    /// new one.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            CampaignError::Input { .. } => "input",
+            CampaignError::Parse { .. } => "parse",
+            CampaignError::Invalid { .. } => "invalid",
+            CampaignError::Scenario { .. } => "scenario",
+            CampaignError::ScenarioFile { .. } => "scenario_file",
+            CampaignError::Budget { .. } => "budget",
+            CampaignError::Dispersion { .. } => "dispersion",
+            CampaignError::Io { .. } => "io",
+            CampaignError::Table { .. } => "table",
+            CampaignError::Results { .. } => "results",
+            CampaignError::Runs { .. } => "runs",
+            CampaignError::MissingRuns { .. } => "missing_runs",
+            CampaignError::Selection(_) => "selection",
+            CampaignError::Threads { .. } => "threads",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One error of each variant.
+    fn one_of_each() -> Vec<CampaignError> {
+        let file = || "c.ron".to_owned();
+        let input = || CampaignError::Input {
+            file: file(),
+            source: rlv_files::FileError::NotRegular {
+                path: "c.ron".into(),
+                kind: "directory",
+            },
+        };
+        let threads = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .spawn_handler(|_| Err(std::io::Error::other("no threads here")))
+            .build()
+            .expect_err("a pool whose threads cannot start");
+        vec![
+            input(),
+            CampaignError::Parse {
+                file: file(),
+                error: rlv_aero::ron_text::RonError {
+                    line: 1,
+                    column: 1,
+                    field: None,
+                    message: "expected `Campaign(`".to_owned(),
+                },
+            },
+            CampaignError::Invalid {
+                file: file(),
+                field: "name".to_owned(),
+                problem: Box::new(SpecProblem::BadName {
+                    name: String::new(),
+                }),
+            },
+            CampaignError::Scenario {
+                file: file(),
+                index: 0,
+                source: Box::new(input()),
+            },
+            CampaignError::ScenarioFile {
+                file: file(),
+                index: 0,
+                source: Box::new(rlv_scenario::ScenarioError::Invalid {
+                    file: "s.ron".to_owned(),
+                    problem: rlv_scenario::InvalidScenario::SampleTimeTooShort {
+                        sample_time_s: 1e-12,
+                    },
+                }),
+            },
+            CampaignError::Budget {
+                file: file(),
+                index: 0,
+                source: Box::new(rlv_sim::budget::BudgetError::TooLarge {
+                    file: "s.ron".to_owned(),
+                    field: "duration_s",
+                    limit: rlv_sim::budget::Limit::Samples,
+                    needed: 2,
+                    allowed: 1,
+                    rows: 0,
+                    allow: "`--allow-large`",
+                }),
+            },
+            CampaignError::Dispersion {
+                file: file(),
+                dispersion: "d".to_owned(),
+                design: "s".to_owned(),
+                value: 0.5,
+                problem: DispersionProblem::Fractional {
+                    error: Box::new(rlv_scenario::OverrideError::NotAnInteger {
+                        path: "devices.seed".to_owned(),
+                        value: 0.5,
+                    }),
+                },
+            },
+            CampaignError::Io {
+                path: "out".to_owned(),
+                what: "creating the results folder",
+                source: std::io::Error::from(std::io::ErrorKind::PermissionDenied),
+            },
+            CampaignError::Table {
+                path: "out/manifest.json".to_owned(),
+                source: TableError::Json(serde_json::from_str::<u8>("x").unwrap_err()),
+            },
+            CampaignError::Results {
+                path: String::new(),
+                problem: ResultsProblem::EmptyPath,
+            },
+            CampaignError::Runs {
+                path: "out/runs.csv".to_owned(),
+                at: None,
+                problem: RunsProblem::Format,
+            },
+            CampaignError::MissingRuns {
+                folder: "out".to_owned(),
+                missing: vec![[0, 1]],
+                total: 2,
+                shards: vec![],
+                unfinished: vec![],
+            },
+            CampaignError::Selection(SelectionError::NoRuns),
+            CampaignError::Threads {
+                jobs: 1,
+                error: threads,
+            },
+        ]
+    }
+
+    /// Every variant has its own name, the documented one.
+    #[test]
+    fn every_variant_has_a_distinct_kind() {
+        let kinds: Vec<&str> = one_of_each().iter().map(CampaignError::kind).collect();
+        let distinct: std::collections::BTreeSet<&str> = kinds.iter().copied().collect();
+        assert_eq!(distinct.len(), kinds.len(), "{kinds:?}");
+        let expected = "input parse invalid scenario scenario_file budget dispersion io table \
+                        results runs missing_runs selection threads";
+        assert_eq!(kinds.join(" "), expected);
+    }
+}

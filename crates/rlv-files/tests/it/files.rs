@@ -46,27 +46,29 @@ fn an_output_appears_only_when_committed() {
     assert!(names(&dir).is_empty());
 }
 
-/// The size cap is exact, whatever the file says of itself; invalid UTF-8 is located.
+/// The size cap is exact, whatever the file says of itself; invalid UTF-8 is located; each
+/// error has its kind.
 #[test]
 fn reading_is_bounded_and_locates_invalid_text() {
     let dir = temp("read");
     let p = dir.join("f.ron");
     for (bytes, limit, expected) in [
         (&b"12345"[..], 5, Ok("12345")),
-        (b"123456", 5, Err("it has more than 5 bytes")),
+        (b"123456", 5, Err(("it has more than 5 bytes", "too_large"))),
         (
             b"ab\ncd\xff",
             100,
-            Err("byte 5 (line 2, column 3) is not UTF-8 text"),
+            Err(("byte 5 (line 2, column 3) is not UTF-8 text", "not_utf8")),
         ),
-        (b"\xc3", 100, Err("byte 0 (line 1, column 1)")),
+        (b"\xc3", 100, Err(("byte 0 (line 1, column 1)", "not_utf8"))),
         ("é\nàb\u{80}".as_bytes(), 100, Ok("é\nàb\u{80}")),
     ] {
         std::fs::write(&p, bytes).unwrap();
         match (files::read_text_capped(&p, limit), expected) {
             (Ok(t), Ok(e)) => assert_eq!(t, e),
-            (Err(e), Err(words)) => {
+            (Err(e), Err((words, kind))) => {
                 assert!(e.to_string().starts_with(words), "{e}");
+                assert_eq!(e.kind(), kind);
                 assert_eq!(e.path(), p);
             }
             (got, want) => panic!("{bytes:?}: {got:?}, expected {want:?}"),
@@ -83,6 +85,8 @@ fn reading_is_bounded_and_locates_invalid_text() {
         ),
         "{e}"
     );
+    assert_eq!(e.kind(), "not_regular");
     let e = files::read_text(&dir.join("missing")).unwrap_err();
     assert!(matches!(e, FileError::Io { .. }), "{e}");
+    assert_eq!(e.kind(), "io");
 }

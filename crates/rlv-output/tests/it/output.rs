@@ -24,8 +24,7 @@ fn scenarios() -> PathBuf {
 fn short_paper(seconds: f64) -> Built {
     let mut s = Scenario::load(&scenarios().join("paper.ron")).unwrap();
     s.duration_s = rlv_scenario::Seconds::new(seconds).unwrap();
-    let b = s.build("paper.ron", &scenarios()).unwrap();
-    b
+    s.build("paper.ron", &scenarios()).unwrap()
 }
 
 fn temp(name: &str) -> PathBuf {

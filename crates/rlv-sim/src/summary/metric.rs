@@ -67,7 +67,7 @@ impl Metric {
         }
     }
 
-    /// Whether the metric is a non-finite number (flagged in [`Summary::non_finite`]).
+    /// Whether the metric is a non-finite number (flagged in [`Summary::non_finite`](crate::Summary::non_finite)).
     pub fn is_non_finite(&self) -> bool {
         matches!(self, Metric::Value(v) | Metric::NonFinite(v) if !v.is_finite())
     }

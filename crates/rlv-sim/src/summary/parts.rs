@@ -21,7 +21,7 @@ pub struct ChannelMetrics {
     /// Half the peak-to-peak of the error over the last quarter of the planned run, deg.
     pub residual_amplitude_deg: Metric,
     /// Dominant frequency of that residual: crossings of the running mean / 2 / window, Hz
-    /// (see [`TrackingError`]).
+    /// (see [`TrackingError`](crate::metrics::TrackingError)).
     pub residual_frequency_hz: Metric,
 }
 

@@ -1,0 +1,70 @@
+"""What the modules of rlvsim share: the trajectory's columns and units, the plant state's
+names, and the checks of the arguments every call takes (overrides, numbers, flags)."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+
+import numpy as np
+
+from . import _native
+from ._errors import argument_type, argument_value
+
+#: The trajectory's columns, in order (the CLI's CSV header).
+COLUMNS: Tuple[str, ...] = tuple(_native.COLUMNS)
+#: The unit of each column, by name (SI; ``"1"`` for a dimensionless number).
+UNITS: Dict[str, str] = dict(zip(_native.COLUMNS, _native.UNITS))
+#: The plant state's components, in order (:attr:`Simulation.state`).
+STATE: Tuple[str, ...] = tuple(_native.STATE)
+
+PathLike = Union[str, "os.PathLike[str]"]
+Overrides = Optional[Mapping[str, float]]
+
+
+def overrides_pairs(overrides: Overrides) -> List[Tuple[str, float]]:
+    """The overrides as (path, value) pairs, in the mapping's order; types checked here."""
+    if overrides is None:
+        return []
+    if not isinstance(overrides, Mapping):
+        raise argument_type(
+            "overrides: expected a mapping of field paths to numbers, "
+            f"e.g. {{'initial.beta_deg': 0.5}}; got {type(overrides).__name__}",
+            "overrides",
+        )
+    pairs = []
+    for path, value in overrides.items():
+        if not isinstance(path, str):
+            raise argument_type(f"overrides: a field path is text, got {path!r}", "overrides")
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise argument_type(f"overrides: `{path}` takes a number, got {value!r}", path)
+        pairs.append((path, real(f"overrides: `{path}`", value, exact=True, field=path)))
+    return pairs
+
+
+def real(name: str, value: Any, exact: bool = False, field: Optional[str] = None) -> float:
+    """``value`` as a float, or a ValueError naming ``name`` (its ``field`` ``field``, or
+    ``name``): an integer too large for a double (``OverflowError``), or, when ``exact``, one
+    that a double cannot hold exactly (beyond 2⁵³: a seed would be silently rounded to another
+    one)."""
+    field = name if field is None else field
+    try:
+        x = float(value)
+    except OverflowError:
+        raise argument_value(
+            f"{name}: {value} is too large for a number of this field", field
+        ) from None
+    if exact and isinstance(value, (int, np.integer)) and int(x) != int(value):
+        raise argument_value(
+            f"{name}: the whole number {value} is beyond 2**53 and would be rounded to "
+            f"{int(x)}; give one of at most 2**53 = {2**53}",
+            field,
+        )
+    return x
+
+
+def flag(name: str, value: Any) -> bool:
+    """``value`` as a bool; a TypeError for anything but True or False (``"no"`` is true)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise argument_type(f"{name}: expected True or False, got {value!r}", name)
+    return bool(value)

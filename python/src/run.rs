@@ -1,0 +1,109 @@
+//! A scenario file read, overridden, checked and built as `rlv-sim run` does, and run to its
+//! end (or a stop, or a Ctrl-C) with its summary and trajectory.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rlv_output::MemoryRecorder;
+use rlv_scenario::FieldPath;
+use rlv_sim::{budget, run_scenario_watched, Built, Scenario};
+use serde::Serialize;
+
+use crate::errors::{input_error, override_error, too_large};
+use crate::signals::{handler_error, interruptible, Watch};
+use crate::trajectory::{column_room, columns, logged_rows, room};
+
+/// How a call allows a run above the soft limits: the Python argument, named in the refusal.
+const ALLOW: &str = "allow_large=True";
+
+/// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do;
+/// the output limit counts the trajectory only when one is kept (`trajectory`).
+pub(crate) fn load(
+    py: Python<'_>,
+    path: &Path,
+    overrides: &[(String, f64)],
+    allow_large: bool,
+    trajectory: bool,
+) -> PyResult<Built> {
+    let file = path.display().to_string();
+    let mut scenario = Scenario::load(path).map_err(|e| input_error(py, &e))?;
+    if !overrides.is_empty() {
+        let mut parsed = Vec::with_capacity(overrides.len());
+        for (text, value) in overrides {
+            let field: FieldPath = text.parse().map_err(|e| override_error(py, &file, &e))?;
+            parsed.push((field, *value));
+        }
+        scenario = scenario
+            .with_overrides(&parsed)
+            .map_err(|e| override_error(py, &file, &e))?;
+    }
+    let built = scenario
+        .build(&file, path.parent().unwrap_or(Path::new(".")))
+        .map_err(|e| input_error(py, &e))?;
+    let cost = budget::estimate(&built);
+    let cost = match trajectory {
+        true => cost,
+        false => cost.without_trajectory(),
+    };
+    cost.check_as(&file, allow_large, ALLOW)
+        .map_err(|e| input_error(py, &e))?;
+    Ok(built)
+}
+
+/// JSON text of a serializable value (the summary, a check): the bytes `rlv-sim` writes.
+pub(crate) fn json(value: &impl Serialize) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// Runs a scenario file: `{"summary": JSON text, "trajectory": {column: array} or None}`.
+///
+/// The summary is the one `rlv-sim run` writes, the wall time of the run measured the same way;
+/// the trajectory holds every `log_every`-th sample, as the CLI's trajectory file does.
+#[pyfunction]
+#[pyo3(signature = (path, overrides = Vec::new(), trajectory = true, allow_large = false))]
+pub(crate) fn run<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    overrides: Vec<(String, f64)>,
+    trajectory: bool,
+    allow_large: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let built = load(py, &path, &overrides, allow_large, trajectory)?;
+    let (kept, cols) = match trajectory {
+        true => {
+            let rows = logged_rows(&built);
+            let file = path.display().to_string();
+            let err = || too_large(py, &file, rows, "run it with trajectory=False");
+            (room(rows, &err)?, column_room(rows, &err)?)
+        }
+        false => (Vec::new(), Vec::new()),
+    };
+    let interrupt = AtomicBool::new(false);
+    let ((mut report, rows, wall), signal) = interruptible(py, &interrupt, || {
+        let t0 = Instant::now();
+        let mut recorder = MemoryRecorder::new(&built.plant);
+        recorder.rows = kept;
+        let mut watch = Watch(&interrupt);
+        let report = if trajectory {
+            run_scenario_watched(&built, &mut recorder, &mut watch)
+        } else {
+            run_scenario_watched(&built, &mut (), &mut watch)
+        };
+        (report, recorder.rows, t0.elapsed().as_secs_f64())
+    })?;
+    handler_error(py, signal)?;
+    let performance = &mut report.summary.performance;
+    performance.wall_time_s = wall;
+    performance.real_time_factor = report.summary.simulated_time_s / wall.max(1e-9);
+    let out = PyDict::new(py);
+    out.set_item("summary", json(&report.summary)?)?;
+    match trajectory {
+        true => out.set_item("trajectory", columns(py, &rows, cols)?)?,
+        false => out.set_item("trajectory", py.None())?,
+    }
+    Ok(out)
+}
