@@ -5,12 +5,9 @@
 
 use std::alloc::System;
 
-use cascade_core::{
-    BlockError, CascadeSample, ControlOutput, Controller, DisturbanceEstimate, NoObserver,
-    Reference, Unshared, Vec3,
-};
+use cascade_core::{NoObserver, Unshared, Vec3};
 use cascade_devices::sensor::{Channel, Sensor};
-use cascade_sim::testing::{CascadeState, DoubleIntegrator, ZERO_COMMAND};
+use cascade_sim::testing::{CascadeState, DoubleIntegrator, Pd, ZERO_COMMAND};
 use cascade_sim::{ClosedLoop, Devices, Flow, Probe, ProbeError, Record, Simulation, Status};
 use cascade_sim::{Every, Timing};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
@@ -18,36 +15,6 @@ use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 /// The system allocator, counting allocations.
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// u = −4 (Ω − Ω_d) − 4 w − d̂_w.
-struct Pd;
-
-impl Controller for Pd {
-    type State = ();
-    fn init(
-        &self,
-        _: &CascadeSample,
-        _: &Reference,
-        _: &DisturbanceEstimate,
-    ) -> Result<(), BlockError> {
-        Ok(())
-    }
-    fn step(
-        &self,
-        _: &mut (),
-        y: &CascadeSample,
-        r: &Reference,
-        d: &DisturbanceEstimate,
-        _: f64,
-    ) -> Result<ControlOutput, BlockError> {
-        Ok(ControlOutput {
-            u: -(y.omega - r.omega_d) * 4.0 - y.w * 4.0 - d.d_w,
-            rate_command: Vec3::zeros(),
-            rate_reference: Vec3::zeros(),
-            rate_reference_dot: Vec3::zeros(),
-        })
-    }
-}
 
 /// A probe that sums what it sees, so the samples are really observed.
 #[derive(Default)]

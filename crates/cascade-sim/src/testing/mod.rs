@@ -1,4 +1,4 @@
-//! A plant to test blocks on, and conformance suites for every trait of `cascade-core`.
+//! A plant and a PD law to test blocks on, and conformance suites for every trait of `cascade-core`.
 //!
 //! The [`DoubleIntegrator`] is the simplest plant in the cascade form (21)–(22):
 //! Ω̇ = w + d_Ω(t), ẇ = u + d_w(t) (G_Ω = I, F_Ω = 0, G_w = 0, F_w = I). It lets the observer,
@@ -189,6 +189,41 @@ impl Controller for OpenLoop {
             u: (self.input)(y.t),
             rate_command: Vec3::zeros(),
             rate_reference: Vec3::zeros(),
+            rate_reference_dot: Vec3::zeros(),
+        })
+    }
+}
+
+/// A PD law with disturbance rejection, u = −4 (Ω − Ω_d) − 4 w − d̂_w, that echoes what it saw:
+/// its rate command is the measured Ω and its rate reference the measured w, so that a test can
+/// read from the record what the controller was shown (after sensors and delays).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Pd;
+
+impl Controller for Pd {
+    type State = ();
+
+    fn init(
+        &self,
+        _y: &CascadeSample,
+        _r: &Reference,
+        _d: &DisturbanceEstimate,
+    ) -> Result<(), BlockError> {
+        Ok(())
+    }
+
+    fn step(
+        &self,
+        _s: &mut (),
+        y: &CascadeSample,
+        r: &Reference,
+        d: &DisturbanceEstimate,
+        _dt: f64,
+    ) -> Result<ControlOutput, BlockError> {
+        Ok(ControlOutput {
+            u: -(y.omega - r.omega_d) * 4.0 - y.w * 4.0 - d.d_w,
+            rate_command: y.omega,
+            rate_reference: y.w,
             rate_reference_dot: Vec3::zeros(),
         })
     }

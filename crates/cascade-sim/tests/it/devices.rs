@@ -2,44 +2,10 @@
 //! the plain one bit for bit; the blocks see the sensors' readings and the plant the delayed
 //! input, exactly; noisy runs repeat bit for bit and differ with the seed.
 
-use cascade_core::{
-    BlockError, CascadeSample, ControlOutput, Controller, DisturbanceEstimate, NoObserver,
-    Reference, Unshared, Vec3,
-};
+use cascade_core::{NoObserver, Unshared, Vec3};
 use cascade_devices::sensor::{Channel, Sensor};
-use cascade_sim::testing::{CascadeState, CommandFn, DoubleIntegrator, Trace, ZERO_COMMAND};
+use cascade_sim::testing::{CascadeState, CommandFn, DoubleIntegrator, Pd, Trace, ZERO_COMMAND};
 use cascade_sim::{ClosedLoop, Devices, Simulation, StopReason, Timing, TimingError};
-
-/// A PD law that writes back what it saw of Ω in its rate command, so tests can read it.
-#[derive(Clone, Copy)]
-struct Pd;
-
-impl Controller for Pd {
-    type State = ();
-    fn init(
-        &self,
-        _: &CascadeSample,
-        _: &Reference,
-        _: &DisturbanceEstimate,
-    ) -> Result<(), BlockError> {
-        Ok(())
-    }
-    fn step(
-        &self,
-        _: &mut (),
-        y: &CascadeSample,
-        r: &Reference,
-        _: &DisturbanceEstimate,
-        _: f64,
-    ) -> Result<ControlOutput, BlockError> {
-        Ok(ControlOutput {
-            u: -(y.omega - r.omega_d) * 4.0 - y.w * 4.0,
-            rate_command: y.omega,
-            rate_reference: y.w,
-            rate_reference_dot: Vec3::zeros(),
-        })
-    }
-}
 
 type Records = Vec<cascade_sim::Record<CascadeState, Vec3>>;
 

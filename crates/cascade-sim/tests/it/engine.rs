@@ -7,45 +7,13 @@ use cascade_core::{
     Reference, Unshared, Vec3,
 };
 use cascade_sim::testing::{
-    conformance, CascadeState, CommandFn, DoubleIntegrator, DoubleIntegratorError, Trace,
+    conformance, CascadeState, CommandFn, DoubleIntegrator, DoubleIntegratorError, Pd, Trace,
     ZERO_COMMAND,
 };
 use cascade_sim::{
     ClosedLoop, Every, Flow, Probe, ProbeError, Record, Simulation, Stage, Status, StopReason,
     Timing,
 };
-
-/// A PD law on the double integrator (no filter, no observer needed).
-#[derive(Clone, Copy)]
-struct Pd;
-
-impl Controller for Pd {
-    type State = ();
-    fn init(
-        &self,
-        _: &CascadeSample,
-        _: &Reference,
-        _: &DisturbanceEstimate,
-    ) -> Result<(), BlockError> {
-        Ok(())
-    }
-    fn step(
-        &self,
-        _: &mut (),
-        y: &CascadeSample,
-        r: &Reference,
-        _: &DisturbanceEstimate,
-        _: f64,
-    ) -> Result<ControlOutput, BlockError> {
-        let u = -(y.omega - r.omega_d) * 4.0 - y.w * 4.0;
-        Ok(ControlOutput {
-            u,
-            rate_command: Vec3::zeros(),
-            rate_reference: Vec3::zeros(),
-            rate_reference_dot: Vec3::zeros(),
-        })
-    }
-}
 
 type Sim = Simulation<Unshared<DoubleIntegrator>, NoObserver, Pd, CommandFn>;
 
