@@ -28,7 +28,7 @@ pub use surfaces::ScaledPoint;
 
 use crate::cases::{Case, Runs};
 use crate::error::ReproduceError;
-use crate::progress::Progress;
+use crate::progress::{Progress, StudyKind};
 use crate::report::{ms, plain};
 use crate::runs::Run;
 
@@ -86,6 +86,40 @@ fn refusal(e: &ScenarioError) -> String {
         cause = inner;
     }
     cause.to_string()
+}
+
+/// A study: each design of `designs` (label and scenario) run again with each of `values`
+/// applied by `vary`, a point (`point` of the value and its outcome) per value, reported to
+/// `progress` design by design.
+fn sweep<V: Copy, P>(
+    runs: &Runs,
+    designs: &[(&'static str, Case)],
+    values: impl Fn() -> Vec<V>,
+    vary: impl Fn(&Run, V) -> Result<Scenario, ReproduceError>,
+    point: impl Fn(V, Outcome) -> P,
+    study: StudyKind,
+    progress: &mut dyn FnMut(Progress<'_>),
+) -> Result<Vec<Study<P>>, ReproduceError> {
+    designs
+        .iter()
+        .map(|&(label, case)| {
+            let run = &runs[case];
+            let points = values()
+                .into_iter()
+                .map(|v| Ok(point(v, run_variant(run, &vary(run, v)?))))
+                .collect::<Result<Vec<_>, ReproduceError>>()?;
+            progress(Progress::Study {
+                study,
+                scenario: case,
+                points: points.len(),
+            });
+            Ok(Study {
+                label,
+                scenario: case,
+                points,
+            })
+        })
+        .collect()
 }
 
 /// Whether a run holds the case: it completes and every channel settles in its band.

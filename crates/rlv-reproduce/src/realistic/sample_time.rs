@@ -4,7 +4,7 @@
 use rlv_scenario::{Count, DevicesSpec, Seconds};
 use rlv_sim::Scenario;
 
-use super::{outcome_words, run_variant, worst_rms_deg, Outcome, Study};
+use super::{outcome_words, sweep, worst_rms_deg, Outcome, Study};
 use crate::cases::{Case, Runs};
 use crate::error::ReproduceError;
 use crate::progress::{Progress, StudyKind};
@@ -60,29 +60,15 @@ pub fn study(
     runs: &Runs,
     progress: &mut dyn FnMut(Progress<'_>),
 ) -> Result<Vec<Study>, ReproduceError> {
-    STUDY_DESIGNS
-        .iter()
-        .map(|&(label, case)| {
-            let run = &runs[case];
-            let points = SAMPLE_TIMES_S
-                .iter()
-                .map(|&h| {
-                    let outcome = run_variant(run, &at_sample_time(run, h)?);
-                    Ok(Point { h, outcome })
-                })
-                .collect::<Result<Vec<_>, ReproduceError>>()?;
-            progress(Progress::Study {
-                study: StudyKind::SampleTime,
-                scenario: case,
-                points: points.len(),
-            });
-            Ok(Study {
-                label,
-                scenario: case,
-                points,
-            })
-        })
-        .collect()
+    sweep(
+        runs,
+        &STUDY_DESIGNS,
+        || SAMPLE_TIMES_S.to_vec(),
+        at_sample_time,
+        |h, outcome| Point { h, outcome },
+        StudyKind::SampleTime,
+        progress,
+    )
 }
 
 /// A point's outcome in words: the worst RMS error, or when and why it stopped.

@@ -5,7 +5,7 @@ use rlv_scenario::{ControllerSpec, Positive};
 use rlv_sim::Scenario;
 
 use super::effort::with_bandwidths_scaled;
-use super::{holds, outcome_words, run_variant, Outcome, Study};
+use super::{holds, outcome_words, sweep, Outcome, Study};
 use crate::cases::{Case, Runs};
 use crate::error::ReproduceError;
 use crate::progress::{Progress, StudyKind};
@@ -71,28 +71,15 @@ pub fn study(
     runs: &Runs,
     progress: &mut dyn FnMut(Progress<'_>),
 ) -> Result<Vec<Study<ScaledPoint>>, ReproduceError> {
-    SURFACE_DESIGNS
-        .iter()
-        .map(|&(label, case)| {
-            let run = &runs[case];
-            let points = surface_scales()
-                .map(|k| {
-                    let outcome = run_variant(run, &with_speed_scaled(run, k)?);
-                    Ok(ScaledPoint { k, outcome })
-                })
-                .collect::<Result<Vec<_>, ReproduceError>>()?;
-            progress(Progress::Study {
-                study: StudyKind::SurfaceMode,
-                scenario: case,
-                points: points.len(),
-            });
-            Ok(Study {
-                label,
-                scenario: case,
-                points,
-            })
-        })
-        .collect()
+    sweep(
+        runs,
+        &SURFACE_DESIGNS,
+        || surface_scales().collect(),
+        with_speed_scaled,
+        |k, outcome| ScaledPoint { k, outcome },
+        StudyKind::SurfaceMode,
+        progress,
+    )
 }
 
 /// A surface-mode point in words: "holds" with the worst RMS error, the worst RMS error of a
