@@ -228,9 +228,11 @@ class Simulation:
 
     @property
     def measured(self) -> Optional[Dict[str, float]]:
-        """What the observer and the controller read of the last sample: Ω (``alpha_rad``,
-        ``beta_rad``, ``mu_rad``) and w (``p_radps``, ``q_radps``, ``r_radps``) through the
-        scenario's sensors; ``None`` before the first step."""
+        """What the flight computer knew at the last sample, the state at which the observer,
+        the controller and the allocation were evaluated: Ω (``alpha_rad``, ``beta_rad``,
+        ``mu_rad``), w (``p_radps``, ``q_radps``, ``r_radps``), altitude ``h_m``, speed
+        ``v_mps`` and flight-path angle ``gamma_rad``, through the scenario's sensors; ``None``
+        before the first step."""
         return self._native.measured()
 
     @property

@@ -192,22 +192,27 @@ impl NativeSimulation {
         }
     }
 
-    /// What the observer and the controller read of the last sample (Ω and w through the
-    /// scenario's sensors), by name; `None` before the first step.
+    /// What the flight computer knew at the last sample (the measured state, through the
+    /// scenario's sensors: Ω, w, h, v and γ), by name; `None` before the first step.
     fn measured<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        use rlv_dynamics::idx;
         let Some(r) = self.sim.last() else {
             return Ok(None);
         };
         let out = PyDict::new(py);
-        let names = ["alpha_rad", "beta_rad", "mu_rad"].into_iter();
-        for (name, v) in names.zip(r.measured.omega.iter()) {
-            out.set_item(name, *v)?;
-        }
-        for (name, v) in ["p_radps", "q_radps", "r_radps"]
-            .into_iter()
-            .zip(r.measured.w.iter())
-        {
-            out.set_item(name, *v)?;
+        let fields = [
+            ("alpha_rad", idx::ALPHA),
+            ("beta_rad", idx::BETA),
+            ("mu_rad", idx::MU),
+            ("p_radps", idx::P),
+            ("q_radps", idx::Q),
+            ("r_radps", idx::R),
+            ("h_m", idx::H),
+            ("v_mps", idx::V),
+            ("gamma_rad", idx::GAMMA),
+        ];
+        for (name, i) in fields {
+            out.set_item(name, r.measured[i])?;
         }
         Ok(Some(out))
     }

@@ -17,6 +17,13 @@ import pytest
 import rlvsim
 from support import PAPER
 
+# A test run started with SIGINT ignored (a background job of a non-interactive shell, as some CI
+# runners start their jobs) has no Python handler for it: a Ctrl-C would reach neither Python nor
+# the package, and the tests of Ctrl-C would fail for a reason of the shell's. They get the
+# handler an interactive run has.
+if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, signal.SIG_DFL):
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+
 
 @pytest.fixture(scope="session")
 def paper_run() -> rlvsim.RunResult:

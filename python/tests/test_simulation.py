@@ -88,6 +88,33 @@ def test_state_and_last_are_named() -> None:
     assert sim.time == pytest.approx(0.003) and sim.sample_time == 0.001
 
 
+def test_measured_is_what_the_sensors_read_and_not_the_truth() -> None:
+    x0 = rlvsim.Simulation(PAPER).state
+    exact = rlvsim.Simulation(PAPER)
+    assert exact.measured is None
+    exact.step(1)
+    seen = exact.measured
+    assert seen is not None and set(seen) == {
+        "alpha_rad", "beta_rad", "mu_rad", "p_radps", "q_radps", "r_radps",
+        "h_m", "v_mps", "gamma_rad",
+    }
+    # Without sensors the flight computer knows the true state of the sample.
+    assert (seen["alpha_rad"], seen["h_m"]) == (x0["alpha"], x0["h"])
+    biased = rlvsim.Simulation(
+        PAPER,
+        {
+            "devices.attitude_sensor.bias_deg[0]": 0.5,
+            "devices.navigation_sensor.altitude.bias_m": 200.0,
+        },
+    )
+    biased.step(1)
+    first = biased.measured
+    assert first is not None
+    assert first["alpha_rad"] == x0["alpha"] + math.radians(0.5)
+    assert first["h_m"] == x0["h"] + 200.0
+    assert first["beta_rad"] == x0["beta"] and first["v_mps"] == x0["v"]
+
+
 def test_two_simulations_in_two_threads_equal_two_in_sequence() -> None:
     cases = [SHORT, {**SHORT, "initial.beta_deg": 5.0}]
 

@@ -112,8 +112,8 @@ mod traits;
 
 pub use fractional::{over_norm_pow, pow_abs, sig, sig_vec, unit, Power};
 pub use traits::{
-    CommandFilter, Controller, NoObserver, Observer, OutputAhead, Plant, Serial, SharedPoint,
-    Unshared,
+    CommandFilter, Controller, ExactSensing, NoObserver, Observer, OutputAhead, Plant, Sensing,
+    Serial, SharedPoint, Unshared,
 };
 
 /// A 3-vector of `f64` (attitude angles, rates, moments, disturbances).

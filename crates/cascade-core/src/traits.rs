@@ -1,24 +1,27 @@
 //! The traits that meet at the cascade model (21)–(22): [`Plant`], [`Observer`],
 //! [`Controller`] and [`CommandFilter`], and the two optional capabilities [`SharedPoint`]
-//! (a plant's fast path) and [`OutputAhead`] (a filter's output known before its command).
+//! (a plant's fast path) and [`OutputAhead`] (a filter's output known before its command); and
+//! the sensing stage [`Sensing`] between the plant and the blocks.
 //!
 //! # Calling sequence
 //!
-//! A simulator (or a flight computer) runs, at every sample k with period `dt` (where sensors
-//! and a computation delay sit between the plant and the blocks, the blocks see the sensors'
-//! readings in `y_k`, and `predict` and `actuate` get the input actually applied):
+//! A simulator (or a flight computer) runs, at every sample k with period `dt`:
 //!
-//! 1. `y_k = plant.sample(t_k, x_k)`: measurement and model terms at the sample;
+//! 0. `x̂_k = sensing.measure(&plant, &mut mem, t_k, &x_k)`: the state the flight computer
+//!    knows ([`Sensing`]; the true state x_k itself with [`ExactSensing`]);
+//! 1. `y_k = plant.sample(t_k, &x̂_k)`: measurement and model terms at the sample;
 //! 2. `d̂_k = observer.correct(&mut obs, &y_k, dt)`: the estimate available now;
 //! 3. `out_k = controller.step(&mut ctl, &y_k, &r_k, &d̂_k, dt)`: the input u_k;
-//! 4. `observer.predict(&mut obs, &y_k, &out_k.u, dt)`: advance the observer to t_{k+1};
-//! 5. `input = plant.actuate(t_k, &x_k, &out_k.u, &mut act)`, held constant (zero-order hold)
-//!    while `plant.derivative` is integrated from t_k to t_{k+1} with a fixed step; before each
-//!    step, `plant.step_input(&input, &mut act, dt)` gives what that step holds (the same input,
-//!    unless the plant models actuator dynamics).
+//! 4. `observer.predict(&mut obs, &y_k, &u_k, dt)`: advance the observer to t_{k+1}, with the
+//!    input u_k actually applied (out_k.u, or an earlier one after a computation delay);
+//! 5. `input = plant.actuate(t_k, &x̂_k, &u_k, &mut act)`, held constant (zero-order hold)
+//!    while `plant.derivative` is integrated from the true x_k to x_{k+1} with a fixed step;
+//!    before each step, `plant.step_input(&input, &mut act, dt)` gives what that step holds
+//!    (the same input, unless the plant models actuator dynamics).
 //!
 //! A plant that implements [`SharedPoint`] evaluates once, at step 1, what steps 1 and 5 and the
-//! first integration stage have in common. The blocks never see the plant's state type; they
+//! first integration stage have in common (where x̂_k differs from x_k, once at each: steps 1 and
+//! 5 share the point of x̂_k, the first stage has that of x_k). The blocks never see the plant's state type; they
 //! see only [`CascadeSample`].
 
 use core::ops::{Add, Mul};
@@ -262,6 +265,70 @@ impl<P: SharedPoint> SharedPoint for &P {
         input: &P::Input,
     ) -> Result<P::State, P::Error> {
         (**self).derivative_at(t, x, at, input)
+    }
+}
+
+/// The sensing stage between a plant and the sampled blocks: what the flight computer knows of
+/// the state at a sample.
+///
+/// Contract: the blocks, and every model term they use, are functions of the measured state
+/// only. At every sample a simulator takes `x_m = measure(plant, memory, t, x)` and evaluates
+/// the plant's sample ([`Plant::sample`]: Ω, w and the model terms G_Ω, F_Ω, G_w, F_w) and its
+/// actuation ([`Plant::actuate`]: for the RLV, the allocation) at `x_m`, not at the truth; the
+/// derivative stays that of the true state. A sensing stage whose readings are all the truth
+/// says so with [`Sensing::is_exact`], and the simulator then uses the true state itself (the
+/// loop without sensors, bit for bit). [`ExactSensing`] is that stage.
+pub trait Sensing<P: Plant + ?Sized> {
+    /// What the sensors carry from one sample to the next (delay lines, noise streams),
+    /// created once per run.
+    type Memory: Clone;
+
+    /// Whether every reading is the truth and the flight computer knows the whole state: then
+    /// the measured state is the true state and need not be computed.
+    fn is_exact(&self) -> bool;
+
+    /// The sensors' memory at the start of a run sampled every `sample_time` s (it may
+    /// allocate: delay lines).
+    fn start(&self, sample_time: f64) -> Self::Memory;
+
+    /// The state the flight computer knows at sample (t, x): the measured components read by
+    /// the sensors (with their noise, bias, quantization and delay) and every other component
+    /// at the value the nominal model assumes. Called once per sample, in order; allocates
+    /// nothing.
+    fn measure(&self, plant: &P, memory: &mut Self::Memory, t: f64, x: &P::State) -> P::State;
+}
+
+/// The sensing of the paper's loop: the flight computer knows the true state.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ExactSensing;
+
+impl<P: Plant + ?Sized> Sensing<P> for ExactSensing {
+    type Memory = ();
+    #[inline]
+    fn is_exact(&self) -> bool {
+        true
+    }
+    #[inline]
+    fn start(&self, _sample_time: f64) {}
+    #[inline]
+    fn measure(&self, _plant: &P, _memory: &mut (), _t: f64, x: &P::State) -> P::State {
+        *x
+    }
+}
+
+impl<P: Plant + ?Sized, S: Sensing<P>> Sensing<P> for &S {
+    type Memory = S::Memory;
+    #[inline]
+    fn is_exact(&self) -> bool {
+        (**self).is_exact()
+    }
+    #[inline]
+    fn start(&self, sample_time: f64) -> S::Memory {
+        (**self).start(sample_time)
+    }
+    #[inline]
+    fn measure(&self, plant: &P, memory: &mut S::Memory, t: f64, x: &P::State) -> P::State {
+        (**self).measure(plant, memory, t, x)
     }
 }
 

@@ -3,15 +3,15 @@
 
 use cascade_core::integrate::{rk4_step, rk4_step_from};
 use cascade_core::{
-    CascadeSample, ControlOutput, Controller, DisturbanceEstimate, Observer, Plant, Reference,
-    SharedPoint, Vec3,
+    ControlOutput, Controller, DisturbanceEstimate, ExactSensing, Observer, Plant, Reference,
+    Sensing, SharedPoint, Vec3,
 };
 use cascade_devices::delay::DelayLine;
-use cascade_devices::sensor::{SensorState, MAX_DELAY_SAMPLES};
+use cascade_devices::sensor::MAX_DELAY_SAMPLES;
 
-use crate::probe::{Flow, Measurement, Probe, Record};
+use crate::probe::{Flow, Probe, Record};
 use crate::stop::{Outcome, Stage, Status, Stop, StopReason};
-use crate::timing::{Devices, Timing, TimingError, ATTITUDE_STREAM, RATE_STREAM};
+use crate::timing::{Devices, Timing, TimingError};
 
 /// The commands Ω_d(t), Ω̇_d(t).
 pub trait Commands {
@@ -24,13 +24,6 @@ impl<R: Commands + ?Sized> Commands for &R {
     fn reference(&self, t: f64) -> Reference {
         (**self).reference(t)
     }
-}
-
-/// The sensors' states during a run (absent when both are exact).
-#[derive(Debug, Clone)]
-struct Sensing {
-    attitude: SensorState,
-    rate: SensorState,
 }
 
 /// The record of a sample of plant `P`.
@@ -53,12 +46,20 @@ pub struct ClosedLoop<P, O, C, R> {
 /// A closed-loop simulation, advanced one sample at a time.
 ///
 /// At sample k (t_k = k h) a step: evaluates the plant's shared point and its
-/// [`CascadeSample`](cascade_core::CascadeSample); lets the observer correct; runs the
-/// controller (or takes the caller's input); lets the observer predict; actuates the input;
-/// integrates the plant over h with `substeps` RK4 steps, the input held; and shows the
+/// [`CascadeSample`](cascade_core::CascadeSample) at the true state; takes the state the flight
+/// computer knows from the sensing stage `S` ([`Sensing`]; by default [`ExactSensing`], the true
+/// state) and the sample at it; lets the observer correct; runs the controller (or takes the
+/// caller's input); lets the observer predict; actuates the input at the known state;
+/// integrates the true plant over h with `substeps` RK4 steps, the input held; and shows the
 /// [`Record`] to the probe. The plant may be owned or borrowed (`&P` is a plant too), and so may
-/// the blocks.
-pub struct Simulation<P: SharedPoint, O: Observer, C: Controller, R: Commands> {
+/// the blocks and the sensing.
+pub struct Simulation<
+    P: SharedPoint,
+    O: Observer,
+    C: Controller,
+    R: Commands,
+    S: Sensing<P> = ExactSensing,
+> {
     plant: P,
     observer: O,
     controller: C,
@@ -72,7 +73,8 @@ pub struct Simulation<P: SharedPoint, O: Observer, C: Controller, R: Commands> {
     ctl: C::State,
     actuator: P::Actuator,
     devices: Devices,
-    sensing: Option<Sensing>,
+    sensing: S,
+    memory: Option<S::Memory>,
     pending: DelayLine<Vec3>,
     last: Option<Sampled<P>>,
     stop: Option<Stop<P::Error>>,
@@ -85,7 +87,8 @@ where
     C: Controller,
     R: Commands,
 {
-    /// The builder of a simulation at t = 0 from `x0`: add [`Devices`] with
+    /// The builder of a simulation at t = 0 from `x0`: add sensors with
+    /// [`SimulationBuilder::sensing`] and a computation delay with
     /// [`SimulationBuilder::devices`], then [`build`](SimulationBuilder::build) it to step it, or
     /// [`run`](SimulationBuilder::run) it whole.
     pub fn builder(
@@ -98,16 +101,27 @@ where
             timing,
             x0,
             devices: Devices::default(),
+            sensing: ExactSensing,
         }
     }
+}
 
+impl<P, O, C, R, S> Simulation<P, O, C, R, S>
+where
+    P: SharedPoint,
+    O: Observer,
+    C: Controller,
+    R: Commands,
+    S: Sensing<P>,
+{
     /// The simulation the builder describes (see [`SimulationBuilder::build`]).
-    fn start(b: SimulationBuilder<P, O, C, R>) -> Result<Self, Stop<P::Error>> {
+    fn start(b: SimulationBuilder<P, O, C, R, S>) -> Result<Self, Stop<P::Error>> {
         let SimulationBuilder {
             parts,
             timing,
             x0,
             devices,
+            sensing,
         } = b;
         let ClosedLoop {
             plant,
@@ -131,19 +145,17 @@ where
                 StopReason::Timing(TimingError::ComputationDelay(devices.computation_delay)),
             ));
         }
-        let first = plant
+        let truth = plant
             .sample(0.0, &x0)
             .map_err(|e| at0(Stage::Sample, StopReason::Plant(e)))?;
         // The blocks start from the first measurement, taken with a copy of the sensors'
-        // states: the run's own first sample reads the sensors again from their start.
-        let sensing =
-            (!(devices.attitude.is_exact() && devices.rate.is_exact())).then(|| Sensing {
-                attitude: devices.attitude.start(devices.seed, ATTITUDE_STREAM, h),
-                rate: devices.rate.start(devices.seed, RATE_STREAM, h),
-            });
-        let first = match &sensing {
-            None => first,
-            Some(s) => measure(&devices, &mut s.clone(), &first),
+        // memory: the run's own first sample reads the sensors again from their start.
+        let memory = (!sensing.is_exact()).then(|| sensing.start(h));
+        let first = match &memory {
+            None => truth,
+            Some(m) => plant
+                .sample(0.0, &sensing.measure(&plant, &mut m.clone(), 0.0, &x0))
+                .map_err(|e| at0(Stage::Measurement, StopReason::Plant(e)))?,
         };
         let obs = observer.init(&first);
         let d0 = observer.correct(&mut obs.clone(), &first, h);
@@ -165,6 +177,7 @@ where
             actuator: P::Actuator::default(),
             devices,
             sensing,
+            memory,
             pending: DelayLine::new(devices.computation_delay as usize),
             last: None,
             stop: None,
@@ -297,9 +310,14 @@ where
         &self.commands
     }
 
-    /// The devices between the plant and the blocks.
+    /// The computation delay between the blocks and the plant.
     pub fn devices(&self) -> &Devices {
         &self.devices
+    }
+
+    /// The sensing stage between the plant and the blocks.
+    pub fn sensing(&self) -> &S {
+        &self.sensing
     }
 
     /// The samples done, the state and the stop, consuming the simulation.
@@ -339,13 +357,22 @@ where
             Ok(ref y) => y,
             Err(e) => return Err(stop(Stage::Sample, StopReason::Plant(e))),
         };
-        // What the blocks see: the sensors' readings of Ω and w, or the sample itself.
-        let measured;
-        let seen = match &mut self.sensing {
-            None => y,
-            Some(s) => {
-                measured = measure(&self.devices, s, y);
-                &measured
+        // What the flight computer knows: the measured state, the point and the sample there
+        // (the true ones themselves when the sensing is exact).
+        let (known, known_point, known_sample);
+        let (xm, atm, seen) = match &mut self.memory {
+            None => (x, at, y),
+            Some(m) => {
+                known = self.sensing.measure(plant, m, t, x);
+                known_point = match plant.point(t, &known) {
+                    Ok(p) => p,
+                    Err(e) => return Err(stop(Stage::Measurement, StopReason::Plant(e))),
+                };
+                known_sample = match plant.sample_at(t, &known, &known_point) {
+                    Ok(s) => s,
+                    Err(e) => return Err(stop(Stage::Measurement, StopReason::Plant(e))),
+                };
+                (&known, &known_point, &known_sample)
             }
         };
         let reference = self.commands.reference(t);
@@ -367,7 +394,7 @@ where
         };
         let applied = self.pending.push(control.u);
         self.observer.predict(&mut self.obs, seen, &applied, h);
-        let held = plant.actuate_at(t, x, at, &applied, &mut self.actuator);
+        let held = plant.actuate_at(t, xm, atm, &applied, &mut self.actuator);
         let held = match held {
             Ok(ref i) => i,
             Err(e) => return Err(stop(Stage::Actuation, StopReason::Plant(e))),
@@ -398,10 +425,8 @@ where
             t,
             x: *x,
             sample: *y,
-            measured: Measurement {
-                omega: seen.omega,
-                w: seen.w,
-            },
+            measured: *xm,
+            seen: *seen,
             reference,
             estimate,
             control: *control,
@@ -426,34 +451,50 @@ where
     }
 }
 
-/// A [`Simulation`] to be: its parts, timing and initial state ([`Simulation::builder`]), and
-/// the devices between the plant and the blocks (none unless [`devices`](Self::devices) sets
-/// them).
-pub struct SimulationBuilder<P: SharedPoint, O, C, R> {
+/// What [`SimulationBuilder::build`] gives: the simulation, or the stop at its first sample.
+pub type BuildResult<P, O, C, R, S> = Result<Simulation<P, O, C, R, S>, Stop<<P as Plant>::Error>>;
+
+/// A [`Simulation`] to be: its parts, timing and initial state ([`Simulation::builder`]), the
+/// sensing stage (exact unless [`sensing`](Self::sensing) sets one) and the computation delay
+/// (none unless [`devices`](Self::devices) sets one).
+pub struct SimulationBuilder<P: SharedPoint, O, C, R, S = ExactSensing> {
     parts: ClosedLoop<P, O, C, R>,
     timing: Timing,
     x0: P::State,
     devices: Devices,
+    sensing: S,
 }
 
-impl<P, O, C, R> SimulationBuilder<P, O, C, R>
+impl<P, O, C, R, S> SimulationBuilder<P, O, C, R, S>
 where
     P: SharedPoint,
     O: Observer,
     C: Controller,
     R: Commands,
+    S: Sensing<P>,
 {
-    /// Sensors and a computation delay between the plant and the blocks ([`Devices`]): the
-    /// observer and the controller start from the first measurement.
+    /// A computation delay between the blocks and the plant ([`Devices`]).
     pub fn devices(mut self, devices: Devices) -> Self {
         self.devices = devices;
         self
     }
 
+    /// The sensing stage between the plant and the blocks ([`Sensing`]): the observer, the
+    /// controller and the actuation see the state it measures, from the first sample on.
+    pub fn sensing<T: Sensing<P>>(self, sensing: T) -> SimulationBuilder<P, O, C, R, T> {
+        SimulationBuilder {
+            parts: self.parts,
+            timing: self.timing,
+            x0: self.x0,
+            devices: self.devices,
+            sensing,
+        }
+    }
+
     /// The simulation at t = 0, its observer and controller initialized at the first sample,
     /// ready to step. Fails (at sample 0) when the timing describes no run, the plant cannot be
     /// sampled at `x0` or the controller cannot start there.
-    pub fn build(self) -> Result<Simulation<P, O, C, R>, Stop<P::Error>> {
+    pub fn build(self) -> BuildResult<P, O, C, R, S> {
         Simulation::start(self)
     }
 
@@ -476,15 +517,5 @@ where
                 }
             }
         }
-    }
-}
-
-/// The sample as the blocks see it: Ω and w read by the sensors, the model terms unchanged.
-#[inline]
-fn measure(devices: &Devices, sensing: &mut Sensing, y: &CascadeSample) -> CascadeSample {
-    CascadeSample {
-        omega: devices.attitude.measure(&mut sensing.attitude, &y.omega),
-        w: devices.rate.measure(&mut sensing.rate, &y.w),
-        ..*y
     }
 }

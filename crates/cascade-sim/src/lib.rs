@@ -8,7 +8,8 @@
 //! (zero-order hold), and the plant is integrated with classical RK4 at a fixed sub-step.
 //!
 //! - [`Simulation`]: the lock-step API — describe it with [`Simulation::builder`] (the parts,
-//!   the timing, the initial state, and optionally [`Devices`]), [`build`](SimulationBuilder::build)
+//!   the timing, the initial state, and optionally a [`Sensing`](cascade_core::Sensing) stage
+//!   and [`Devices`]), [`build`](SimulationBuilder::build)
 //!   it, [`step`](Simulation::step) one sample, [`run_until`](Simulation::run_until) a time,
 //!   read the state, the time and the [`last sample`](Simulation::last), or supply the input
 //!   from outside ([`step_with_input`](Simulation::step_with_input)). A whole run,
@@ -103,7 +104,7 @@ mod timing;
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
 
-pub use engine::{ClosedLoop, Commands, Sampled, Simulation, SimulationBuilder};
-pub use probe::{Every, Flow, Measurement, Probe, ProbeError, Record};
+pub use engine::{BuildResult, ClosedLoop, Commands, Sampled, Simulation, SimulationBuilder};
+pub use probe::{Every, Flow, Probe, ProbeError, Record};
 pub use stop::{Outcome, Stage, Status, Stop, StopReason};
-pub use timing::{Devices, Timing, TimingError, ATTITUDE_STREAM, RATE_STREAM};
+pub use timing::{Devices, Timing, TimingError};

@@ -6,15 +6,6 @@ use cascade_core::{CascadeSample, ControlOutput, DisturbanceEstimate, Reference,
 use crate::stop::Stop;
 use crate::timing::Timing;
 
-/// What the sampled blocks read of the cascade states at a sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Measurement {
-    /// The attitude Ω as measured.
-    pub omega: Vec3,
-    /// The body rates w as measured.
-    pub w: Vec3,
-}
-
 /// Everything known at one sample, after the control and actuation have been computed, for a
 /// plant with state `S` and held input `I`.
 ///
@@ -29,9 +20,12 @@ pub struct Record<S, I> {
     pub x: S,
     /// The plant's sample at the true state.
     pub sample: CascadeSample,
-    /// What the observer and the controller read of Ω and w (the sample's own values without
-    /// sensors, [`Devices`](crate::Devices)).
-    pub measured: Measurement,
+    /// The state the flight computer knows at the sample, from the sensing stage
+    /// ([`Sensing`](cascade_core::Sensing); the true state `x` when the sensing is exact).
+    pub measured: S,
+    /// What the observer, the controller and the actuation saw: the plant's sample at the
+    /// measured state (Ω and w as read, and the model terms there).
+    pub seen: CascadeSample,
     /// The reference.
     pub reference: Reference,
     /// The estimates the controller used.

@@ -10,6 +10,9 @@ use crate::timing::TimingError;
 pub enum Stage {
     /// Sampling the plant (the state left the model's domain).
     Sample,
+    /// Evaluating the plant's model at the measured state, the state the flight computer knows
+    /// (a reading outside the model's domain).
+    Measurement,
     /// Computing the control law.
     Control,
     /// Actuating the input.

@@ -1,6 +1,6 @@
 //! The timing of a run and the devices between the plant and the sampled blocks.
 
-use cascade_devices::sensor::{Sensor, MAX_DELAY_SAMPLES};
+use cascade_devices::sensor::MAX_DELAY_SAMPLES;
 
 /// Timing of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,34 +37,18 @@ impl Timing {
     }
 }
 
-/// The devices between the plant and the sampled blocks: the sensors the observer and the
-/// controller read, and the delay of the computation. The default is none: the blocks see the
-/// plant's Ω and w exactly and the input acts at its own sample.
+/// The delay of the computation between the sampled blocks and the plant. The default is
+/// none: the input acts at its own sample. (The sensors are the simulation's
+/// [`Sensing`](cascade_core::Sensing) stage: [`SimulationBuilder::sensing`](crate::SimulationBuilder::sensing).)
 ///
-/// At sample k the attitude sensor reads Ω and the rate sensor reads w (noise, bias,
-/// quantization, delay: [`Sensor`]); the observer and the controller see those readings in
-/// place of Ω and w (the model terms of the sample stay those of the true state: the
-/// navigation quantities other than Ω and w, air data and mass properties, are taken as known).
 /// The input computed at sample k is applied at sample k + `computation_delay` (until then, the
 /// first sample's input: the loop is taken as running before t = 0), and the observer's
 /// prediction uses the input actually applied, which the flight computer knows.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Devices {
-    /// The sensor of Ω.
-    pub attitude: Sensor,
-    /// The sensor of w.
-    pub rate: Sensor,
     /// Whole samples between a control output and its application (0: at its own sample).
     pub computation_delay: u32,
-    /// Seed of the noise: the attitude channels draw from streams 0–2 of it, the rate channels
-    /// from streams 3–5 ([`cascade_devices::sensor::NoiseStream`]).
-    pub seed: u64,
 }
-
-/// The noise stream of the first attitude channel ([`Devices::seed`]).
-pub const ATTITUDE_STREAM: u64 = 0;
-/// The noise stream of the first rate channel ([`Devices::seed`]).
-pub const RATE_STREAM: u64 = 3;
 
 /// Why a [`Timing`] describes no run.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]

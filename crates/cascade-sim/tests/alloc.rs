@@ -7,7 +7,7 @@ use std::alloc::System;
 
 use cascade_core::{NoObserver, Unshared, Vec3};
 use cascade_devices::sensor::{Channel, Sensor};
-use cascade_sim::testing::{CascadeState, DoubleIntegrator, Pd, ZERO_COMMAND};
+use cascade_sim::testing::{CascadeSensors, CascadeState, DoubleIntegrator, Pd, ZERO_COMMAND};
 use cascade_sim::{ClosedLoop, Devices, Flow, Probe, ProbeError, Record, Simulation, Status};
 use cascade_sim::{Every, Timing};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
@@ -47,17 +47,20 @@ fn stepping_a_built_simulation_allocates_nothing() {
         quantum: 1e-6,
     };
     let noisy = Sensor::new("test", [channel; 3], 2).expect("a valid sensor");
-    let devices = Devices {
+    let sensors = CascadeSensors {
         attitude: noisy,
         rate: noisy,
-        computation_delay: 3,
         seed: 7,
+    };
+    let devices = Devices {
+        computation_delay: 3,
     };
     let x0 = CascadeState {
         omega: Vec3::new(0.3, -0.2, 0.1),
         w: Vec3::zeros(),
     };
     let mut sim = Simulation::builder(parts, timing, x0)
+        .sensing(sensors)
         .devices(devices)
         .build()
         .expect("starts");

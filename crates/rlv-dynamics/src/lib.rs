@@ -18,6 +18,10 @@
 //! - The *true* plant may differ from the *model* the controller knows
 //!   ([`model::Perturbations`]): d_Ω as a fraction of F_Ω, the paper's d_w, inertia and
 //!   aerodynamic scale errors. [`cascade_core::Plant::sample`] always gives the nominal terms.
+//! - The blocks know only what the flight computer knows: [`sensing::RlvSensors`] is the
+//!   sensing stage that gives the measured state (attitude, rates, altitude, speed and
+//!   flight-path angle as read; the elastic modes true or unknown), at which the engine
+//!   evaluates the terms the blocks use and the allocation.
 //! - Every invalid state or vehicle is an error ([`DynamicsError`]) that names the quantity,
 //!   never a NaN carried forward.
 //!
@@ -53,6 +57,7 @@ pub mod actuators;
 pub mod authority;
 pub mod linearize;
 pub mod model;
+pub mod sensing;
 pub mod state;
 pub mod vehicle;
 
@@ -61,6 +66,7 @@ pub use model::{
     Actuation, Earth, Perturbations, RlvActuator, RlvInput, RlvPlant, RlvPlantBuilder, RlvPoint,
     SpeedOfSound, PERTURBATION_SCALE_RANGE,
 };
+pub use sensing::{ModalKnowledge, RlvSensors};
 pub use state::{idx, State};
 pub use vehicle::{ReferenceDimension, Vehicle, VehicleOrigin, VehicleProblem};
 

@@ -109,7 +109,7 @@ pub fn run(
     )?;
     let runs = Runs::new(runs::run_all(loaded, &settings, progress)?)?;
     let ablation = ablation::run(&runs)?;
-    let realistic = realistic::run(&runs, progress)?;
+    let realistic = realistic::run(&runs, root, progress)?;
     let report = report::render(&runs, &ablation, &realistic)?;
     Ok(Reproduction {
         runs,

@@ -10,6 +10,7 @@
 //! each; where its design has no solution the point says so. Each point ends by its
 //! [`Outcome`]: the tracking metrics, or the time the run left the model's domain.
 
+pub mod before;
 mod effort;
 mod figures;
 mod sample_time;
@@ -227,15 +228,19 @@ pub const REALISTIC: [(Case, Ideal); 7] = [
     (Case::RealisticSurfacesNdi, Ideal::WithoutDevices),
 ];
 
-/// One row of the realistic comparison: the realistic run beside its ideal counterpart.
-pub fn realistic_row(real: &Summary, ideal: Option<&Summary>, name: &str) -> String {
-    let none = || "—".to_owned();
-    let rate_limited = real
-        .saturation
+/// The largest share of samples with a surface's actuator at its rate limit (0 without any).
+fn largest_rate_limited(s: &Summary) -> f64 {
+    s.saturation
         .fraction_rate_limited
         .iter()
         .filter_map(|f| f.value())
-        .fold(0.0, f64::max);
+        .fold(0.0, f64::max)
+}
+
+/// One row of the realistic comparison: the realistic run beside its ideal counterpart.
+pub fn realistic_row(real: &Summary, ideal: Option<&Summary>, name: &str) -> String {
+    let none = || "—".to_owned();
+    let rate_limited = largest_rate_limited(real);
     format!(
         "| `{name}` | {} | {} | {} | {} | {:.0} % | {:.1} % |",
         ideal.map_or_else(none, rms_text),
@@ -257,6 +262,8 @@ pub struct Section {
     pub ideal: Vec<(Case, Summary)>,
     /// The surface-mode study: one per design.
     pub surfaces: Vec<Study<ScaledPoint>>,
+    /// The realistic scenarios' summaries before the sensing stage ([`before`]).
+    pub before: Vec<(Case, Summary)>,
 }
 
 impl Section {
@@ -270,8 +277,13 @@ impl Section {
     }
 }
 
-/// Runs the studies and the tuning, telling `progress` of each design done.
-pub fn run(runs: &Runs, progress: &mut dyn FnMut(Progress<'_>)) -> Result<Section, ReproduceError> {
+/// Runs the studies and the tuning, telling `progress` of each design done; reads the earlier
+/// realistic summaries of the checkout at `root` ([`before::load`]).
+pub fn run(
+    runs: &Runs,
+    root: &std::path::Path,
+    progress: &mut dyn FnMut(Progress<'_>),
+) -> Result<Section, ReproduceError> {
     let studies = sample_time::study(runs, progress)?;
     let target = effort::target(runs);
     if !target.is_finite() {
@@ -291,6 +303,7 @@ pub fn run(runs: &Runs, progress: &mut dyn FnMut(Progress<'_>)) -> Result<Sectio
         efforts,
         ideal,
         surfaces,
+        before: before::load(root)?,
     })
 }
 
@@ -313,6 +326,8 @@ fn without_devices(run: &Run) -> Result<Summary, ReproduceError> {
 #[derive(Debug, Default, serde::Serialize)]
 pub struct Values {
     realistic_rows: String,
+    before_rows: String,
+    before_dir: String,
     sample_time_rows: String,
     sample_time_holding: String,
     study_h_min: String,
@@ -334,6 +349,8 @@ pub fn values(runs: &Runs, section: &Section) -> Result<Values, ReproduceError> 
     };
     Ok(Values {
         realistic_rows: realistic_rows(runs, section)?,
+        before_rows: before::rows(runs, &section.before),
+        before_dir: before::BEFORE_DIR.to_owned(),
         sample_time_rows: sample_time::table(studies),
         sample_time_holding: sample_time::holding(studies),
         study_h_min: ms(sample_time::SAMPLE_TIMES_S[0]),

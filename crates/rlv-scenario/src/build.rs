@@ -15,7 +15,7 @@
 use std::path::Path;
 
 use cascade_sim::{Devices, Timing};
-use rlv_dynamics::{RlvPlant, State};
+use rlv_dynamics::{RlvPlant, RlvSensors, State};
 
 use crate::blocks::{AnyController, AnyObserver};
 use crate::limits::{MAX_SAMPLES, MAX_WRAPPED_DEG};
@@ -39,7 +39,10 @@ pub struct Built {
     pub commands: SineCommands,
     /// Timing.
     pub timing: Timing,
-    /// The sensors and the computation delay between the plant and the blocks.
+    /// The sensing stage: what the flight computer knows of the state (the blocks and the
+    /// allocation are evaluated at the state it measures).
+    pub sensors: RlvSensors,
+    /// The computation delay between the blocks and the plant.
     pub devices: Devices,
     /// Record every n-th sample in the trajectory (1: every sample).
     pub log_every: u32,
@@ -79,7 +82,8 @@ impl Scenario {
             controller: self.controller(file)?,
             commands,
             timing,
-            devices: self.devices(file)?,
+            sensors: self.sensors(file)?,
+            devices: self.devices(),
             log_every: self.log_every.get(),
             notes,
             scenario: self.clone(),

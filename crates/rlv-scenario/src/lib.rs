@@ -51,10 +51,11 @@ pub use problem::{
     SubstepCount, WrappedAngle,
 };
 pub use schema::{
-    ActuationSpec, ActuatorDynamicsSpec, AeroSource, AtmosphereSpec, AttitudeSensorSpec,
-    BoundsSpec, CommandSpec, ControllerSpec, DevicesSpec, DisturbanceSpec, FilterSchemeSpec,
-    FilterSpec, FtsmdoLoopSpec, Initial, MetricsSpec, ObserverSpec, RateSensorSpec, Scenario,
-    SoundSpec, SurfaceActuatorSpec, SurfaceLimit, VehicleSource,
+    ActuationSpec, ActuatorDynamicsSpec, AeroSource, AltitudeChannelSpec, AtmosphereSpec,
+    AttitudeSensorSpec, BoundsSpec, CommandSpec, ControllerSpec, DevicesSpec, DisturbanceSpec,
+    FilterSchemeSpec, FilterSpec, FlightPathChannelSpec, FtsmdoLoopSpec, Initial, MetricsSpec,
+    ModalStatesSpec, NavigationSensorSpec, ObserverSpec, RateSensorSpec, Scenario, SoundSpec,
+    SpeedChannelSpec, SurfaceActuatorSpec, SurfaceLimit, VehicleSource,
 };
 pub use simulation::{OwnedSimulation, ScenarioSimulation};
 pub use values::{

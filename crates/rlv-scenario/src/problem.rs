@@ -393,6 +393,8 @@ pub enum ScenarioDevice {
     AttitudeSensor,
     /// The sensor of the body rates, `devices.rate_sensor`.
     RateSensor,
+    /// The navigation sensor of altitude, speed and flight-path angle, `devices.navigation_sensor`.
+    NavigationSensor,
 }
 
 impl ScenarioDevice {
@@ -403,6 +405,7 @@ impl ScenarioDevice {
             ScenarioDevice::MomentLag => "devices.moment_lag_s",
             ScenarioDevice::AttitudeSensor => "devices.attitude_sensor",
             ScenarioDevice::RateSensor => "devices.rate_sensor",
+            ScenarioDevice::NavigationSensor => "devices.navigation_sensor",
         }
     }
 }

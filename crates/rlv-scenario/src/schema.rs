@@ -21,7 +21,9 @@ mod devices;
 
 pub use blocks::{ControllerSpec, FilterSchemeSpec, FilterSpec, FtsmdoLoopSpec, ObserverSpec};
 pub use devices::{
-    ActuatorDynamicsSpec, AttitudeSensorSpec, DevicesSpec, RateSensorSpec, SurfaceActuatorSpec,
+    ActuatorDynamicsSpec, AltitudeChannelSpec, AttitudeSensorSpec, DevicesSpec,
+    FlightPathChannelSpec, ModalStatesSpec, NavigationSensorSpec, RateSensorSpec, SpeedChannelSpec,
+    SurfaceActuatorSpec,
 };
 
 /// A scenario file.

@@ -1,5 +1,5 @@
 //! The simulation of a built scenario: the engine of `cascade-sim` with the scenario's plant,
-//! blocks, commands, timing, devices and initial state, ready to step or run.
+//! blocks, commands, timing, sensors, devices and initial state, ready to step or run.
 
 use cascade_sim::{ClosedLoop, Simulation, Stop};
 use rlv_dynamics::DynamicsError;
@@ -13,6 +13,7 @@ pub type ScenarioSimulation<'a> = Simulation<
     crate::blocks::AnyObserver,
     crate::blocks::AnyController,
     crate::SineCommands,
+    rlv_dynamics::RlvSensors,
 >;
 
 /// The simulation of a built scenario that owns its plant, for a caller that keeps it beyond
@@ -22,6 +23,7 @@ pub type OwnedSimulation = Simulation<
     crate::blocks::AnyObserver,
     crate::blocks::AnyController,
     crate::SineCommands,
+    rlv_dynamics::RlvSensors,
 >;
 
 impl Built {
@@ -35,6 +37,7 @@ impl Built {
             commands: self.commands,
         };
         Simulation::builder(parts, self.timing, self.x0)
+            .sensing(self.sensors)
             .devices(self.devices)
             .build()
     }
@@ -48,6 +51,7 @@ impl Built {
             commands: self.commands,
         };
         Simulation::builder(parts, self.timing, self.x0)
+            .sensing(self.sensors)
             .devices(self.devices)
             .build()
     }

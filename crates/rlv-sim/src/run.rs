@@ -71,6 +71,7 @@ pub fn run_scenario_watched(
         commands: built.commands,
     };
     let outcome = Simulation::builder(parts, built.timing, built.x0)
+        .sensing(built.sensors)
         .devices(built.devices)
         .run(&mut probes);
     let scenario = built.scenario();

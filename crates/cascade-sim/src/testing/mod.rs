@@ -10,8 +10,9 @@ use core::ops::{Add, Mul};
 
 use cascade_core::{
     BlockError, CascadeSample, CascadeTerms, ControlOutput, Controller, DisturbanceEstimate, Mat3,
-    Plant, Reference, Vec3,
+    Plant, Reference, Sensing, Vec3,
 };
+use cascade_devices::sensor::{Sensor, SensorState};
 
 use crate::engine::Commands;
 use crate::probe::{Flow, Probe, ProbeError, Record};
@@ -154,6 +155,46 @@ impl Plant for DoubleIntegrator {
 
     fn cascade_part(&self, x: &CascadeState) -> (Vec3, Vec3) {
         (x.omega, x.w)
+    }
+}
+
+/// Sensors of Ω and w for a plant whose state is its cascade part ([`CascadeState`]): the
+/// measured state is the two readings.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CascadeSensors {
+    /// The sensor of Ω.
+    pub attitude: Sensor,
+    /// The sensor of w.
+    pub rate: Sensor,
+    /// Seed of the noise: Ω's channels draw from streams 0–2 of it, w's from streams 3–5.
+    pub seed: u64,
+}
+
+impl<P: Plant<State = CascadeState> + ?Sized> Sensing<P> for CascadeSensors {
+    type Memory = [SensorState; 2];
+
+    fn is_exact(&self) -> bool {
+        self.attitude.is_exact() && self.rate.is_exact()
+    }
+
+    fn start(&self, sample_time: f64) -> [SensorState; 2] {
+        [
+            self.attitude.start(self.seed, 0, sample_time),
+            self.rate.start(self.seed, 3, sample_time),
+        ]
+    }
+
+    fn measure(
+        &self,
+        _plant: &P,
+        [a, r]: &mut [SensorState; 2],
+        _t: f64,
+        x: &CascadeState,
+    ) -> CascadeState {
+        CascadeState {
+            omega: self.attitude.measure(a, &x.omega),
+            w: self.rate.measure(r, &x.w),
+        }
     }
 }
 

@@ -1,10 +1,14 @@
-//! The devices in the loop ([`Devices`]) on the double integrator: without devices the run is
-//! the plain one bit for bit; the blocks see the sensors' readings and the plant the delayed
-//! input, exactly; noisy runs repeat bit for bit and differ with the seed.
+//! The sensing stage and the computation delay in the loop on the double integrator: without
+//! them the run is the plain one bit for bit; the blocks see the sample at the measured state
+//! and the plant the delayed input, exactly; noisy runs repeat bit for bit and differ with the
+//! seed.
 
+use cascade_core::Plant;
 use cascade_core::{NoObserver, Unshared, Vec3};
 use cascade_devices::sensor::{Channel, Sensor};
-use cascade_sim::testing::{CascadeState, CommandFn, DoubleIntegrator, Pd, Trace, ZERO_COMMAND};
+use cascade_sim::testing::{
+    CascadeSensors, CascadeState, CommandFn, DoubleIntegrator, Pd, Trace, ZERO_COMMAND,
+};
 use cascade_sim::{ClosedLoop, Devices, Simulation, StopReason, Timing, TimingError};
 
 type Records = Vec<cascade_sim::Record<CascadeState, Vec3>>;
@@ -35,14 +39,20 @@ fn x0() -> CascadeState {
     }
 }
 
-fn run(devices: Devices) -> Records {
-    run_on(DoubleIntegrator::SMOOTH, devices, 2.0)
+fn run(sensors: CascadeSensors, devices: Devices) -> Records {
+    run_on(DoubleIntegrator::SMOOTH, sensors, devices, 2.0)
 }
 
 /// The loop on `plant` for `duration` s.
-fn run_on(plant: DoubleIntegrator, devices: Devices, duration: f64) -> Records {
+fn run_on(
+    plant: DoubleIntegrator,
+    sensors: CascadeSensors,
+    devices: Devices,
+    duration: f64,
+) -> Records {
     let mut trace = Trace::default();
     let mut sim = Simulation::builder(parts(plant), timing(duration), x0())
+        .sensing(sensors)
         .devices(devices)
         .build()
         .expect("starts");
@@ -51,7 +61,7 @@ fn run_on(plant: DoubleIntegrator, devices: Devices, duration: f64) -> Records {
     trace.records
 }
 
-/// The same loop through `Simulation::run`, which has no devices.
+/// The same loop through `Simulation::run`, without sensors or delay.
 fn plain() -> Records {
     let mut trace = Trace::default();
     Simulation::builder(parts(DoubleIntegrator::SMOOTH), timing(2.0), x0()).run(&mut trace);
@@ -82,14 +92,34 @@ fn noisy() -> Sensor {
 
 #[test]
 fn no_devices_is_the_plain_run() {
-    let (a, b) = (run(Devices::default()), plain());
+    let (a, b) = (run(CascadeSensors::default(), Devices::default()), plain());
     assert_eq!(bits(&a), bits(&b));
     for r in &a {
-        assert_eq!(
-            (r.measured.omega, r.measured.w),
-            (r.sample.omega, r.sample.w)
-        );
+        assert_eq!(r.measured, r.x);
+        assert_eq!(r.seen, r.sample);
         assert_eq!(r.applied, r.control.u);
+    }
+}
+
+/// What the blocks see is the plant's sample at the measured state and nothing of the truth:
+/// it equals `sample` evaluated at the recorded measured state, bit for bit, and differs from
+/// the true sample.
+#[test]
+fn the_blocks_see_the_sample_at_the_measured_state() {
+    let recs = run(
+        CascadeSensors {
+            attitude: noisy(),
+            rate: noisy(),
+            seed: 4,
+        },
+        Devices::default(),
+    );
+    let plant = DoubleIntegrator::SMOOTH;
+    for r in &recs {
+        let at_measured = plant.sample(r.t, &r.measured).expect("finite");
+        assert_eq!(r.seen, at_measured, "k = {}", r.k);
+        assert_ne!(r.seen.omega, r.sample.omega, "k = {}", r.k);
+        assert_eq!(r.sample, plant.sample(r.t, &r.x).expect("finite"));
     }
 }
 
@@ -109,21 +139,18 @@ fn the_blocks_see_the_delayed_biased_measurement() {
     let quiet = DoubleIntegrator {
         disturbance: |_| (Vec3::zeros(), Vec3::zeros()),
     };
-    let recs = run_on(
-        quiet,
-        Devices {
-            attitude,
-            rate,
-            ..Devices::default()
-        },
-        12.0,
-    );
+    let sensors = CascadeSensors {
+        attitude,
+        rate,
+        seed: 0,
+    };
+    let recs = run_on(quiet, sensors, Devices::default(), 12.0);
     for (k, r) in recs.iter().enumerate() {
         let truth = &recs[k.saturating_sub(d as usize)].sample.omega;
-        assert_eq!(r.measured.omega, truth + bias, "k = {k}");
-        assert_eq!(r.measured.w, recs[k.saturating_sub(1)].sample.w, "k = {k}");
-        assert_eq!(r.control.rate_command, r.measured.omega);
-        assert_eq!(r.control.rate_reference, r.measured.w);
+        assert_eq!(r.seen.omega, truth + bias, "k = {k}");
+        assert_eq!(r.seen.w, recs[k.saturating_sub(1)].sample.w, "k = {k}");
+        assert_eq!(r.control.rate_command, r.seen.omega);
+        assert_eq!(r.control.rate_reference, r.seen.w);
     }
     // The bias moves the equilibrium: the controller drives the measured Ω to 0, so without
     // disturbances the true Ω settles at −bias (the loop's poles are at −2 s⁻¹).
@@ -136,10 +163,12 @@ fn the_blocks_see_the_delayed_biased_measurement() {
 #[test]
 fn the_computation_delay_is_exact() {
     for d in [1u32, 2, 5] {
-        let recs = run(Devices {
-            computation_delay: d,
-            ..Devices::default()
-        });
+        let recs = run(
+            CascadeSensors::default(),
+            Devices {
+                computation_delay: d,
+            },
+        );
         for (k, r) in recs.iter().enumerate() {
             assert_eq!(
                 r.applied,
@@ -153,24 +182,24 @@ fn the_computation_delay_is_exact() {
 
 #[test]
 fn noisy_runs_repeat_and_move_with_the_seed() {
-    let devices = |seed| Devices {
+    let sensors = |seed| CascadeSensors {
         attitude: noisy(),
         seed,
-        ..Devices::default()
+        ..CascadeSensors::default()
     };
-    let (a, b, c) = (run(devices(1)), run(devices(1)), run(devices(2)));
+    let run = |seed| run(sensors(seed), Devices::default());
+    let (a, b, c) = (run(1), run(1), run(2));
     assert_eq!(bits(&a), bits(&b));
     assert_ne!(bits(&a), bits(&c));
     // The noise is on the measurement, not on the truth: the first sample's truth is x0.
     assert_eq!(a[0].sample.omega, Vec3::new(0.3, -0.2, 0.1));
-    assert_ne!(a[0].measured.omega, a[0].sample.omega);
+    assert_ne!(a[0].seen.omega, a[0].sample.omega);
 }
 
 #[test]
 fn a_computation_delay_beyond_the_limit_is_refused() {
     let devices = Devices {
         computation_delay: 10_001,
-        ..Devices::default()
     };
     let Err(stop) = Simulation::builder(parts(DoubleIntegrator::SMOOTH), timing(1.0), x0())
         .devices(devices)

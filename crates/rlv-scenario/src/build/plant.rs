@@ -12,13 +12,16 @@ use rlv_aero::allocation::Allocator;
 use rlv_aero::atmosphere::{checked_speed_of_sound, Atmosphere};
 use rlv_aero::{AeroData, TableSet};
 use rlv_dynamics::actuators::Actuators;
-use rlv_dynamics::{Actuation, Earth, Perturbations, RlvPlant, SpeedOfSound, Vehicle};
+use rlv_dynamics::{
+    Actuation, Earth, ModalKnowledge, Perturbations, RlvPlant, RlvSensors, SpeedOfSound, Vehicle,
+};
 
 use super::invalid;
 use crate::limits::RK4_STABILITY_LIMIT;
 use crate::problem::{InvalidScenario, PerturbationScale, ScenarioDevice};
 use crate::schema::{
-    ActuationSpec, AeroSource, AtmosphereSpec, Scenario, SoundSpec, SurfaceLimit, VehicleSource,
+    ActuationSpec, AeroSource, AtmosphereSpec, ModalStatesSpec, Scenario, SoundSpec, SurfaceLimit,
+    VehicleSource,
 };
 use crate::values::{Finite, NonNegative, Positive};
 use crate::ScenarioError;
@@ -262,19 +265,25 @@ impl Scenario {
         Actuators::new(surfaces, moment, step).map_err(device(SurfaceActuators))
     }
 
-    /// The sensors (in radians) and the computation delay.
-    pub(super) fn devices(&self, file: &str) -> Result<Devices, ScenarioError> {
-        use ScenarioDevice::{AttitudeSensor, RateSensor};
+    /// The sensing stage: the sensors (in radians, metres and metres per second) and the
+    /// knowledge of the elastic modes.
+    pub(super) fn sensors(&self, file: &str) -> Result<RlvSensors, ScenarioError> {
+        use ScenarioDevice::{AttitudeSensor, NavigationSensor, RateSensor};
         let device = |device| refused_by(file, device);
         let d = &self.devices;
-        let (a, r) = (&d.attitude_sensor, &d.rate_sensor);
+        let (a, r, n) = (&d.attitude_sensor, &d.rate_sensor, &d.navigation_sensor);
+        // A channel in the file's unit, converted to the model's by `si`.
+        let channel =
+            |noise: NonNegative, bias: Finite, quantum: NonNegative, si: fn(f64) -> f64| Channel {
+                noise_density: si(noise.get()),
+                bias: si(bias.get()),
+                quantum: si(quantum.get()),
+            };
+        let deg: fn(f64) -> f64 = f64::to_radians;
+        let same: fn(f64) -> f64 = |v| v;
         let channels =
             |noise: &[NonNegative; 3], bias: &[Finite; 3], quantum: &[NonNegative; 3]| {
-                [0, 1, 2].map(|i| Channel {
-                    noise_density: noise[i].get().to_radians(),
-                    bias: bias[i].get().to_radians(),
-                    quantum: quantum[i].get().to_radians(),
-                })
+                [0, 1, 2].map(|i| channel(noise[i], bias[i], quantum[i], deg))
             };
         let attitude = Sensor::new(
             "attitude",
@@ -288,12 +297,34 @@ impl Scenario {
             r.delay_samples.get(),
         )
         .map_err(device(RateSensor))?;
-        Ok(Devices {
+        let (h, v, g) = (&n.altitude, &n.speed, &n.flight_path);
+        let navigation = Sensor::new(
+            "navigation",
+            [
+                channel(h.noise_m_per_rthz, h.bias_m, h.quantum_m, same),
+                channel(v.noise_mps_per_rthz, v.bias_mps, v.quantum_mps, same),
+                channel(g.noise_deg_per_rthz, g.bias_deg, g.quantum_deg, deg),
+            ],
+            n.delay_samples.get(),
+        )
+        .map_err(device(NavigationSensor))?;
+        Ok(RlvSensors {
             attitude,
             rate,
-            computation_delay: d.computation_delay_samples.get(),
+            navigation,
+            modes: match d.modal_states {
+                ModalStatesSpec::Exact => ModalKnowledge::Exact,
+                ModalStatesSpec::Unknown => ModalKnowledge::Unknown,
+            },
             seed: d.seed,
         })
+    }
+
+    /// The computation delay.
+    pub(super) fn devices(&self) -> Devices {
+        Devices {
+            computation_delay: self.devices.computation_delay_samples.get(),
+        }
     }
 
     fn perturbations(&self) -> Perturbations {

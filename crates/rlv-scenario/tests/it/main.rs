@@ -9,3 +9,4 @@ mod limits;
 mod messages;
 mod overrides;
 mod scenario;
+mod sensing;

@@ -183,6 +183,8 @@ pub enum StopKind {
 pub enum StopStage {
     /// Sampling the plant.
     Sample,
+    /// Evaluating the model at the measured state (a reading outside the model's domain).
+    Measurement,
     /// Computing the control law.
     Control,
     /// Actuating the input.
@@ -222,6 +224,7 @@ impl StopSummary {
         };
         let stage = match stop.stage {
             Stage::Sample => StopStage::Sample,
+            Stage::Measurement => StopStage::Measurement,
             Stage::Control => StopStage::Control,
             Stage::Actuation => StopStage::Actuation,
             Stage::Integration => StopStage::Integration,
