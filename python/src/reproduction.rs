@@ -36,7 +36,7 @@ pub(crate) fn reproduction_check<'py>(
     perturbation: Option<f64>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let root = checkout(py, root)?;
-    let perturbation = perturbation.map(|factor| Perturbation { factor });
+    let perturbation = perturbation.map(Perturbation::disturbances);
     let found = match scenarios {
         Some(files) => data_differences(py, &root, &files, perturbation)?,
         None => abandoned_on_signal(py, move || whole_check(&root, perturbation))?

@@ -63,8 +63,8 @@ pub mod vehicle;
 
 pub use authority::RollAuthority;
 pub use model::{
-    Actuation, Earth, Perturbations, RlvActuator, RlvInput, RlvPlant, RlvPlantBuilder, RlvPoint,
-    SpeedOfSound, PERTURBATION_SCALE_RANGE,
+    Actuation, Earth, ForceDeflections, Perturbations, RlvActuator, RlvInput, RlvPlant,
+    RlvPlantBuilder, RlvPoint, SpeedOfSound, PERTURBATION_SCALE_RANGE,
 };
 pub use sensing::{ModalKnowledge, RlvSensors};
 pub use state::{idx, State};

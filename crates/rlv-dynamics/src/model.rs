@@ -61,6 +61,19 @@ pub enum Actuation {
     Surfaces,
 }
 
+/// Whether the true plant's forces L, D, Y carry the surfaces' deflection terms (a departure from
+/// the paper: its Eqs. (9)–(11) have none; `docs/design-notes.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum ForceDeflections {
+    /// C_L, C_D, C_Y with the elevon and rudder increments of the aerodynamic data (the
+    /// Winged-Cone build-up, `vehicle-data.md` §2).
+    #[default]
+    Included,
+    /// The paper's Eqs. (9)–(11): the forces at zero deflection (the moments, in surface
+    /// actuation, and the elastic forcing of Eq. (2) keep the deflections).
+    Omitted,
+}
+
 /// The disturbances and uncertainties the *true* plant carries and the model terms do not.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Perturbations {
@@ -80,6 +93,11 @@ pub struct Perturbations {
     /// least common multiple of the 200 s and 250 s periods of its sines), so t₀ in
     /// [0, 1000] reaches every phase; 0 is the paper's.
     pub d_w_time_shift: f64,
+    /// Effectiveness of the applied moment in paper actuation, per axis [L̄, M̄, N̄]: the true
+    /// plant receives diag(effectiveness) u of the commanded u (a control-effectiveness error;
+    /// 1 for none). In surface actuation the moment is the aero model's and the scales of C_l,
+    /// C_m, C_n play this part; this one is not read there.
+    pub moment_effectiveness: [f64; 3],
 }
 
 impl Perturbations {
@@ -91,6 +109,7 @@ impl Perturbations {
         aero_scale: [1.0; 6],
         mass_scale: 1.0,
         d_w_time_shift: 0.0,
+        moment_effectiveness: [1.0; 3],
     };
 
     /// d_w of the paper's Section 4.1 is periodic in this time, s (the range of
@@ -204,6 +223,8 @@ pub struct RlvPlant {
     earth: Earth,
     /// Actuation mode.
     actuation: Actuation,
+    /// Whether the true forces carry the deflection terms.
+    force_deflections: ForceDeflections,
     /// Allocator from moments to deflections.
     allocator: Allocator,
     /// True-plant perturbations.
@@ -275,6 +296,11 @@ impl RlvPlant {
     /// How the commanded moment reaches the vehicle.
     pub fn actuation(&self) -> Actuation {
         self.actuation
+    }
+
+    /// Whether the true forces carry the deflection terms.
+    pub fn force_deflections(&self) -> ForceDeflections {
+        self.force_deflections
     }
 
     /// The allocator from moments to deflections.

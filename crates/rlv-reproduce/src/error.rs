@@ -48,6 +48,16 @@ pub enum ReproduceError {
         /// Cause.
         source: ValueError,
     },
+    /// Every input of a scenario scaled by the perturbation's factor is refused by the schema.
+    #[error("{file}: its inputs scaled by {factor} are refused")]
+    PerturbationRefused {
+        /// The scenario file.
+        file: String,
+        /// The factor.
+        factor: f64,
+        /// Cause.
+        source: Box<rlv_scenario::OverrideError>,
+    },
     /// The disturbance inputs of a scenario cannot be scaled by the perturbation's factor.
     #[error("{file}: cannot scale the disturbance inputs by {factor}")]
     Perturbation {
@@ -225,6 +235,7 @@ impl ReproduceError {
             R::Variant { .. } => "variant",
             R::Value { .. } => "value",
             R::Perturbation { .. } => "perturbation",
+            R::PerturbationRefused { .. } => "perturbation_refused",
             R::Io { .. } => "io",
             R::Trajectory { .. } => "trajectory",
             R::Json { .. } => "json",

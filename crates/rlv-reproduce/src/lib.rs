@@ -52,7 +52,7 @@ pub use comparison::Finding;
 pub use error::{DataProblem, ReproduceError};
 pub use figures::README_PNG;
 pub use progress::{Progress, StudyKind};
-pub use runs::{scenario_files, Perturbation};
+pub use runs::{scenario_files, Perturbation, PerturbedInputs};
 pub use template::TemplateError;
 
 use cases::Runs;

@@ -137,14 +137,43 @@ impl Run {
     }
 }
 
-/// Disturbance inputs scaled by `factor` in every scenario run: the sensitivity probe of the
-/// comparison (`1 + 1e-12` must leave every result within its rule; `1.01` must not, for a
-/// smooth run).
+/// Inputs scaled by `factor` in every scenario run: the sensitivity probe of the comparison
+/// (`1 + 1e-12` must leave every result within its rule; `1.01` must not, for a smooth run).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Perturbation {
-    /// The scale of `disturbances.f_omega_fraction` and `disturbances.d_w_amplitude_ftlbf`
-    /// ([`Scenario::scale_disturbances`]).
+    /// The scale.
     pub factor: f64,
+    /// Which inputs it scales.
+    pub inputs: PerturbedInputs,
+}
+
+/// The inputs a [`Perturbation`] scales.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PerturbedInputs {
+    /// `disturbances.f_omega_fraction` and `disturbances.d_w_amplitude_ftlbf`
+    /// ([`Scenario::scale_disturbances`]).
+    #[default]
+    Disturbances,
+    /// Every real number of the scenario ([`Scenario::scaled`]).
+    Every,
+}
+
+impl Perturbation {
+    /// The disturbance inputs scaled by `factor`.
+    pub fn disturbances(factor: f64) -> Self {
+        Self {
+            factor,
+            inputs: PerturbedInputs::Disturbances,
+        }
+    }
+
+    /// Every input scaled by `factor`.
+    pub fn every_input(factor: f64) -> Self {
+        Self {
+            factor,
+            inputs: PerturbedInputs::Every,
+        }
+    }
 }
 
 /// How the scenarios are run: perturbed or not, and where the trajectories go.
@@ -196,14 +225,34 @@ fn load(root: &Path, path: &Path, settings: &RunSettings<'_>) -> Result<Loaded, 
         file: file.clone(),
         source: Box::new(e),
     })?;
-    if let Some(p) = settings.perturbation {
-        scenario
-            .scale_disturbances(p.factor)
-            .map_err(|source| ReproduceError::Perturbation {
+    match settings.perturbation {
+        None => {}
+        Some(
+            p @ Perturbation {
+                inputs: PerturbedInputs::Disturbances,
+                ..
+            },
+        ) => scenario.scale_disturbances(p.factor).map_err(|source| {
+            ReproduceError::Perturbation {
                 file: file.clone(),
                 factor: p.factor,
                 source,
+            }
+        })?,
+        Some(
+            p @ Perturbation {
+                inputs: PerturbedInputs::Every,
+                ..
+            },
+        ) => {
+            scenario = scenario.scaled(p.factor).map_err(|source| {
+                ReproduceError::PerturbationRefused {
+                    file: file.clone(),
+                    factor: p.factor,
+                    source: Box::new(source),
+                }
             })?;
+        }
     }
     let folder = path.parent().unwrap_or(root).to_path_buf();
     Ok(Loaded {

@@ -27,10 +27,14 @@
 use serde::de;
 use serde::Serialize;
 
-use crate::schema::{DevicesSpec, Scenario};
+use crate::schema::Scenario;
 
+mod fill;
 mod node;
 mod path;
+mod scale;
+
+use fill::{tree, unfill};
 
 use node::Node;
 use path::{push_segment, Segment};
@@ -479,39 +483,6 @@ fn wanted(s: &Segment) -> String {
         Segment::Field(f) => format!("field `{f}`"),
         Segment::Index(k) => format!("index [{k}]"),
     }
-}
-
-/// The scenario's serialized form, with the skipped fields restored.
-fn tree(s: &Scenario) -> Result<Node, OverrideError> {
-    let mut root = to_node(s)?;
-    if let Node::Map(fields) = &mut root {
-        if !fields.iter().any(|(k, _)| k == "devices") {
-            fields.push(("devices".to_owned(), to_node(&DevicesSpec::default())?));
-        }
-        if let Some(Node::Map(metrics)) = field_mut(fields, "metrics") {
-            if !metrics.iter().any(|(k, _)| k == ESTIMATE_FROM) {
-                metrics.push((ESTIMATE_FROM.to_owned(), Node::Null));
-            }
-        }
-    }
-    Ok(root)
-}
-
-/// `metrics.estimate_from_s`, skipped when `None` and read without `Some(…)`: the `null` that
-/// stands for it while a path is walked must not reach its deserializer.
-const ESTIMATE_FROM: &str = "estimate_from_s";
-
-/// Removes what [`tree`] added that the deserializer would refuse.
-fn unfill(root: &mut Node) {
-    if let Node::Map(fields) = root {
-        if let Some(Node::Map(metrics)) = field_mut(fields, "metrics") {
-            metrics.retain(|(k, v)| !(k == ESTIMATE_FROM && *v == Node::Null));
-        }
-    }
-}
-
-fn field_mut<'a>(fields: &'a mut [(String, Node)], key: &str) -> Option<&'a mut Node> {
-    fields.iter_mut().find(|(k, _)| k == key).map(|(_, v)| v)
 }
 
 fn to_node<T: Serialize>(value: &T) -> Result<Node, OverrideError> {

@@ -146,6 +146,13 @@ pub enum InvalidScenario {
         /// The duration, s.
         duration_s: f64,
     },
+    /// `metrics.settle_dwell_s` is longer than the run: no channel could settle.
+    DwellLongerThanRun {
+        /// The dwell, s.
+        settle_dwell_s: f64,
+        /// The duration, s.
+        duration_s: f64,
+    },
     /// The scenario could not be cut short (`Scenario::shortened`) for a caller's purpose.
     CannotShorten {
         /// What the short run is for (completes "for …").
@@ -184,6 +191,7 @@ impl InvalidScenario {
             InvalidScenario::TooManyTurns { angle, .. } => angle.field(),
             InvalidScenario::NotDesignedSmc => "controller",
             InvalidScenario::EstimateAfterLastSample { .. } => "metrics.estimate_from_s",
+            InvalidScenario::DwellLongerThanRun { .. } => "metrics.settle_dwell_s",
         }
     }
 }
@@ -302,6 +310,13 @@ impl fmt::Display for InvalidScenario {
                 f,
                 "{from} s is after the last sample (t = {last_sample_s} s of duration_s = {duration_s} s), so no sample would be averaged; set it to at most {last_sample_s} s or lengthen the run"
             ),
+            InvalidScenario::DwellLongerThanRun {
+                settle_dwell_s,
+                duration_s,
+            } => write!(
+                f,
+                "{settle_dwell_s} s is longer than the run (duration_s = {duration_s} s), so no channel could settle; set it to at most {duration_s} s or leave it out (a quarter of the run)"
+            ),
             InvalidScenario::CannotShorten { purpose, reason } => {
                 write!(f, "cannot shorten the scenario for {purpose}: {reason}")
             }
@@ -346,16 +361,19 @@ pub enum PerturbationScale {
     ModeFrequency,
     /// `mode_damping_scale`: ξ_1..3.
     ModeDamping,
+    /// `moment_effectiveness`: L̄, M̄, N̄.
+    MomentEffectiveness,
 }
 
 impl PerturbationScale {
     /// Every list, in the order they are checked.
-    pub const ALL: [PerturbationScale; 5] = [
+    pub const ALL: [PerturbationScale; 6] = [
         PerturbationScale::Inertia,
         PerturbationScale::Aero,
         PerturbationScale::Mass,
         PerturbationScale::ModeFrequency,
         PerturbationScale::ModeDamping,
+        PerturbationScale::MomentEffectiveness,
     ];
 
     /// The field that holds the list.
@@ -366,6 +384,7 @@ impl PerturbationScale {
             PerturbationScale::Mass => "disturbances.mass_scale",
             PerturbationScale::ModeFrequency => "disturbances.mode_frequency_scale",
             PerturbationScale::ModeDamping => "disturbances.mode_damping_scale",
+            PerturbationScale::MomentEffectiveness => "disturbances.moment_effectiveness",
         }
     }
 
@@ -377,6 +396,7 @@ impl PerturbationScale {
             PerturbationScale::Mass => &["m"],
             PerturbationScale::ModeFrequency => &["omega_f1", "omega_f2", "omega_f3"],
             PerturbationScale::ModeDamping => &["xi_1", "xi_2", "xi_3"],
+            PerturbationScale::MomentEffectiveness => &["L", "M", "N"],
         }
     }
 }
@@ -515,6 +535,7 @@ mod tests {
             mass_scale: crate::Positive::ONE,
             mode_frequency_scale: [crate::Positive::ONE; 3],
             mode_damping_scale: [crate::Positive::ONE; 3],
+            moment_effectiveness: [crate::Positive::ONE; 3],
         };
         let lengths = [
             d.inertia_scale.len(),
@@ -522,6 +543,7 @@ mod tests {
             1,
             d.mode_frequency_scale.len(),
             d.mode_damping_scale.len(),
+            d.moment_effectiveness.len(),
         ];
         for (scale, n) in PerturbationScale::ALL.into_iter().zip(lengths) {
             assert_eq!(scale.names().len(), n, "{scale:?}");

@@ -69,6 +69,10 @@ pub struct Scenario {
     pub commands: CommandSpec,
     /// How the moment command reaches the plant (directly, or through the surfaces).
     pub actuation: ActuationSpec,
+    /// Whether the true plant's forces carry the surfaces' deflection terms (default
+    /// `Included`; `Omitted` is the paper's Eqs. (9)–(11)).
+    #[serde(default)]
+    pub force_deflections: rlv_dynamics::ForceDeflections,
     /// The sensors, the actuator dynamics and the computation delay between the vehicle and
     /// the flight computer (default: none, the paper's ideal loop).
     #[serde(default, skip_serializing_if = "DevicesSpec::is_ideal")]
@@ -277,6 +281,11 @@ pub struct DisturbanceSpec {
     /// Scales of the modes' damping ratios ξ_1..3 (default 1).
     #[serde(default = "unit3")]
     pub mode_damping_scale: [Positive; 3],
+    /// Effectiveness of the applied moment [L̄, M̄, N̄] in paper actuation (default 1): the
+    /// true plant receives it times the commanded moment, a control-effectiveness error. Paper
+    /// actuation only (in surface actuation `aero_scale[3..6]` play this part).
+    #[serde(default = "unit3")]
+    pub moment_effectiveness: [Positive; 3],
 }
 
 fn unit1() -> Positive {
@@ -325,6 +334,14 @@ pub struct MetricsSpec {
         skip_serializing_if = "Option::is_none"
     )]
     pub estimate_from_s: Option<NonNegative>,
+    /// How long a channel must stay in the band before the end of the run to count as settled,
+    /// s; `None`: a quarter of the planned samples. Written as a plain number.
+    #[serde(
+        deserialize_with = "plain_some",
+        serialize_with = "plain_or_none",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub settle_dwell_s: Option<NonNegative>,
 }
 
 impl MetricsSpec {
@@ -348,6 +365,17 @@ impl MetricsSpec {
         duration_s: f64,
         last_sample_s: f64,
     ) -> Result<(), crate::ScenarioError> {
+        if let Some(dwell) = self.settle_dwell_s.map(NonNegative::get) {
+            if dwell > duration_s {
+                return Err(crate::ScenarioError::Invalid {
+                    file: file.to_owned(),
+                    problem: InvalidScenario::DwellLongerThanRun {
+                        settle_dwell_s: dwell,
+                        duration_s,
+                    },
+                });
+            }
+        }
         let Some(from) = self.estimate_from_s.map(NonNegative::get) else {
             return Ok(());
         };
@@ -370,6 +398,7 @@ impl Default for MetricsSpec {
         Self {
             settle_band_deg: Positive::known(0.1),
             estimate_from_s: None,
+            settle_dwell_s: None,
         }
     }
 }

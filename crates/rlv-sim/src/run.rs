@@ -32,12 +32,17 @@ pub fn metrics_for(built: &Built) -> RlvMetrics {
         scenario.bounds.d_omega_radps.get(),
         scenario.bounds.d_w_radps2.get(),
     ];
-    RlvMetrics::new(
+    let metrics = RlvMetrics::new(
         built.timing.samples(),
         built.timing.sample_time,
         scenario.metrics.settle_band_deg.get().to_radians(),
         scenario.metrics.estimate_from_s(),
-    )
+    );
+    // The dwell the scenario gives, or the monitor's own: a quarter of the planned samples.
+    match scenario.metrics.settle_dwell_s {
+        Some(dwell) => metrics.with_settle_dwell(dwell.get()),
+        None => metrics,
+    }
     .with_observer([0, 1].map(|i| ObserverLoop {
         bound: bounds[i],
         gains: gains[i],

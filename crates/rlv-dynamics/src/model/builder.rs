@@ -5,7 +5,7 @@ use rlv_aero::allocation::Allocator;
 use rlv_aero::atmosphere::Atmosphere;
 use rlv_aero::AeroData;
 
-use super::{Actuation, Earth, Perturbations, RlvPlant, SpeedOfSound};
+use super::{Actuation, Earth, ForceDeflections, Perturbations, RlvPlant, SpeedOfSound};
 use crate::{DynamicsError, InertiaMatrix, Vehicle, VehicleOrigin};
 
 /// Builds an [`RlvPlant`]; every setting starts at the paper's default.
@@ -29,6 +29,7 @@ pub struct RlvPlantBuilder {
     speed_of_sound: SpeedOfSound,
     earth: Earth,
     actuation: Actuation,
+    force_deflections: ForceDeflections,
     allocator: Allocator,
     perturbations: Perturbations,
     actuators: crate::actuators::Actuators,
@@ -48,6 +49,7 @@ impl RlvPlantBuilder {
             speed_of_sound: SpeedOfSound::Local,
             earth: Earth::default(),
             actuation: Actuation::Paper,
+            force_deflections: ForceDeflections::Included,
             allocator: Allocator {
                 limits: [limit; 3],
                 iterations: 1,
@@ -87,6 +89,13 @@ impl RlvPlantBuilder {
     /// How the commanded moment reaches the vehicle (default [`Actuation::Paper`]).
     pub fn actuation(mut self, actuation: Actuation) -> Self {
         self.actuation = actuation;
+        self
+    }
+
+    /// Whether the true forces carry the deflection terms (default
+    /// [`ForceDeflections::Included`]; [`ForceDeflections::Omitted`] is the paper's Eqs. (9)–(11)).
+    pub fn force_deflections(mut self, force_deflections: ForceDeflections) -> Self {
+        self.force_deflections = force_deflections;
         self
     }
 
@@ -131,6 +140,7 @@ impl RlvPlantBuilder {
             speed_of_sound: self.speed_of_sound,
             earth: self.earth,
             actuation: self.actuation,
+            force_deflections: self.force_deflections,
             allocator: self.allocator,
             perturbations: self.perturbations,
             inertia_true,
@@ -166,6 +176,11 @@ const INERTIA_SCALES: [&str; 3] = [
     "inertia_scale[1] (I_yy)",
     "inertia_scale[2] (I_zz)",
 ];
+const EFFECTIVENESS_SCALES: [&str; 3] = [
+    "moment_effectiveness[0] (L)",
+    "moment_effectiveness[1] (M)",
+    "moment_effectiveness[2] (N)",
+];
 const AERO_SCALES: [&str; 6] = [
     "aero_scale[0] (C_L)",
     "aero_scale[1] (C_D)",
@@ -182,12 +197,14 @@ fn check_scales(p: &Perturbations) -> Result<(), DynamicsError> {
     let names = INERTIA_SCALES
         .iter()
         .chain(&AERO_SCALES)
-        .chain(&["mass_scale"]);
+        .chain(&["mass_scale"])
+        .chain(&EFFECTIVENESS_SCALES);
     let values = p
         .inertia_scale
         .iter()
         .chain(&p.aero_scale)
-        .chain(std::slice::from_ref(&p.mass_scale));
+        .chain(std::slice::from_ref(&p.mass_scale))
+        .chain(&p.moment_effectiveness);
     if let Some((name, value)) = names.zip(values).find(|(_, v)| !(lo..=hi).contains(*v)) {
         return Err(DynamicsError::Argument {
             name,

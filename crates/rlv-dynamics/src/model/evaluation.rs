@@ -5,7 +5,7 @@ use cascade_core::Vec3;
 use rlv_aero::elastic::ElasticIncrements;
 use rlv_aero::{Coefficients, Deflections, FlightCondition, Geometry, Want};
 
-use super::{Actuation, Angles, RlvInput, RlvPlant, RlvPoint, SpeedOfSound};
+use super::{Actuation, Angles, ForceDeflections, RlvInput, RlvPlant, RlvPoint, SpeedOfSound};
 use crate::state::{self, idx, State};
 use crate::DynamicsError;
 
@@ -88,9 +88,17 @@ impl RlvPlant {
         state::check(x)?;
         let air = self.air_data(x[idx::H], x[idx::V])?;
         let fc = Self::flight_condition(x, air.mach);
+        let g = &self.vehicle.geometry;
         let c = self
             .aero
-            .evaluate(&self.vehicle.geometry, &fc, &input.deflections, self.want())?;
+            .evaluate(g, &fc, &input.deflections, self.want())?;
+        let c = match self.force_deflections {
+            ForceDeflections::Included => c,
+            ForceDeflections::Omitted => {
+                let zero = &Deflections::default();
+                with_forces_of(c, &self.aero.evaluate(g, &fc, zero, Want::Forces)?)
+            }
+        };
         Ok(self.evaluation_from(x, input, nominal, angles, air, &c))
     }
 
@@ -103,12 +111,17 @@ impl RlvPlant {
         input: &RlvInput,
         nominal: bool,
     ) -> Result<Evaluation, DynamicsError> {
-        let c = self.aero.evaluate_at(
-            &self.vehicle.geometry,
-            &at.aero,
-            &input.deflections,
-            self.want(),
-        )?;
+        let g = &self.vehicle.geometry;
+        let c = self
+            .aero
+            .evaluate_at(g, &at.aero, &input.deflections, self.want())?;
+        let c = match self.force_deflections {
+            ForceDeflections::Included => c,
+            ForceDeflections::Omitted => {
+                let zero = &Deflections::default();
+                with_forces_of(c, &self.aero.evaluate_at(g, &at.aero, zero, Want::Forces)?)
+            }
+        };
         Ok(self.evaluation_from(x, input, nominal, &at.angles, at.air, &c))
     }
 
@@ -154,7 +167,14 @@ impl RlvPlant {
         );
         let elastic_moment = Self::elastic_moment(g, qs, &inc);
         let moment = match self.actuation {
-            Actuation::Paper => input.moment + elastic_moment,
+            Actuation::Paper => {
+                let e = if nominal {
+                    [1.0; 3]
+                } else {
+                    self.perturbations.moment_effectiveness
+                };
+                input.moment.component_mul(&Vec3::from(e)) + elastic_moment
+            }
             Actuation::Surfaces => {
                 Vec3::new(
                     qs * g.span_m * s[3] * c.roll,
@@ -212,5 +232,18 @@ impl RlvPlant {
             air,
             aero,
         })
+    }
+}
+
+/// `c` with the forces of `forces` (the coefficients at zero deflection, for
+/// [`ForceDeflections::Omitted`]); out of range if either was.
+#[inline]
+fn with_forces_of(c: Coefficients, forces: &Coefficients) -> Coefficients {
+    Coefficients {
+        lift: forces.lift,
+        drag: forces.drag,
+        side: forces.side,
+        out_of_range: c.out_of_range || forces.out_of_range,
+        ..c
     }
 }

@@ -248,6 +248,7 @@ proptest! {
                     aero_scale: [0.9, 1.1, 0.95, 1.05, 0.9, 1.1],
                     mass_scale: 0.95,
                     d_w_time_shift: 321.0,
+                    moment_effectiveness: [0.9, 1.05, 1.1],
                 })
                 .build()
                 .unwrap();
@@ -462,4 +463,98 @@ fn true_inertia_follows_the_perturbations() {
     set.set_perturbations(rlv_dynamics::Perturbations::NONE)
         .unwrap();
     assert_eq!(*set.true_inertia(), i);
+}
+
+/// The moment effectiveness scales the applied moment in paper actuation, axis by axis: the
+/// true plant under effectiveness e and command u moves as under e = 1 and the command e·u;
+/// the model (`nominal`) and surface actuation do not read it; a value outside the scales'
+/// range is an error naming the axis.
+#[test]
+fn moment_effectiveness_scales_the_applied_moment_in_paper_actuation() {
+    let x = paper_initial_state();
+    let u = Vec3::new(2.0e6, -1.5e6, 3.0e6);
+    let input = |m: Vec3| RlvInput {
+        moment: m,
+        ..RlvInput::ZERO
+    };
+    let e = [0.8, 1.0, 1.25];
+    let with = |actuation| {
+        let mut p = builder().actuation(actuation).build().unwrap();
+        p.set_perturbations(rlv_dynamics::Perturbations {
+            moment_effectiveness: e,
+            ..rlv_dynamics::Perturbations::NONE
+        })
+        .unwrap();
+        p
+    };
+    let (weak, exact) = (with(Actuation::Paper), plant());
+    let scaled = Vec3::new(e[0] * u[0], e[1] * u[1], e[2] * u[2]);
+    let a = weak.derivative(0.0, &x, &input(u)).unwrap();
+    assert_eq!(a, exact.derivative(0.0, &x, &input(scaled)).unwrap());
+    assert_ne!(a, exact.derivative(0.0, &x, &input(u)).unwrap());
+    let nominal = |p: &RlvPlant| p.evaluate(0.0, &x, &input(u), true).unwrap().moment;
+    assert_eq!(nominal(&weak), nominal(&exact));
+    let surfaces = builder().actuation(Actuation::Surfaces).build().unwrap();
+    let d = input(u);
+    assert_eq!(
+        with(Actuation::Surfaces).derivative(0.0, &x, &d).unwrap(),
+        surfaces.derivative(0.0, &x, &d).unwrap()
+    );
+    let err = plant()
+        .set_perturbations(rlv_dynamics::Perturbations {
+            moment_effectiveness: [1.0, 0.0, 1.0],
+            ..rlv_dynamics::Perturbations::NONE
+        })
+        .unwrap_err();
+    assert!(
+        err.to_string().contains("moment_effectiveness[1] (M)"),
+        "{err}"
+    );
+}
+
+/// With the force deflection terms omitted (the paper's Eqs. (9)–(11)) the true forces are
+/// those at zero deflection whatever the surfaces do, while the elastic forcing of Eq. (2) and,
+/// in surface actuation, the moments keep the deflections; with them included (the default)
+/// the forces move with the deflections.
+#[test]
+fn the_force_deflection_terms_can_be_omitted() {
+    use rlv_dynamics::ForceDeflections;
+    let x = paper_initial_state();
+    let deflected = RlvInput {
+        deflections: Deflections {
+            aileron: 0.05,
+            flap: 0.1,
+            tail: -0.08,
+        },
+        ..RlvInput::ZERO
+    };
+    for actuation in [Actuation::Paper, Actuation::Surfaces] {
+        let with = |f| {
+            builder()
+                .actuation(actuation)
+                .force_deflections(f)
+                .build()
+                .unwrap()
+        };
+        let (included, omitted) = (
+            with(ForceDeflections::Included),
+            with(ForceDeflections::Omitted),
+        );
+        let at = |p: &RlvPlant, i: &RlvInput| p.evaluate(0.0, &x, i, false).unwrap();
+        let (a, b) = (at(&included, &deflected), at(&omitted, &deflected));
+        assert_ne!(a.forces, b.forces, "{actuation:?}");
+        assert_eq!(
+            b.forces,
+            at(&omitted, &RlvInput::ZERO).forces,
+            "{actuation:?}"
+        );
+        assert_eq!(
+            b.forces,
+            at(&included, &RlvInput::ZERO).forces,
+            "{actuation:?}"
+        );
+        assert_eq!(a.generalized_forces, b.generalized_forces, "{actuation:?}");
+        assert_eq!(a.moment, b.moment, "{actuation:?}");
+        assert_eq!(omitted.force_deflections(), ForceDeflections::Omitted);
+    }
 }

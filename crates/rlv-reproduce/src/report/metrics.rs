@@ -27,8 +27,17 @@ pub(super) fn metrics(runs: &Runs) -> Metrics {
     }
 }
 
-/// One run's row of the metrics table.
+/// One run's row of the metrics table. A run that stopped early shows how and when, not the
+/// peaks it reached on its way out (they grow with the time it stops: a last-bit change of the
+/// inputs moves them by orders of magnitude).
 fn metrics_row(name: &str, m: &Summary) -> String {
+    let peaks = |cells: String| {
+        if m.completed {
+            cells
+        } else {
+            ["—"; 3].join(" / ")
+        }
+    };
     format!(
         "| `{name}` | {} | {} | {} | {} | {:.3} | {:.4} | {} | {} | {} | {:.0} % |",
         if m.completed {
@@ -47,9 +56,9 @@ fn metrics_row(name: &str, m: &Summary) -> String {
         }),
         m.d_omega_estimate.relative,
         m.d_w_estimate.relative,
-        joined(&m.moments, |x| sci(&x.peak_nm)),
+        peaks(joined(&m.moments, |x| sci(&x.peak_nm))),
         joined(&m.moments, |x| sci(&x.variation_rate_after_1s_nmps)),
-        joined(&m.elastic, |e| format!("{:.3}", e.peak)),
+        peaks(joined(&m.elastic, |e| format!("{:.3}", e.peak))),
         m.saturation.fraction_any.map(|f| 100.0 * f),
     )
 }

@@ -1,14 +1,13 @@
-//! The comparison's sensitivity, on the scenarios alone (no ablation, no studies, no report):
-//! a last-bit change of the disturbance inputs of every reproduction scenario leaves its data
-//! within the rules of `docs/data/`, and a 1 % change of `paper.ron`'s does not.
+//! The comparison's sensitivity: a last-bit change of every input of every reproduction
+//! scenario at once leaves the whole check (data, studies, report) passing, and a 1 % change
+//! of `paper.ron`'s disturbances fails its data.
 
-use rlv_reproduce::{data_differences, scenario_files, Finding, Perturbation};
+use rlv_reproduce::{data_differences, Finding, Options, Perturbation};
 
 use crate::common;
 
-/// The data differences of `files` with their disturbance inputs scaled by `factor`.
-fn perturbed(files: &[std::path::PathBuf], factor: f64) -> Vec<Finding> {
-    let p = Perturbation { factor };
+/// The data differences of `files` run with the perturbation `p`.
+fn perturbed(files: &[std::path::PathBuf], p: Perturbation) -> Vec<Finding> {
     data_differences(&common::root(), files, Some(p)).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -20,20 +19,29 @@ fn lines(found: &[Finding]) -> String {
         .join("\n")
 }
 
+/// The whole check (every scenario's data, the studies and every line of the report) holds
+/// when every real input of every scenario moves by 1e-12 at once.
 #[test]
-fn every_scenario_moved_by_1e_12_matches_its_data() {
-    let files = scenario_files(&common::root()).unwrap();
-    let found = perturbed(&files, 1.0 + 1e-12);
+fn the_whole_check_holds_when_every_input_moves_by_1e_12() {
+    let root = common::root();
+    let options = Options {
+        perturbation: Some(Perturbation::every_input(1.0 + 1e-12)),
+        trajectories: None,
+    };
+    let found = rlv_reproduce::run(&root, &options, &mut |_| {})
+        .and_then(|r| r.differences(&root))
+        .unwrap_or_else(|e| panic!("{e}"));
     assert!(
         found.is_empty(),
-        "a 1e-12 change of the disturbance inputs differs from docs/data:\n{}",
+        "a 1e-12 change of every input differs from docs/:\n{}",
         lines(&found)
     );
 }
 
 #[test]
 fn paper_ron_moved_by_1_percent_differs_in_its_summary_and_trajectory() {
-    let found = perturbed(&[common::root().join("scenarios/paper.ron")], 1.01);
+    let paper = [common::root().join("scenarios/paper.ron")];
+    let found = perturbed(&paper, Perturbation::disturbances(1.01));
     for what in ["summary.", "trajectory."] {
         let hit = found.iter().any(|f| {
             matches!(f, Finding::Data { scenario, difference }

@@ -79,6 +79,7 @@ impl Scenario {
                 ..Earth::default()
             })
             .actuation(self.actuation_mode())
+            .force_deflections(self.force_deflections)
             .allocator(allocator)
             .perturbations(self.perturbations())
             .actuators(actuators)
@@ -165,6 +166,7 @@ impl Scenario {
                 PerturbationScale::Mass => std::slice::from_ref(&d.mass_scale),
                 PerturbationScale::ModeFrequency => &d.mode_frequency_scale,
                 PerturbationScale::ModeDamping => &d.mode_damping_scale,
+                PerturbationScale::MomentEffectiveness => &d.moment_effectiveness,
             };
             if let Some(index) = values.iter().position(|v| !(lo..=hi).contains(&v.get())) {
                 let value = values[index].get();
@@ -336,6 +338,7 @@ impl Scenario {
             aero_scale: d.aero_scale.map(f64::from),
             mass_scale: d.mass_scale.get(),
             d_w_time_shift: d.d_w_time_shift_s.get(),
+            moment_effectiveness: d.moment_effectiveness.map(f64::from),
         }
     }
 }

@@ -8,5 +8,6 @@ mod domain;
 mod limits;
 mod messages;
 mod overrides;
+mod scaled;
 mod scenario;
 mod sensing;

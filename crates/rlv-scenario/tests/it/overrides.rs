@@ -30,13 +30,25 @@ fn every_shipped_scenario_round_trips() {
     }
 }
 
-/// The schema skips two fields when it serializes (`devices` when ideal,
-/// `metrics.estimate_from_s` when `None`); the overrides restore exactly those. A new skip must
-/// be handled in `overrides.rs` (see its `tree`) before this count is raised.
+/// The schema skips three fields when it serializes (`devices` when ideal,
+/// `metrics.estimate_from_s` and `metrics.settle_dwell_s` when `None`); the overrides restore
+/// exactly those. A new skip must be handled in `overrides/fill.rs` (its `tree`) before this
+/// count is raised.
 #[test]
 fn the_skipped_fields_are_the_ones_restored() {
     let schema = include_str!("../../src/schema.rs");
-    assert_eq!(schema.matches("skip_serializing_if").count(), 2);
+    assert_eq!(schema.matches("skip_serializing_if").count(), 3);
+    // A dwell the scenario gives is overridden by its path; one it does not give is not set.
+    let mut paper = load("paper.ron");
+    let at = path("metrics.settle_dwell_s");
+    assert!(matches!(
+        paper.with_overrides(&[(at.clone(), 5.0)]),
+        Err(OverrideError::NotSet { .. })
+    ));
+    paper.metrics.settle_dwell_s = Some(rlv_scenario::NonNegative::new(2.0).unwrap());
+    let dwell = paper.with_overrides(&[(at, 5.0)]).unwrap();
+    assert_eq!(dwell.metrics.settle_dwell_s.map(|d| d.get()), Some(5.0));
+    assert_eq!(paper.with_overrides(&[]).unwrap(), paper);
 }
 
 /// A shortened scenario has the samples asked for, at least one and at most the whole run, and

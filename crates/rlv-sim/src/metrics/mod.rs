@@ -61,11 +61,15 @@ pub struct RlvMetrics {
     est_prev_n: u64,
     convergence: [Convergence; 2],
     last5_from: f64,
+    /// The first sample of each window ([`Windows`]).
+    from: Windows,
     sat: [u64; 3],
     sat_any: u64,
     rate_limited: [u64; 3],
     alloc2: f64,
     n: u64,
+    /// The settling dwell, samples.
+    dwell: u64,
     /// How the run ended, once it has ([`Probe::finish`]): `Some(None)` when it reached its
     /// last sample, `Some(Some(stop))` when it stopped early.
     end: Option<Option<StopSummary>>,
@@ -81,6 +85,7 @@ impl RlvMetrics {
             band,
             estimate_from,
             tracking: std::array::from_fn(|_| TrackingError::new(samples, h, band)),
+            dwell: samples / 4,
             est: [[0.0; 2]; 2],
             est_n: 0,
             moment_peak: w,
@@ -111,6 +116,7 @@ impl RlvMetrics {
             }; 2]
                 .map(Convergence::new),
             last5_from: samples as f64 * h - 5.0,
+            from: Windows::new(samples, h, estimate_from),
             sat: [0; 3],
             sat_any: 0,
             rate_limited: [0; 3],
@@ -118,6 +124,23 @@ impl RlvMetrics {
             n: 0,
             end: None,
         }
+    }
+
+    /// The same monitor with a settling dwell of `seconds` (by default a quarter of the planned
+    /// run): a channel counts as settled only when it has been in the band at least that long
+    /// at the end of the run ([`TrackingError::with_dwell`]).
+    pub fn with_settle_dwell(mut self, seconds: f64) -> Self {
+        let samples = (seconds / self.h).round();
+        let samples = if samples.is_finite() && samples > 0.0 {
+            samples as u64
+        } else {
+            0
+        };
+        self.dwell = samples;
+        for t in &mut self.tracking {
+            *t = t.clone().with_dwell(samples);
+        }
+        self
     }
 }
 
@@ -130,6 +153,43 @@ impl RlvMetrics {
     }
 }
 
+/// The first sample of each time window of the metrics, fixed when the monitor is made: a
+/// window from time t starts at the first sample k with k h ≥ t, to a millionth of a sample,
+/// so that a last-bit change of h or t moves no sample in or out of a window.
+#[derive(Debug, Clone, Copy)]
+struct Windows {
+    /// The estimate window's first sample.
+    estimate: u64,
+    /// t = 1 s, 2 s and 5 s.
+    one_s: u64,
+    two_s: u64,
+    five_s: u64,
+    /// The last 5 s of the planned run.
+    last_5s: u64,
+}
+
+impl Windows {
+    fn new(samples: u64, h: f64, estimate_from: f64) -> Self {
+        let at = |t: f64| {
+            let k = (t / h - 1e-6).ceil();
+            if k.is_nan() || k <= 0.0 {
+                0
+            } else if k >= u64::MAX as f64 {
+                u64::MAX
+            } else {
+                k as u64
+            }
+        };
+        Self {
+            estimate: at(estimate_from),
+            one_s: at(1.0),
+            two_s: at(2.0),
+            five_s: at(5.0),
+            last_5s: at(samples as f64 * h - 5.0),
+        }
+    }
+}
+
 impl Probe<State, RlvInput> for RlvMetrics {
     /// Records how the run ended, for [`RlvMetrics::summary`].
     fn finish<E: std::error::Error + 'static>(&mut self, _samples: u64, stop: Option<&Stop<E>>) {
@@ -138,39 +198,39 @@ impl Probe<State, RlvInput> for RlvMetrics {
 
     #[inline]
     fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
-        let t = r.t;
+        let (k, from) = (r.k, self.from);
         let e = r.sample.omega - r.reference.omega_d;
         for (channel, e) in self.tracking.iter_mut().zip(e.iter()) {
             channel.observe(*e);
         }
-        if t >= self.estimate_from {
+        if k >= from.estimate {
             self.observe_estimates(r);
         }
         self.observe_convergence(r);
-        self.observe_deflections(t, &r.input.deflections);
+        self.observe_deflections(k, &r.input.deflections);
         let u = r.control.u;
-        if t >= 1.0 {
+        if k >= from.one_s {
             self.after_1s += 1;
         }
         for i in 0..3 {
             self.moment_peak[i].add_peak(u[i]);
             let w = r.sample.w[i];
-            if t < 2.0 {
+            if k < from.two_s {
                 self.moment_early[i].add_peak(u[i]);
                 self.rate_early[i].add_peak(w);
             }
-            if t >= 5.0 {
+            if k >= from.five_s {
                 self.moment_late[i].add_peak(u[i]);
                 self.rate_late[i].add_peak(w);
             }
             if let Some(p) = self.prev_u {
                 let dv = (u[i] - p[i]).abs();
                 self.moment_tv[i] += dv;
-                if t >= 1.0 {
+                if k >= from.one_s {
                     self.moment_tv_after[i] += dv;
                 }
             }
-            self.observe_elastic(i, t, r.x[idx::ETA + i], r.x[idx::ETA_DOT + i]);
+            self.observe_elastic(i, k, r.x[idx::ETA + i], r.x[idx::ETA_DOT + i]);
             self.sat[i] += r.input.saturated[i] as u64;
             self.rate_limited[i] += r.input.rate_limited[i] as u64;
         }
@@ -212,7 +272,7 @@ impl RlvMetrics {
             .map_or(r.control.u, |u| cascade_core::Vec3::new(u[0], u[1], u[2]));
         let attitude = r.sample.terms.attitude_drift(w);
         let known = [attitude, r.sample.terms.rate_drift(w, &held)];
-        if let (Some(prev), true) = (self.prev_truth, r.t >= self.estimate_from) {
+        if let (Some(prev), true) = (self.prev_truth, r.k >= self.from.estimate) {
             for (i, acc) in self.est_prev.iter_mut().enumerate() {
                 acc[0] += (est[i] - prev[i]).norm_squared();
                 acc[1] += (truth[i] - prev[i]).norm_squared();
@@ -226,15 +286,15 @@ impl RlvMetrics {
     }
 
     #[inline]
-    fn observe_deflections(&mut self, t: f64, d: &rlv_aero::Deflections) {
+    fn observe_deflections(&mut self, k: u64, d: &rlv_aero::Deflections) {
         let now = [d.aileron, d.flap, d.tail];
         if let Some(prev) = self.prev_deflection {
             for i in 0..3 {
                 let rate = (now[i] - prev[i]) / self.h;
-                if t < 5.0 {
+                if k < self.from.five_s {
                     self.deflection_first[i].add(rate);
                 }
-                if t >= self.last5_from {
+                if k >= self.from.last_5s {
                     self.deflection_last[i].add(rate);
                 }
             }
@@ -243,14 +303,14 @@ impl RlvMetrics {
     }
 
     #[inline]
-    fn observe_elastic(&mut self, i: usize, t: f64, eta: f64, eta_dot: f64) {
+    fn observe_elastic(&mut self, i: usize, k: u64, eta: f64, eta_dot: f64) {
         self.eta_peak[i].add_peak(eta);
         self.eta_rate_peak[i].add_peak(eta_dot);
-        if t < 5.0 {
+        if k < self.from.five_s {
             self.eta_first[i].add_peak(eta);
             self.eta_rate_first[i].add_peak(eta_dot);
         }
-        if t >= self.last5_from {
+        if k >= self.from.last_5s {
             self.eta_last[i].add_peak(eta);
             self.eta_rate_last[i].add_peak(eta_dot);
         }
@@ -281,6 +341,7 @@ impl RlvMetrics {
             samples: self.n,
             simulated_time_s: self.n as f64 * self.h,
             settle_band_deg: self.band.to_degrees(),
+            settle_dwell_s: self.dwell as f64 * self.h,
             channels: ["alpha", "beta", "mu"]
                 .iter()
                 .zip(&self.tracking)

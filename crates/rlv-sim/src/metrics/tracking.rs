@@ -34,7 +34,10 @@ impl Window {
 ///
 /// - Settling: the index of the last entry into the band |e| ≤ band, with the running sum of
 ///   squares and the peak of |e| since that entry, reset at each exit. A non-finite error is
-///   outside the band. The channel is settled when the run completed inside the band.
+///   outside the band. The channel is settled when the run completed inside the band and had
+///   been inside it for at least the dwell (by default a quarter of the planned run,
+///   [`TrackingError::with_dwell`]): an entry in the last moments of a run says nothing of
+///   settling, and would make the verdict hang on the last samples.
 /// - Not settled: the same sums over the last quarter of the planned run (samples from
 ///   N − ⌊N/4⌋ of N planned).
 /// - Residual, over that last quarter: half the peak-to-peak of e; and its dominant frequency,
@@ -46,6 +49,7 @@ impl Window {
 pub struct TrackingError {
     h: f64,
     band: f64,
+    dwell: u64,
     tail_from: u64,
     n: u64,
     entry: Option<u64>,
@@ -60,11 +64,13 @@ pub struct TrackingError {
 
 impl TrackingError {
     /// A monitor for a run of `planned_samples` samples of period `h` s, band in the error's
-    /// units.
+    /// units, and a dwell of a quarter of the planned run (⌊N/4⌋ samples of N: a channel is
+    /// settled when it is in the band over the whole window of the unsettled metrics).
     pub fn new(planned_samples: u64, h: f64, band: f64) -> Self {
         Self {
             h,
             band,
+            dwell: planned_samples / 4,
             tail_from: planned_samples - planned_samples / 4,
             n: 0,
             entry: None,
@@ -76,6 +82,20 @@ impl TrackingError {
             previous: 0.0,
             crossings: 0,
         }
+    }
+
+    /// The same monitor with a dwell of `samples` samples: a channel counts as settled only
+    /// when it entered the band for the last time at least that many samples before the end.
+    pub fn with_dwell(mut self, samples: u64) -> Self {
+        self.dwell = samples;
+        self
+    }
+
+    /// The last entry into the band, if the run completed and the channel stayed in it for
+    /// the dwell.
+    fn settled_at(&self, completed: bool) -> Option<u64> {
+        self.entry
+            .filter(|&k| completed && self.n - k >= self.dwell)
     }
 
     /// Takes the next sample's error.
@@ -129,7 +149,7 @@ impl TrackingError {
                 residual_frequency_hz: none(),
             };
         }
-        let settled = self.entry.filter(|_| completed);
+        let settled = self.settled_at(completed);
         let window = if settled.is_some() {
             self.settled
         } else {
@@ -158,8 +178,15 @@ impl TrackingError {
 
     pub(crate) fn settle_time(&self, completed: bool) -> Metric {
         let end = self.n as f64 * self.h;
+        if let Some(k) = self.settled_at(completed) {
+            return Metric::of(k as f64 * self.h);
+        }
         match (self.entry, completed) {
-            (Some(k), true) => Metric::of(k as f64 * self.h),
+            (Some(k), true) => Metric::Unavailable(format!(
+                "not settled: inside the band only for the last {} s of the run, less than the dwell of {} s",
+                (self.n - k) as f64 * self.h,
+                self.dwell as f64 * self.h
+            )),
             (None, true) => Metric::Unavailable("not settled: outside the band at the end of the run".into()),
             (None, false) => Metric::Unavailable(format!(
                 "not settled: the run stopped at t = {end} s outside the band"

@@ -11,7 +11,18 @@ use crate::trajectory::{COLUMNS, UNITS};
 /// its name (a metric without a value as the text of its reason, under `.unavailable` or
 /// `.non_finite`), and the logged `trajectory` columns under `trajectory.`. For a run that is
 /// not smooth, which tables a diverging run crossed on its way out, and when, is left out: it
-/// is more fragile than the stop time (a run stopped a few samples earlier crossed none).
+/// is more fragile than the stop time (a run stopped a few samples earlier crossed none). For
+/// a diverging run the metrics are left out too: the values it reaches on its way out grow
+/// with the time it stops, and a last-bit change of the inputs moves them by orders of
+/// magnitude; it is compared by how and when it stops (`samples`, the stop's kind, stage and
+/// time: not its message, which names the first quantity to leave the domain, as fragile as
+/// the tables crossed) and its trajectory.
+///
+/// In a chaotic run, a crossing time that was not reached (a channel not settled) is the time
+/// the run reached (`simulated_time_s`: not crossed by then), compared like any crossing: a
+/// channel that settles near the end of one run and not in the other is one outcome within the
+/// class's factor, as a last-bit change makes it; one that settles early in one run and never
+/// in the other is a difference.
 pub fn results(
     sensitivity: Sensitivity,
     summary: &Summary,
@@ -22,10 +33,18 @@ pub fn results(
         if sensitivity != Sensitivity::Smooth && e.name.starts_with("domain.out_of_grid.") {
             continue;
         }
+        if sensitivity == Sensitivity::Diverging && (e.is_metric() || e.name == "stop.message") {
+            continue;
+        }
         let path = format!("summary.{}", e.name);
         let quantity = e.compared_as();
         let item = match (e.value, quantity) {
             (EntryValue::Number(x), q) => Item::Number(x, q.unwrap_or_else(|| column(None))),
+            (EntryValue::Unavailable(_), Some(q))
+                if sensitivity == Sensitivity::Chaotic && q.behaviour == Behaviour::Crossing =>
+            {
+                Item::Number(summary.simulated_time_s, q)
+            }
             (EntryValue::Unavailable(reason), _) => {
                 results.insert(format!("{path}.unavailable"), Item::Text(reason));
                 continue;

@@ -255,6 +255,10 @@ pub struct Summary {
     pub simulated_time_s: f64,
     /// Tracking band used for the settling times, deg.
     pub settle_band_deg: f64,
+    /// How long a channel had to be in the band at the end of the run to count as settled, s
+    /// (absent from summaries written before it existed, read as 0).
+    #[serde(default)]
+    pub settle_dwell_s: f64,
     /// α, β, μ.
     pub channels: Vec<ChannelMetrics>,
     /// d_Ω estimate.

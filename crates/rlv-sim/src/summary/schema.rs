@@ -213,6 +213,7 @@ const SUMMARY: Node = Node::Object(&[
     ("samples", n(Unit::Samples, Behaviour::Extent)),
     ("simulated_time_s", n(Unit::Seconds, Behaviour::Extent)),
     ("settle_band_deg", plain(Unit::Deg)),
+    ("settle_dwell_s", plain(Unit::Seconds)),
     ("channels", Node::Named(&CHANNEL)),
     ("d_omega_estimate", estimate!(Unit::RadPerS)),
     ("d_w_estimate", estimate!(Unit::RadPerS2)),

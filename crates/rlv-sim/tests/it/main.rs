@@ -5,4 +5,5 @@ mod budget;
 mod common;
 mod metrics;
 mod run;
+mod settling;
 mod summary;

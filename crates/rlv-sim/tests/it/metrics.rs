@@ -30,7 +30,9 @@ fn reference(e: &[f64], band: f64) -> Reference {
         None => Some(0),
         Some(k) if k + 1 < e.len() => Some(k + 1),
         Some(_) => None,
-    };
+    }
+    // Settled only when in the band for the dwell (a quarter of the run) at the end.
+    .filter(|&k| e.len() - k >= e.len() / 4);
     let quarter = e.len() - e.len() / 4;
     let window = &e[settled_from.unwrap_or(quarter)..];
     let tail = &e[quarter..];
@@ -282,7 +284,12 @@ fn a_run_stopped_at_sample_0_reports_no_metric() {
     let names: Vec<&str> = numbers.iter().map(|e| e.name.as_str()).collect();
     assert_eq!(
         names,
-        ["simulated_time_s", "settle_band_deg", "saturation.time_s"]
+        [
+            "simulated_time_s",
+            "settle_band_deg",
+            "settle_dwell_s",
+            "saturation.time_s"
+        ]
     );
     assert!(s.non_finite.is_empty());
     let json = serde_json::to_value(&s).unwrap();
