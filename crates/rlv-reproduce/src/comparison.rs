@@ -204,13 +204,19 @@ pub fn data_differences<'a>(
 
 /// The results of the committed data file `path`.
 fn read_results(path: &Path) -> Result<Results, ReproduceError> {
-    let text = files::read(path)?;
-    let data = |problem| ReproduceError::Data {
+    results_of(&read_data(path)?).map_err(|problem| ReproduceError::Data {
         path: path.to_path_buf(),
         problem,
-    };
-    let old: Value = serde_json::from_str(&text).map_err(|e| data(DataProblem::NotJson(e)))?;
-    results_of(&old).map_err(data)
+    })
+}
+
+/// The JSON of the data file `path` (as [`data_of`] writes it).
+pub(crate) fn read_data(path: &Path) -> Result<Value, ReproduceError> {
+    let text = files::read(path)?;
+    serde_json::from_str(&text).map_err(|e| ReproduceError::Data {
+        path: path.to_path_buf(),
+        problem: DataProblem::NotJson(e),
+    })
 }
 
 /// The committed data files whose scenario is no longer run, by name.

@@ -225,33 +225,26 @@ fn load(root: &Path, path: &Path, settings: &RunSettings<'_>) -> Result<Loaded, 
         file: file.clone(),
         source: Box::new(e),
     })?;
-    match settings.perturbation {
-        None => {}
-        Some(
-            p @ Perturbation {
-                inputs: PerturbedInputs::Disturbances,
-                ..
-            },
-        ) => scenario.scale_disturbances(p.factor).map_err(|source| {
-            ReproduceError::Perturbation {
-                file: file.clone(),
-                factor: p.factor,
-                source,
+    if let Some(Perturbation { factor, inputs }) = settings.perturbation {
+        match inputs {
+            PerturbedInputs::Disturbances => {
+                scenario.scale_disturbances(factor).map_err(|source| {
+                    ReproduceError::Perturbation {
+                        file: file.clone(),
+                        factor,
+                        source,
+                    }
+                })?
             }
-        })?,
-        Some(
-            p @ Perturbation {
-                inputs: PerturbedInputs::Every,
-                ..
-            },
-        ) => {
-            scenario = scenario.scaled(p.factor).map_err(|source| {
-                ReproduceError::PerturbationRefused {
-                    file: file.clone(),
-                    factor: p.factor,
-                    source: Box::new(source),
-                }
-            })?;
+            PerturbedInputs::Every => {
+                scenario = scenario.scaled(factor).map_err(|source| {
+                    ReproduceError::PerturbationRefused {
+                        file: file.clone(),
+                        factor,
+                        source: Box::new(source),
+                    }
+                })?;
+            }
         }
     }
     let folder = path.parent().unwrap_or(root).to_path_buf();

@@ -89,16 +89,7 @@ impl RlvPlant {
         let air = self.air_data(x[idx::H], x[idx::V])?;
         let fc = Self::flight_condition(x, air.mach);
         let g = &self.vehicle.geometry;
-        let c = self
-            .aero
-            .evaluate(g, &fc, &input.deflections, self.want())?;
-        let c = match self.force_deflections {
-            ForceDeflections::Included => c,
-            ForceDeflections::Omitted => {
-                let zero = &Deflections::default();
-                with_forces_of(c, &self.aero.evaluate(g, &fc, zero, Want::Forces)?)
-            }
-        };
+        let c = self.coefficients(|d, want| self.aero.evaluate(g, &fc, d, want), input)?;
         Ok(self.evaluation_from(x, input, nominal, angles, air, &c))
     }
 
@@ -112,16 +103,7 @@ impl RlvPlant {
         nominal: bool,
     ) -> Result<Evaluation, DynamicsError> {
         let g = &self.vehicle.geometry;
-        let c = self
-            .aero
-            .evaluate_at(g, &at.aero, &input.deflections, self.want())?;
-        let c = match self.force_deflections {
-            ForceDeflections::Included => c,
-            ForceDeflections::Omitted => {
-                let zero = &Deflections::default();
-                with_forces_of(c, &self.aero.evaluate_at(g, &at.aero, zero, Want::Forces)?)
-            }
-        };
+        let c = self.coefficients(|d, want| self.aero.evaluate_at(g, &at.aero, d, want), input)?;
         Ok(self.evaluation_from(x, input, nominal, &at.angles, at.air, &c))
     }
 
@@ -235,15 +217,30 @@ impl RlvPlant {
     }
 }
 
-/// `c` with the forces of `forces` (the coefficients at zero deflection, for
-/// [`ForceDeflections::Omitted`]); out of range if either was.
-#[inline]
-fn with_forces_of(c: Coefficients, forces: &Coefficients) -> Coefficients {
-    Coefficients {
-        lift: forces.lift,
-        drag: forces.drag,
-        side: forces.side,
-        out_of_range: c.out_of_range || forces.out_of_range,
-        ..c
+impl RlvPlant {
+    /// The coefficients the true plant uses at the input's deflections, from `aero` (the
+    /// aerodynamic model at the state, given the deflections and what is wanted): with
+    /// [`ForceDeflections::Omitted`] the forces are those at zero deflection (out of range if
+    /// either evaluation was).
+    #[inline]
+    fn coefficients(
+        &self,
+        aero: impl Fn(&Deflections, Want) -> Result<Coefficients, rlv_aero::AeroError>,
+        input: &RlvInput,
+    ) -> Result<Coefficients, DynamicsError> {
+        let c = aero(&input.deflections, self.want())?;
+        Ok(match self.force_deflections {
+            ForceDeflections::Included => c,
+            ForceDeflections::Omitted => {
+                let f = aero(&Deflections::default(), Want::Forces)?;
+                Coefficients {
+                    lift: f.lift,
+                    drag: f.drag,
+                    side: f.side,
+                    out_of_range: c.out_of_range || f.out_of_range,
+                    ..c
+                }
+            }
+        })
     }
 }

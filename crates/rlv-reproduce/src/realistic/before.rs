@@ -8,8 +8,8 @@ use rlv_sim::summary::Summary;
 
 use super::{activity_text, largest_rate_limited, rms_text, REALISTIC};
 use crate::cases::{Case, Runs};
+use crate::comparison::read_data;
 use crate::error::{DataProblem, ReproduceError};
-use crate::files;
 
 /// Where the earlier summaries are kept, under the checkout's root.
 pub const BEFORE_DIR: &str = "docs/data/before-sensing";
@@ -28,14 +28,11 @@ pub fn load(root: &Path) -> Result<Vec<(Case, Summary)>, ReproduceError> {
 /// The summary of the data file `path` (as `docs/data/` keeps it: `summary` beside other
 /// fields).
 fn read(path: &Path) -> Result<Summary, ReproduceError> {
-    let text = files::read(path)?;
-    let data = |problem| ReproduceError::Data {
+    let value = read_data(path)?;
+    serde_json::from_value(value["summary"].clone()).map_err(|e| ReproduceError::Data {
         path: path.to_path_buf(),
-        problem,
-    };
-    let value: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| data(DataProblem::NotJson(e)))?;
-    serde_json::from_value(value["summary"].clone()).map_err(|e| data(DataProblem::NotASummary(e)))
+        problem: DataProblem::NotASummary(e),
+    })
 }
 
 /// One row per realistic scenario: its RMS errors, control activity and largest rate-limited

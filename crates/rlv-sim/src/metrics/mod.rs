@@ -68,8 +68,6 @@ pub struct RlvMetrics {
     rate_limited: [u64; 3],
     alloc2: f64,
     n: u64,
-    /// The settling dwell, samples.
-    dwell: u64,
     /// How the run ended, once it has ([`Probe::finish`]): `Some(None)` when it reached its
     /// last sample, `Some(Some(stop))` when it stopped early.
     end: Option<Option<StopSummary>>,
@@ -85,7 +83,6 @@ impl RlvMetrics {
             band,
             estimate_from,
             tracking: std::array::from_fn(|_| TrackingError::new(samples, h, band)),
-            dwell: samples / 4,
             est: [[0.0; 2]; 2],
             est_n: 0,
             moment_peak: w,
@@ -130,13 +127,7 @@ impl RlvMetrics {
     /// run): a channel counts as settled only when it has been in the band at least that long
     /// at the end of the run ([`TrackingError::with_dwell`]).
     pub fn with_settle_dwell(mut self, seconds: f64) -> Self {
-        let samples = (seconds / self.h).round();
-        let samples = if samples.is_finite() && samples > 0.0 {
-            samples as u64
-        } else {
-            0
-        };
-        self.dwell = samples;
+        let samples = first_sample_at(seconds, self.h);
         for t in &mut self.tracking {
             *t = t.clone().with_dwell(samples);
         }
@@ -153,9 +144,8 @@ impl RlvMetrics {
     }
 }
 
-/// The first sample of each time window of the metrics, fixed when the monitor is made: a
-/// window from time t starts at the first sample k with k h ≥ t, to a millionth of a sample,
-/// so that a last-bit change of h or t moves no sample in or out of a window.
+/// The first sample of each time window of the metrics, fixed when the monitor is made
+/// ([`first_sample_at`]).
 #[derive(Debug, Clone, Copy)]
 struct Windows {
     /// The estimate window's first sample.
@@ -168,18 +158,22 @@ struct Windows {
     last_5s: u64,
 }
 
+/// The first sample k with k h ≥ t, to a millionth of a sample (0 for t ≤ 0 or NaN): so that a
+/// last-bit change of h or t moves no sample across the boundary.
+fn first_sample_at(t: f64, h: f64) -> u64 {
+    let k = (t / h - 1e-6).ceil();
+    if k.is_nan() || k <= 0.0 {
+        0
+    } else if k >= u64::MAX as f64 {
+        u64::MAX
+    } else {
+        k as u64
+    }
+}
+
 impl Windows {
     fn new(samples: u64, h: f64, estimate_from: f64) -> Self {
-        let at = |t: f64| {
-            let k = (t / h - 1e-6).ceil();
-            if k.is_nan() || k <= 0.0 {
-                0
-            } else if k >= u64::MAX as f64 {
-                u64::MAX
-            } else {
-                k as u64
-            }
-        };
+        let at = |t: f64| first_sample_at(t, h);
         Self {
             estimate: at(estimate_from),
             one_s: at(1.0),
@@ -341,7 +335,7 @@ impl RlvMetrics {
             samples: self.n,
             simulated_time_s: self.n as f64 * self.h,
             settle_band_deg: self.band.to_degrees(),
-            settle_dwell_s: self.dwell as f64 * self.h,
+            settle_dwell_s: self.tracking[0].dwell() as f64 * self.h,
             channels: ["alpha", "beta", "mu"]
                 .iter()
                 .zip(&self.tracking)

@@ -91,6 +91,11 @@ impl TrackingError {
         self
     }
 
+    /// The dwell, samples.
+    pub fn dwell(&self) -> u64 {
+        self.dwell
+    }
+
     /// The last entry into the band, if the run completed and the channel stayed in it for
     /// the dwell.
     fn settled_at(&self, completed: bool) -> Option<u64> {
