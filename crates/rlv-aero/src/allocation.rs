@@ -4,6 +4,13 @@
 //! surfaces. [`effectiveness`] is the Jacobian ∂[L̄, M̄, N̄]/∂[δ_a, δ_f, δ_t] at a flight
 //! condition, and [`Allocator`] finds deflections within limits whose moment matches a command,
 //! by Newton steps on the nonlinear moment model with an active set for saturated surfaces.
+//!
+//! The moment model the allocator fits is a choice ([`AllocationModel`]): the aerodynamic
+//! data's moments as the plant has them, or those with the roll and yaw increments reduced to
+//! their part odd in the deflections. For the Winged-Cone build-up the second drops the
+//! elevons' δ² and (αMaδ)² terms of C_l and C_n: through them the flap acts on roll and yaw
+//! whenever the aileron deflects, and with the aileron at its limit the allocator uses the flap
+//! to fit roll and yaw, which moves lift and so α (`docs/design-notes.md`).
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -110,6 +117,21 @@ pub struct Allocation {
     pub effectiveness: Effectiveness,
 }
 
+/// The moment model the allocator inverts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum AllocationModel {
+    /// The aerodynamic data's moments L̄, M̄, N̄ at δ, Eqs. (18)–(20), as the plant has them.
+    #[default]
+    Full,
+    /// The pitch moment as in `Full`; the roll and yaw moments at zero deflection plus the part
+    /// of their deflection increment that is odd in δ:
+    /// L̄ₘ(δ) = L̄(0) + ½ (L̄(δ) − L̄(−δ)), and N̄ₘ likewise. For the Winged-Cone build-up
+    /// (C_l, C_n = E(δ_f + δ_a) − E(δ_f − δ_a) + R(δ_t)) this removes exactly the elevons' δ²
+    /// and (αMaδ)² terms, the ones through which the flap acts on roll and yaw. Costs two
+    /// moment and one slope evaluation more per Newton step.
+    OddRollYaw,
+}
+
 /// Moment-to-deflection allocation within position limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Allocator {
@@ -125,10 +147,12 @@ pub struct Allocator {
     /// The effectiveness varies with the flight condition on the time scale of seconds, so a
     /// sampled allocator can refresh it at a fraction of the sample rate.
     pub jacobian_every: u32,
+    /// The moment model the Newton steps invert (the achieved moment is always the data's).
+    pub model: AllocationModel,
 }
 
 impl Default for Allocator {
-    /// ±20° on every surface, two Newton iterations.
+    /// ±20° on every surface, two Newton iterations, the full moment model.
     fn default() -> Self {
         let l = 20f64.to_radians();
         Self {
@@ -136,8 +160,80 @@ impl Default for Allocator {
             iterations: 2,
             exact_achieved: true,
             jacobian_every: 1,
+            model: AllocationModel::Full,
         }
     }
+}
+
+/// The roll and yaw rows (0 and 2) of a moment vector or an effectiveness matrix.
+const ROLL_YAW: [usize; 2] = [0, 2];
+
+impl AllocationModel {
+    /// The moment this model gives at deflections `d`, N·m: [`moments_at`] in `Full`; in
+    /// `OddRollYaw` its pitch moment, and L̄(0) + ½ (L̄(δ) − L̄(−δ)) and the same of N̄.
+    pub fn moments_at(
+        self,
+        aero: &AeroData,
+        geometry: &Geometry,
+        at: &AeroPoint,
+        d: &Deflections,
+        qbar: f64,
+    ) -> Result<Vector3<f64>, AeroError> {
+        let full = moments_at(aero, geometry, at, d, qbar)?;
+        Ok(match self {
+            AllocationModel::Full => full,
+            AllocationModel::OddRollYaw => odd_moments(
+                &moments_at(aero, geometry, at, &Deflections::default(), qbar)?,
+                &full,
+                &moments_at(aero, geometry, at, &mirrored(d), qbar)?,
+            ),
+        })
+    }
+
+    /// The slopes of [`AllocationModel::moments_at`], N·m/rad: [`effectiveness_at`] in `Full`;
+    /// in `OddRollYaw` its pitch row, and ½ (J(δ) + J(−δ)) in the roll and yaw rows.
+    pub fn effectiveness_at(
+        self,
+        aero: &AeroData,
+        geometry: &Geometry,
+        at: &AeroPoint,
+        d: &Deflections,
+        qbar: f64,
+    ) -> Result<Matrix3<f64>, AeroError> {
+        let full = effectiveness_at(aero, geometry, at, d, qbar)?;
+        Ok(match self {
+            AllocationModel::Full => full,
+            AllocationModel::OddRollYaw => odd_slopes(
+                full,
+                &effectiveness_at(aero, geometry, at, &mirrored(d), qbar)?,
+            ),
+        })
+    }
+}
+
+/// −δ on every surface.
+fn mirrored(d: &Deflections) -> Deflections {
+    Deflections::from_array(d.to_array().map(|x| -x))
+}
+
+/// The odd model's moment from the data's at rest, at δ and at −δ.
+fn odd_moments(rest: &Vector3<f64>, at: &Vector3<f64>, at_mirror: &Vector3<f64>) -> Vector3<f64> {
+    let mut m = *at;
+    for i in ROLL_YAW {
+        m[i] = rest[i] + 0.5 * (at[i] - at_mirror[i]);
+    }
+    m
+}
+
+/// The odd model's slopes from the data's at δ and at −δ: d/dδ of ½ (M(δ) − M(−δ)) is
+/// ½ (J(δ) + J(−δ)).
+fn odd_slopes(mut jac: Matrix3<f64>, jac_mirror: &Matrix3<f64>) -> Matrix3<f64> {
+    for i in ROLL_YAW {
+        for k in 0..3 {
+            jac[(i, k)] = 0.5 * (jac[(i, k)] + jac_mirror[(i, k)]);
+        }
+    }
+    jac
 }
 
 /// The surfaces' names in [`Allocator::limits`] order, for errors.
@@ -202,16 +298,33 @@ impl Allocator {
         let mut computed = None;
         let mut last: Option<&Effectiveness> = None;
         let mut predicted = *command;
+        // The roll and yaw moments at zero deflection, for the odd model.
+        let rest = match self.model {
+            AllocationModel::Full => Vector3::zeros(),
+            AllocationModel::OddRollYaw => {
+                moments_at(aero, geometry, at, &Deflections::default(), qbar)?
+            }
+        };
         for it in 0..self.iterations {
             let d = Deflections::from_array(delta.into());
             let at_start = moments_at(aero, geometry, at, &d, qbar)?;
+            let mirror = match self.model {
+                AllocationModel::Full => None,
+                AllocationModel::OddRollYaw => Some(mirrored(&d)),
+            };
+            // The model's moment at the start of the step (the data's in `Full`).
+            let modelled = match &mirror {
+                None => at_start,
+                Some(m) => odd_moments(&rest, &at_start, &moments_at(aero, geometry, at, m, qbar)?),
+            };
             let b = match (it, effectiveness_hint) {
                 (0, Some(h)) => h,
-                _ => &*computed.insert(Effectiveness::new(effectiveness_at(
-                    aero, geometry, at, &d, qbar,
-                )?)),
+                _ => &*computed.insert(Effectiveness::new(
+                    self.model.effectiveness_at(aero, geometry, at, &d, qbar)?,
+                )),
             };
-            let next = self.constrained_step(b, command - at_start, delta);
+            let next = self.constrained_step(b, command - modelled, delta);
+            // The data's moment predicted to first order from the model's slopes.
             predicted = at_start + b.matrix * (next - delta);
             delta = next;
             last = Some(b);

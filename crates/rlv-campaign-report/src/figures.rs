@@ -6,7 +6,10 @@ use std::fmt::Write as _;
 use svg_figures::{render, Figure, Panel, Series, Trace};
 
 use crate::compose::{cell, of_design};
-use crate::stats::{nearest_rank, sig, sorted_finite, spearman};
+use rlv_campaign::run::DispersionEntry;
+use rlv_campaign::Effect;
+
+use crate::stats::{nearest_rank, sig, sorted_finite, spearman, Z95};
 use crate::{Campaign, Row, ERRORS, RMS};
 
 /// Colours of the designs, in manifest order (cycled).
@@ -252,40 +255,79 @@ fn file_stem(name: &str) -> String {
         .collect()
 }
 
+/// What the campaign's check found dispersion `disp` does to `design` (`None`: a manifest of
+/// a version without the check).
+fn effect_on<'a>(disp: &'a DispersionEntry, design: &str) -> Option<&'a Effect> {
+    disp.effects
+        .iter()
+        .find(|e| e.design == design)
+        .map(|e| &e.effect)
+}
+
+/// The evidence column of the sensitivity table.
+fn evidence(effect: Option<&Effect>) -> String {
+    match effect {
+        Some(Effect::Trajectory { from_s }) => format!("acts from t = {from_s} s"),
+        Some(Effect::MetricsOnly) => "metrics only".to_owned(),
+        Some(Effect::None) => "no effect (marked inert)".to_owned(),
+        None => "not checked".to_owned(),
+    }
+}
+
+/// |ρ| beyond which a rank correlation over `n` pairs differs from zero at 95 % (two-sided,
+/// the large-sample null distribution ρ ~ N(0, 1/(n − 1))).
+pub(crate) fn rho_threshold(n: usize) -> f64 {
+    Z95 / ((n.max(2) - 1) as f64).sqrt()
+}
+
 pub(crate) fn sensitivity(md: &mut String, figs: &mut Vec<(String, String)>, c: &Campaign) {
     let _ = writeln!(md, "\n## Sensitivity\n");
     let _ = writeln!(
         md,
         "Spearman rank correlation ρ between each dispersed parameter and each main metric, per \
          design, over the runs where both have a value (ties get average ranks; \"—\" where ρ \
-         is undefined). Scatter plots: the max RMS error over the channels against each \
-         dispersion.\n"
+         is undefined). **Bold**: |ρ| beyond the 95 % threshold of no correlation for its number \
+         of runs (Z₉₅/√(n − 1)); the others are indistinguishable from noise. Evidence: what the \
+         campaign's check found the dispersion does to the design's run (the design built at the \
+         ends of its distribution and run, bit for bit): a parameter with no effect gets no ρ. \
+         Scatter plots: the max RMS error over the channels against each dispersion.\n"
     );
     let metrics = main_metrics(c);
     let names: Vec<&str> = metrics.iter().map(|(n, _)| n.as_str()).collect();
     let _ = writeln!(
         md,
-        "| design | dispersion | {} |\n|---|---|{}",
+        "| design | dispersion | evidence | {} |\n|---|---|---|{}",
         names.join(" | "),
         "---|".repeat(names.len())
     );
     for (d, design) in c.manifest.designs.iter().enumerate() {
         for (k, disp) in c.manifest.dispersions.iter().enumerate() {
+            let effect = effect_on(disp, design);
             let cells: Vec<String> = metrics
                 .iter()
                 .map(|(_, f)| {
+                    if effect == Some(&Effect::None) {
+                        return "no effect".to_owned();
+                    }
                     let (x, y): (Vec<f64>, Vec<f64>) = of_design(c, d)
                         .map(|r| (r.dispersions.get(k).copied().unwrap_or(f64::NAN), f(r)))
                         .filter(|(x, y)| x.is_finite() && y.is_finite())
                         .unzip();
-                    spearman(&x, &y).map_or("—".into(), |rho| sig(rho, 3))
+                    match spearman(&x, &y) {
+                        None => "—".into(),
+                        Some(rho) if rho.abs() > rho_threshold(x.len()) => {
+                            format!("**{}**", sig(rho, 3))
+                        }
+                        Some(rho) => sig(rho, 3),
+                    }
                 })
                 .collect();
             let _ = writeln!(
                 md,
-                "| {} | {} | {} |",
+                "| {} | {} | {} | {} |",
                 cell(design),
                 cell(&disp.name),
+                evidence(effect),
                 cells.join(" | ")
             );
         }

@@ -63,6 +63,11 @@ pub struct DispersionCheck {
     pub distribution: String,
     /// The designs it applies to (empty: all).
     pub only: Vec<String>,
+    /// Marked as acting on nothing in some design.
+    pub intentionally_inert: bool,
+    /// What it does to each design it applies to ([`crate::effect`]), in the campaign's design
+    /// order.
+    pub effects: Vec<crate::effect::DispersionEffect>,
 }
 
 /// A requirement of a checked campaign.
@@ -87,7 +92,12 @@ impl CampaignCheck {
             seed: c.seed,
             sampling: format!("{:?}", c.sampling),
             designs: p.designs.iter().map(DesignCheck::of).collect(),
-            dispersions: c.dispersions.iter().map(DispersionCheck::of).collect(),
+            dispersions: c
+                .dispersions
+                .iter()
+                .enumerate()
+                .map(|(k, d)| DispersionCheck::of(d, k, p))
+                .collect(),
             requirements: c
                 .requirements
                 .iter()
@@ -120,12 +130,15 @@ impl DesignCheck {
 }
 
 impl DispersionCheck {
-    fn of(d: &crate::spec::Dispersion) -> Self {
+    /// The check of `d`, the campaign's dispersion `k`, with its effects on `p`'s designs.
+    fn of(d: &crate::spec::Dispersion, k: usize, p: &Prepared) -> Self {
         Self {
             name: d.name.clone(),
             path: d.path.to_string(),
             distribution: d.distribution.to_string(),
             only: d.only.clone(),
+            intentionally_inert: d.intentionally_inert,
+            effects: p.effects_of(k),
         }
     }
 }
@@ -154,11 +167,19 @@ impl fmt::Display for CampaignCheck {
                 true => String::new(),
                 false => format!(" (only {})", d.only.join(", ")),
             };
+            let mark = if d.intentionally_inert {
+                " (marked intentionally inert)"
+            } else {
+                ""
+            };
             writeln!(
                 f,
-                "  dispersion `{}`: {} ~ {}{only}",
+                "  dispersion `{}`: {} ~ {}{only}{mark}",
                 d.name, d.path, d.distribution
             )?;
+            for e in &d.effects {
+                writeln!(f, "    in `{}`: {}", e.design, e.evidence)?;
+            }
         }
         for r in &self.requirements {
             let n = r.metrics.len();
@@ -170,7 +191,7 @@ impl fmt::Display for CampaignCheck {
         }
         writeln!(
             f,
-            "  {} summary metrics per run; every path accepts both ends of its distribution",
+            "  {} summary metrics per run; every path accepts both ends of its distribution, and every dispersion acts unless marked",
             self.metrics.len()
         )
     }

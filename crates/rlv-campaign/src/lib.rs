@@ -16,12 +16,16 @@
 //!   single-process results byte for byte, and the [`resume`] of missing runs.
 //! - [`error`]: [`CampaignError`] and the typed problems its variants carry.
 //! - [`check`]: what checking a campaign reports ([`CampaignCheck`]), as text and as JSON.
+//! - [`effect`]: whether a dispersion acts on a design ([`Effect`]): the design run at the
+//!   ends of the distribution and compared bit for bit, so that a dispersion nothing reads is
+//!   refused before anything runs.
 //!
 //! Determinism: run *i* is a function of the campaign file, the scenario files and *i*
 //! alone. The runs are computed on `jobs` threads in chunks of [`CHUNK_RUNS`] and written in
 //! run order, so the tables are the same bytes whatever the thread count.
 
 pub mod check;
+pub mod effect;
 pub mod error;
 pub mod run;
 pub mod sample;
@@ -31,6 +35,7 @@ pub mod table;
 
 pub use cascade_core::fmt::chain;
 pub use check::CampaignCheck;
+pub use effect::Effect;
 pub use error::CampaignError;
 pub use run::{
     read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, ShardEntry,

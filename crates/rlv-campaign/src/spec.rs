@@ -108,6 +108,11 @@ pub struct Dispersion {
         deserialize_with = "designs_named"
     )]
     pub only: Vec<String>,
+    /// The dispersion is meant to act on nothing in some design (a column of values kept for
+    /// comparison, say): without this mark a dispersion whose values all give the same run of a
+    /// design is refused ([`crate::effect`]); with it, one that acts is refused.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub intentionally_inert: bool,
 }
 
 /// A dispersion's `only` as written: at least one design (an empty list is not "every
@@ -210,6 +215,8 @@ pub struct Design {
     pub scenario: Scenario,
     /// The dispersions (indices into the campaign's) that apply to it.
     pub dispersions: Vec<usize>,
+    /// What each of them does to its run, in the order of `dispersions`.
+    pub effects: Vec<crate::Effect>,
     /// The coarse-series decimation: samples per series row.
     pub series_every: u64,
 }
@@ -308,7 +315,9 @@ fn read_input(path: &Path) -> Result<(String, Vec<u8>), CampaignError> {
 impl Prepared {
     /// Reads the campaign file and its scenarios and checks everything that can be checked
     /// before a run: names, paths (each dispersion's field exists in each design it applies to
-    /// and accepts both ends of its distribution, built), the requirements' metric patterns.
+    /// and accepts both ends of its distribution, built), each dispersion's effect on each
+    /// design (run at those ends: a dispersion that changes nothing is refused unless marked,
+    /// [`crate::effect`]), the requirements' metric patterns.
     pub fn load(path: &Path) -> Result<Self, CampaignError> {
         let file = path.display().to_string();
         let (text, bytes) = read_input(path)?;
@@ -378,6 +387,7 @@ impl Prepared {
                 file: sfile,
                 scenario,
                 dispersions: Vec::new(),
+                effects: Vec::new(),
                 series_every: every,
             });
         }
@@ -420,8 +430,13 @@ impl Prepared {
                     continue;
                 }
                 // Two dispersions of one field in one design: the later would overwrite the
-                // earlier, whose column would record values never applied.
-                if let Some(&j) = design.dispersions.iter().find(|&&j| paths[j] == fp) {
+                // earlier, whose column would record values never applied. Two spellings of
+                // one field (with or without an enum's variant) are one field.
+                let resolved = design.scenario.resolve(&fp).ok();
+                if let Some(&j) = design.dispersions.iter().find(|&&j| {
+                    paths[j] == fp
+                        || resolved.is_some() && design.scenario.resolve(&paths[j]).ok() == resolved
+                }) {
                     let problem = SpecProblem::DispersedTwice {
                         path: d.path.clone(),
                         other: campaign.dispersions[j].name.clone(),
@@ -445,30 +460,8 @@ impl Prepared {
                     }
                 }
                 design.dispersions.push(k);
-                for v in d.distribution.extremes() {
-                    let s =
-                        design
-                            .scenario
-                            .with_overrides(&[(fp.clone(), v)])
-                            .map_err(|error| CampaignError::Dispersion {
-                                file: file.clone(),
-                                dispersion: d.name.clone(),
-                                design: design.name.clone(),
-                                value: v,
-                                problem: DispersionProblem::Override {
-                                    error: Box::new(error),
-                                },
-                            })?;
-                    let sfile = design.file.display().to_string();
-                    s.build(&sfile, design.file.parent().unwrap_or(Path::new(".")))
-                        .map_err(|e| CampaignError::Dispersion {
-                            file: file.clone(),
-                            dispersion: d.name.clone(),
-                            design: design.name.clone(),
-                            value: v,
-                            problem: DispersionProblem::Build { error: Box::new(e) },
-                        })?;
-                }
+                let effect = crate::effect::at_extremes(&file, k, d, &fp, design)?;
+                design.effects.push(effect);
             }
             paths.push(fp);
         }

@@ -10,6 +10,7 @@
 //!   report reads by name ([`Case`]) once, before anything runs, so that a missing one is one
 //!   error at the start.
 //! - `ablation` runs every combination of the literal readings of the printed laws.
+//! - `allocation` runs the paper's scenarios again with the allocator's other moment model.
 //! - `realistic` runs the sample-time study, the equal-effort tuning and the surface-mode
 //!   study, and compares the realistic runs with their ideal counterparts.
 //! - `report` writes `docs/reproduction.md`, the template filled with computed values (by
@@ -34,6 +35,7 @@ macro_rules! column {
 }
 
 mod ablation;
+mod allocation;
 mod cases;
 pub mod claims;
 mod comparison;
@@ -109,8 +111,9 @@ pub fn run(
     )?;
     let runs = Runs::new(runs::run_all(loaded, &settings, progress)?)?;
     let ablation = ablation::run(&runs)?;
+    let allocation = allocation::run(&runs)?;
     let realistic = realistic::run(&runs, root, progress)?;
-    let report = report::render(&runs, &ablation, &realistic)?;
+    let report = report::render(&runs, &ablation, &allocation, &realistic)?;
     Ok(Reproduction {
         runs,
         realistic,

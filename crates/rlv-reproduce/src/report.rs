@@ -11,12 +11,14 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::ablation::Ablation;
+use crate::allocation::AllocationStudy;
 use crate::cases::Runs;
 use crate::error::ReproduceError;
 use crate::realistic;
 use crate::template;
 
 mod ablation;
+mod allocation;
 mod figures;
 mod format;
 mod gains;
@@ -49,6 +51,8 @@ pub struct ReportValues {
     #[serde(flatten)]
     chatter: ablation::Chatter,
     #[serde(flatten)]
+    allocation: allocation::AllocationValues,
+    #[serde(flatten)]
     gains: gains::Gains,
     #[serde(flatten)]
     observer: observer::ObserverStudy,
@@ -63,6 +67,7 @@ pub struct ReportValues {
 pub fn render(
     runs: &Runs,
     ablation: &Ablation,
+    allocation: &AllocationStudy,
     realistic: &realistic::Section,
 ) -> Result<String, ReproduceError> {
     let values = ReportValues {
@@ -72,6 +77,7 @@ pub fn render(
         metrics: metrics::metrics(runs),
         ablation: ablation::ablation_values(runs, ablation),
         chatter: ablation::chatter(runs)?,
+        allocation: allocation::allocation_values(runs, allocation)?,
         gains: gains::gains(runs)?,
         observer: observer::observer_study(runs)?,
         figures: figures::figures(runs)?,

@@ -35,6 +35,7 @@ mod build;
 mod commands;
 pub mod domain;
 mod error;
+mod inert;
 pub mod limits;
 mod overrides;
 mod problem;
@@ -45,6 +46,7 @@ mod values;
 pub use build::Built;
 pub use commands::SineCommands;
 pub use error::ScenarioError;
+pub use inert::InertReason;
 pub use overrides::{FieldPath, OverrideError, PathProblem, SerializeProblem};
 pub use problem::{
     CommandedAngle, DomainProblem, InvalidScenario, PerturbationScale, ScenarioDevice,

@@ -205,6 +205,21 @@ impl Scenario {
         }
     }
 
+    /// The canonical form of `path` in this scenario: every enum layer named by its variant
+    /// (`controller.outer_reaching.lambda1` and `controller.SuperTwisting.outer_reaching.lambda1`
+    /// are one field, and both resolve to the second), indices without leading zeros. Two paths
+    /// name the same field exactly when their resolved forms are equal.
+    ///
+    /// Fails as [`Scenario::get`] does when the path does not lead to a number.
+    pub fn resolve(&self, path: &FieldPath) -> Result<FieldPath, OverrideError> {
+        let mut tree = tree(self)?;
+        let mut walk = Walk::new(path);
+        match walk.down(&mut tree, 0)? {
+            Node::F64(_) | Node::U64(_) | Node::I64(_) => walk.resolved.parse(),
+            other => Err(not_a_number(path, other)),
+        }
+    }
+
     /// This scenario with the number at each path replaced by its value, checked as a file
     /// is: each type's range and each loop's conditions. Overrides apply in order (a path given
     /// twice takes the last value); the checks run once, on the result, so values that must

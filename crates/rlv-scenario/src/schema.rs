@@ -8,6 +8,7 @@
 //! unknown fields are errors. Nothing here is converted: degrees stay degrees until
 //! [`Scenario::build`](super::Scenario::build).
 
+use rlv_aero::allocation::AllocationModel;
 use serde::{Deserialize, Serialize};
 
 use crate::problem::InvalidScenario;
@@ -224,6 +225,10 @@ pub enum ActuationSpec {
         /// Refresh the allocation's control effectiveness every n-th sample (default 1).
         #[serde(default = "one")]
         jacobian_every: Count,
+        /// The moment model the allocation inverts (default `Full`, the aerodynamic data's;
+        /// `OddRollYaw` without the elevons' δ² roll and yaw terms, `docs/design-notes.md`).
+        #[serde(default)]
+        allocation_model: AllocationModel,
     },
     /// Deflections limited; the applied moment is the aero model's.
     Surfaces {
@@ -232,21 +237,39 @@ pub enum ActuationSpec {
         /// Refresh the allocation's control effectiveness every n-th sample (default 1).
         #[serde(default = "one")]
         jacobian_every: Count,
+        /// The moment model the allocation inverts (default `Full`, the aerodynamic data's;
+        /// `OddRollYaw` without the elevons' δ² roll and yaw terms, `docs/design-notes.md`).
+        #[serde(default)]
+        allocation_model: AllocationModel,
     },
 }
 
 impl ActuationSpec {
-    /// The deflection limit and the refresh interval, whichever the mode.
-    pub fn allocation(&self) -> (SurfaceLimit, Count) {
+    /// The deflection limit, the refresh interval and the moment model, whichever the mode.
+    pub fn allocation(&self) -> (SurfaceLimit, Count, AllocationModel) {
         match *self {
             ActuationSpec::Paper {
                 surface_limit_deg,
                 jacobian_every,
+                allocation_model,
             }
             | ActuationSpec::Surfaces {
                 surface_limit_deg,
                 jacobian_every,
-            } => (surface_limit_deg, jacobian_every),
+                allocation_model,
+            } => (surface_limit_deg, jacobian_every, allocation_model),
+        }
+    }
+
+    /// The allocation's moment model, to set it whichever the mode.
+    pub fn allocation_model_mut(&mut self) -> &mut AllocationModel {
+        match self {
+            ActuationSpec::Paper {
+                allocation_model, ..
+            }
+            | ActuationSpec::Surfaces {
+                allocation_model, ..
+            } => allocation_model,
         }
     }
 }

@@ -4,10 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
+use rlv_campaign::effect::DispersionEffect;
 use rlv_campaign::error::{Location, ResultsProblem, RunsProblem};
 use rlv_campaign::run::{DispersionEntry, RequirementEntry};
 use rlv_campaign::table::{RunRow, RunsWriter, SeriesRow, SeriesWriter};
-use rlv_campaign::{CampaignError, Manifest};
+use rlv_campaign::{CampaignError, Effect, Manifest};
 use rlv_campaign_report::{
     nearest_rank, spearman, wilson, write_report, ReportError, ReportFiles, SeriesProblem, Z95,
 };
@@ -37,11 +38,24 @@ impl Drop for TempDir {
 
 /// The manifest of the synthetic campaign, as the campaign writes it, with `runs_done` runs.
 fn manifest(runs_done: u64) -> Manifest {
+    // beta0 acts on both designs; wobble on `a` only, and is marked as meant to act on
+    // nothing in `b`.
+    let effect = |design: &str, effect: Effect| DispersionEffect {
+        design: design.into(),
+        effect,
+        evidence: effect.evidence(),
+    };
+    let acts = Effect::Trajectory { from_s: 0.0 };
     let dispersion = |name: &str, path: &str, distribution: &str| DispersionEntry {
         name: name.into(),
         path: path.into(),
         distribution: distribution.into(),
         only: Vec::new(),
+        intentionally_inert: name == "wobble",
+        effects: vec![
+            effect("a", acts),
+            effect("b", if name == "wobble" { Effect::None } else { acts }),
+        ],
     };
     let requirement = |name: &str, description: &str| RequirementEntry {
         name: name.into(),
@@ -259,9 +273,20 @@ fn the_report_states_the_known_statistics() {
     assert_eq!(row(&md, "| a | b |"), "| a | b | 10 | 1.000 | -0.4000 |");
     // Sensitivity: beta0 increases with every error, so ρ = 1 for the max RMS error.
     assert!(
-        row(&md, "| a | beta0 |").starts_with("| a | beta0 | 1.00 | 1.00 | 1.00 | — | 1.00 |"),
+        row(&md, "| a | beta0 |").starts_with(
+            "| a | beta0 | acts from t = 0 s | **1.00** | **1.00** | **1.00** | — | **1.00** |"
+        ),
         "{md}"
     );
+    // A parameter with no effect on a design gets no correlation there.
+    assert!(
+        row(&md, "| b | wobble |")
+            .starts_with("| b | wobble | no effect (marked inert) | no effect | no effect |"),
+        "{md}"
+    );
+    // The wobble on `a` is noise (five values repeating over ten runs): no bold ρ.
+    let a_wobble = row(&md, "| a | wobble |");
+    assert!(!a_wobble.contains("**"), "{a_wobble}");
 }
 
 #[test]

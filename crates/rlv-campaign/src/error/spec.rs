@@ -67,6 +67,36 @@ pub enum SpecProblem {
         /// The design.
         design: String,
     },
+    /// A dispersion whose values all give the same run of a design: nothing reads the field in
+    /// that design's configuration.
+    #[error("`{path}` has no effect in design `{design}`: its runs at {ends} are bit-identical (every state, measurement, input and metric){}; {}",
+        .why.as_ref().map_or(String::new(), |w| format!(", because {w}")),
+        match .instead {
+            Some(i) => format!("disperse `{i}` instead, or mark the dispersion `intentionally_inert: true` if a column of values that act on nothing is what you want"),
+            None => "check the path (a device or block this design does not have, a setting another one overrides), restrict the dispersion to the designs it acts on with `only`, or mark it `intentionally_inert: true`".to_owned(),
+        })]
+    Inert {
+        /// The field path, as written.
+        path: String,
+        /// The design.
+        design: String,
+        /// The values tried, in words.
+        ends: String,
+        /// Why, when the schema knows ([`rlv_scenario::Scenario::inert_reason`]).
+        why: Option<String>,
+        /// What to disperse instead, when there is such a field.
+        instead: Option<String>,
+    },
+    /// A dispersion marked `intentionally_inert` whose values do change a design's run.
+    #[error("`{path}` is marked `intentionally_inert` but acts in design `{design}` ({evidence}): remove the mark, or restrict the dispersion with `only` to the designs it does not act on")]
+    MarkedInertButActs {
+        /// The field path, as written.
+        path: String,
+        /// The design.
+        design: String,
+        /// How its runs differ, in words ([`crate::Effect`]).
+        evidence: String,
+    },
     /// Two requirements of one name.
     #[error("`{name}` is used twice")]
     DuplicateRequirement {

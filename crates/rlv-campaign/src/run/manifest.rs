@@ -131,6 +131,13 @@ pub struct DispersionEntry {
     pub distribution: String,
     /// The designs it applies to (empty: all).
     pub only: Vec<String>,
+    /// Marked as acting on nothing in some design.
+    #[serde(default)]
+    pub intentionally_inert: bool,
+    /// What it does to each design it applies to, as checked before the runs (empty in a
+    /// manifest written before the check existed).
+    #[serde(default)]
+    pub effects: Vec<crate::effect::DispersionEffect>,
 }
 
 /// A requirement, as evaluated.
@@ -186,11 +193,14 @@ pub(crate) fn manifest(
             .campaign
             .dispersions
             .iter()
-            .map(|d| DispersionEntry {
+            .enumerate()
+            .map(|(k, d)| DispersionEntry {
                 name: d.name.clone(),
                 path: d.path.clone(),
                 distribution: d.distribution.to_string(),
                 only: d.only.clone(),
+                intentionally_inert: d.intentionally_inert,
+                effects: p.effects_of(k),
             })
             .collect(),
         requirements: p

@@ -1,7 +1,7 @@
 //! The checked construction of an [`RlvPlant`].
 
 use cascade_core::{Mat3, Vec3};
-use rlv_aero::allocation::Allocator;
+use rlv_aero::allocation::{AllocationModel, Allocator};
 use rlv_aero::atmosphere::Atmosphere;
 use rlv_aero::AeroData;
 
@@ -55,6 +55,7 @@ impl RlvPlantBuilder {
                 iterations: 1,
                 exact_achieved: true,
                 jacobian_every: 1,
+                model: AllocationModel::Full,
             },
             perturbations: Perturbations::NONE,
             actuators: crate::actuators::Actuators::NONE,

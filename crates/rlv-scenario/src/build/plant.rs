@@ -198,9 +198,10 @@ impl Scenario {
     }
 
     /// The allocation: the vehicle's deflection limit unless the scenario overrides it, one
-    /// Newton iteration, the effectiveness refreshed every `jacobian_every` samples.
+    /// Newton iteration, the effectiveness refreshed every `jacobian_every` samples, the scenario's
+    /// moment model.
     fn allocator(&self, vehicle: &Vehicle) -> Allocator {
-        let (limit, every) = self.actuation.allocation();
+        let (limit, every, model) = self.actuation.allocation();
         let limit = match limit {
             SurfaceLimit::Vehicle => vehicle.surface_limit,
             SurfaceLimit::Override(deg) => deg.get().to_radians(),
@@ -213,6 +214,7 @@ impl Scenario {
             // per sample.
             exact_achieved: self.actuation_mode() == Actuation::Surfaces,
             jacobian_every: every.get(),
+            model,
         }
     }
 

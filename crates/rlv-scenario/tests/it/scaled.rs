@@ -74,3 +74,30 @@ fn the_plant_model_choices_reach_the_plant() {
         [0.9, 1.0, 1.1]
     );
 }
+
+/// The allocator's moment model is a choice of either actuation mode: `Full` unless the
+/// scenario says otherwise, and written back as read.
+#[test]
+fn the_allocation_model_reaches_the_allocator_in_both_modes() {
+    use rlv_aero::allocation::AllocationModel;
+    let text = std::fs::read_to_string(scenarios().join("paper.ron")).unwrap();
+    let paper = Scenario::from_ron("paper.ron", &text).unwrap();
+    let built = paper.build("paper.ron", &scenarios()).unwrap();
+    assert_eq!(built.plant.allocator().model, AllocationModel::Full);
+    for to in ["Paper(", "Surfaces("] {
+        let changed = text.replace(
+            "actuation: Paper(surface_limit_deg",
+            &format!("actuation: {to}allocation_model: OddRollYaw, surface_limit_deg"),
+        );
+        assert_ne!(changed, text);
+        let s = Scenario::from_ron("paper.ron", &changed).unwrap();
+        let built = s.build("paper.ron", &scenarios()).unwrap();
+        assert_eq!(
+            built.plant.allocator().model,
+            AllocationModel::OddRollYaw,
+            "{to}"
+        );
+        let again: Scenario = serde_json::from_str(&serde_json::to_string(&s).unwrap()).unwrap();
+        assert_eq!(again, s, "{to}");
+    }
+}

@@ -42,6 +42,7 @@ fn the_surface_limit_is_the_vehicles_unless_overridden() {
     s.actuation = ActuationSpec::Paper {
         surface_limit_deg: SurfaceLimit::Override(SurfaceLimitDeg::new(12.5).unwrap()),
         jacobian_every: rlv_scenario::Count::ONE,
+        allocation_model: Default::default(),
     };
     let b = s.build("paper.ron", &scenarios()).unwrap();
     assert_eq!(b.plant.allocator().limits, [12.5f64.to_radians(); 3]);
