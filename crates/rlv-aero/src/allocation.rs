@@ -7,8 +7,8 @@
 //!
 //! The moment model the allocator fits is a choice ([`AllocationModel`]): the aerodynamic
 //! data's moments as the plant has them, or those with the roll and yaw increments reduced to
-//! their part odd in the deflections. For the Winged-Cone build-up the second drops the
-//! elevons' δ² and (αMaδ)² terms of C_l and C_n: through them the flap acts on roll and yaw
+//! their part odd in the deflections. For the Winged-Cone fits the second drops the elevons'
+//! δ² and (αMaδ)² terms of C_l and C_n (of their tables, approximately): through them the flap acts on roll and yaw
 //! whenever the aileron deflects, and with the aileron at its limit the allocator uses the flap
 //! to fit roll and yaw, which moves lift and so α (`docs/design-notes.md`).
 
@@ -126,9 +126,12 @@ pub enum AllocationModel {
     /// The pitch moment as in `Full`; the roll and yaw moments at zero deflection plus the part
     /// of their deflection increment that is odd in δ:
     /// L̄ₘ(δ) = L̄(0) + ½ (L̄(δ) − L̄(−δ)), and N̄ₘ likewise. For the Winged-Cone build-up
-    /// (C_l, C_n = E(δ_f + δ_a) − E(δ_f − δ_a) + R(δ_t)) this removes exactly the elevons' δ²
-    /// and (αMaδ)² terms, the ones through which the flap acts on roll and yaw. Costs two
-    /// moment and one slope evaluation more per Newton step.
+    /// (C_l, C_n = E(δ_f + δ_a) − E(δ_f − δ_a) + R(δ_t)) from the published polynomials this
+    /// removes exactly the elevons' δ² and (αMaδ)² terms, the ones through which the flap acts
+    /// on roll and yaw; from the tables (the polynomials interpolated on a grid) it removes the
+    /// even part of the interpolant, which approximates them. Costs one moment evaluation more
+    /// per allocation (at rest) and per Newton step, one slope evaluation more per refresh of
+    /// the effectiveness, and the evaluation of the achieved moment.
     OddRollYaw,
 }
 
@@ -141,7 +144,8 @@ pub struct Allocator {
     pub iterations: usize,
     /// Evaluate the moment actually achieved at the final deflections (`true`), or predict it
     /// from the last Newton step's linear model (`false`, one moment evaluation fewer; exact
-    /// within a table cell, first-order otherwise).
+    /// within a table cell, first-order otherwise). With [`AllocationModel::OddRollYaw`] the
+    /// achieved moment is always evaluated (the model's slopes are not the data's).
     pub exact_achieved: bool,
     /// Recompute the effectiveness every n-th allocation and reuse it in between (1: always).
     /// The effectiveness varies with the flight condition on the time scale of seconds, so a
@@ -324,13 +328,16 @@ impl Allocator {
                 )),
             };
             let next = self.constrained_step(b, command - modelled, delta);
-            // The data's moment predicted to first order from the model's slopes.
+            // The data's moment predicted to first order (used with `Full` only).
             predicted = at_start + b.matrix * (next - delta);
             delta = next;
             last = Some(b);
         }
         let deflections = Deflections::from_array(delta.into());
-        let achieved = if self.exact_achieved || self.iterations == 0 {
+        // The odd model's slopes are not the data's: its prediction would not be the data's
+        // moment, so the achieved moment is evaluated.
+        let exact = self.exact_achieved || self.model != AllocationModel::Full;
+        let achieved = if exact || self.iterations == 0 {
             moments_at(aero, geometry, at, &deflections, qbar)?
         } else {
             predicted

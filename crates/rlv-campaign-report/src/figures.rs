@@ -264,10 +264,16 @@ fn effect_on<'a>(disp: &'a DispersionEntry, design: &str) -> Option<&'a Effect> 
         .map(|e| &e.effect)
 }
 
-/// The evidence column of the sensitivity table.
-fn evidence(effect: Option<&Effect>) -> String {
-    match effect {
-        Some(Effect::Trajectory { from_s }) => format!("acts from t = {from_s} s"),
+/// The evidence column of the sensitivity table for `disp` on `design`.
+fn evidence(disp: &DispersionEntry, design: &str) -> String {
+    if !disp.only.is_empty() && !disp.only.iter().any(|d| d == design) {
+        return "not dispersed".to_owned();
+    }
+    match effect_on(disp, design) {
+        // To the microsecond: a sample's time k·h prints without its rounding error.
+        Some(Effect::Trajectory { from_s }) => {
+            format!("acts from t = {} s", (from_s * 1e6).round() / 1e6)
+        }
         Some(Effect::MetricsOnly) => "metrics only".to_owned(),
         Some(Effect::None) => "no effect (marked inert)".to_owned(),
         None => "not checked".to_owned(),
@@ -327,7 +333,7 @@ pub(crate) fn sensitivity(md: &mut String, figs: &mut Vec<(String, String)>, c: 
                 "| {} | {} | {} | {} |",
                 cell(design),
                 cell(&disp.name),
-                evidence(effect),
+                evidence(disp, design),
                 cells.join(" | ")
             );
         }

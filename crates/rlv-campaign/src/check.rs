@@ -63,7 +63,7 @@ pub struct DispersionCheck {
     pub distribution: String,
     /// The designs it applies to (empty: all).
     pub only: Vec<String>,
-    /// Marked as acting on nothing in some design.
+    /// Marked as acting on nothing in the designs it applies to.
     pub intentionally_inert: bool,
     /// What it does to each design it applies to ([`crate::effect`]), in the campaign's design
     /// order.

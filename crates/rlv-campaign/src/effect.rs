@@ -158,14 +158,23 @@ fn first_difference(a: &Digests, b: &Digests) -> Option<f64> {
 
 /// What changing the field from the value of `builds[0]` to those of the others does, judged
 /// by the runs' bits ([module docs](self)). `builds` are one design at each end of a
-/// distribution; fewer than two give [`Effect::None`].
+/// distribution (at least two different values, as every distribution has); fewer than two
+/// give [`Effect::None`].
 pub fn effect(builds: &[Built]) -> Effect {
     let Some((first, rest)) = builds.split_first() else {
         return Effect::None;
     };
-    let samples = first.timing.samples();
-    let look = ((FIRST_LOOK_S / first.timing.sample_time).round() as u64).clamp(1, samples.max(1));
-    for limit in [look, u64::MAX] {
+    // The first look only where it is shorter than every build's run (a dispersed duration
+    // has builds of different lengths): a run cut by the look ends as not completed, and two
+    // cut runs could agree where the whole ones differ.
+    let look = (FIRST_LOOK_S / first.timing.sample_time).round().max(1.0) as u64;
+    let short = builds.iter().all(|b| look < b.timing.samples());
+    let limits: &[u64] = if short {
+        &[look, u64::MAX]
+    } else {
+        &[u64::MAX]
+    };
+    for &limit in limits {
         let run = |b: &Built| {
             let mut d = Digests::new(limit);
             // The watch sees every sample (the recorder only every `log_every`-th).
@@ -173,15 +182,18 @@ pub fn effect(builds: &[Built]) -> Effect {
             (d, report.summary)
         };
         let (a, sa) = run(first);
+        // Every run ended before the look (it stopped on its own): the look is the whole run.
+        let mut ended = (a.digests.len() as u64) < limit;
         let mut metrics_differ = false;
         for b in rest {
             let (d, sb) = run(b);
             if let Some(t) = first_difference(&a, &d) {
                 return Effect::Trajectory { from_s: t };
             }
+            ended &= (d.digests.len() as u64) < limit;
             metrics_differ |= !same_metrics(&sa, &sb);
         }
-        if limit == u64::MAX || a.digests.len() as u64 >= samples {
+        if limit == u64::MAX || ended {
             return if metrics_differ {
                 Effect::MetricsOnly
             } else {
@@ -252,11 +264,7 @@ pub(crate) fn at_extremes(
             let problem = SpecProblem::Inert {
                 path: d.path.clone(),
                 design: design.name.clone(),
-                ends: extremes
-                    .iter()
-                    .map(|v| cascade_core::fmt::Num(*v).to_string())
-                    .collect::<Vec<_>>()
-                    .join(" and "),
+                ends: in_words(&extremes),
                 why: reason.as_ref().map(|r| r.why.clone()),
                 instead: reason.and_then(|r| r.instead),
             };
@@ -271,5 +279,17 @@ pub(crate) fn at_extremes(
             Err(invalid("intentionally_inert", problem))
         }
         _ => Ok(effect),
+    }
+}
+
+/// "0.8, 1 and 1.2".
+fn in_words(values: &[f64]) -> String {
+    let words: Vec<String> = values
+        .iter()
+        .map(|v| cascade_core::fmt::Num(*v).to_string())
+        .collect();
+    match words.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => words.join(""),
     }
 }

@@ -137,8 +137,8 @@ enum DistributionError {
     /// A log-uniform whose lower end is not above 0.
     #[error("`low` is {low}: a log-uniform needs 0 < low < high")]
     LogOfNonPositive { low: f64 },
-    /// `Choice([])`.
-    #[error("`Choice` needs at least one value")]
+    /// `Choice([])`, or a choice of one value (possibly repeated).
+    #[error("`Choice` needs at least two different values; for a fixed value, set the field in the scenario instead")]
     EmptyChoice,
 }
 
@@ -211,11 +211,11 @@ impl TryFrom<DistributionRepr> for Distribution {
                 Distribution::LogUniform { low, high }
             }
             DistributionRepr::Choice(values) => {
-                if values.is_empty() {
-                    return Err(DistributionError::EmptyChoice);
-                }
                 for v in &values {
                     finite("value", *v)?;
+                }
+                if values.iter().all(|v| v.to_bits() == values[0].to_bits()) {
+                    return Err(DistributionError::EmptyChoice);
                 }
                 Distribution::Choice(values)
             }

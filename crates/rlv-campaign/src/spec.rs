@@ -108,9 +108,10 @@ pub struct Dispersion {
         deserialize_with = "designs_named"
     )]
     pub only: Vec<String>,
-    /// The dispersion is meant to act on nothing in some design (a column of values kept for
-    /// comparison, say): without this mark a dispersion whose values all give the same run of a
-    /// design is refused ([`crate::effect`]); with it, one that acts is refused.
+    /// The dispersion is meant to act on nothing in the designs it applies to (a column of
+    /// values kept for comparison, say): without this mark a dispersion whose values all give
+    /// the same run of a design is refused ([`crate::effect`]); with it, one that acts in any of
+    /// its designs is refused.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub intentionally_inert: bool,
 }

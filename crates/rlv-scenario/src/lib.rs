@@ -53,11 +53,12 @@ pub use problem::{
     SubstepCount, WrappedAngle,
 };
 pub use schema::{
-    ActuationSpec, ActuatorDynamicsSpec, AeroSource, AltitudeChannelSpec, AtmosphereSpec,
-    AttitudeSensorSpec, BoundsSpec, CommandSpec, ControllerSpec, DevicesSpec, DisturbanceSpec,
-    FilterSchemeSpec, FilterSpec, FlightPathChannelSpec, FtsmdoLoopSpec, Initial, MetricsSpec,
-    ModalStatesSpec, NavigationSensorSpec, ObserverSpec, RateSensorSpec, Scenario, SoundSpec,
-    SpeedChannelSpec, SurfaceActuatorSpec, SurfaceLimit, VehicleSource,
+    is_portable_name, portable_name, ActuationSpec, ActuatorDynamicsSpec, AeroSource,
+    AltitudeChannelSpec, AtmosphereSpec, AttitudeSensorSpec, BoundsSpec, CommandSpec,
+    ControllerSpec, DevicesSpec, DisturbanceSpec, FilterSchemeSpec, FilterSpec,
+    FlightPathChannelSpec, FtsmdoLoopSpec, Initial, MetricsSpec, ModalStatesSpec,
+    NavigationSensorSpec, ObserverSpec, RateSensorSpec, Scenario, SoundSpec, SpeedChannelSpec,
+    SurfaceActuatorSpec, SurfaceLimit, VehicleSource, MAX_NAME_LEN,
 };
 pub use simulation::{OwnedSimulation, ScenarioSimulation};
 pub use values::{

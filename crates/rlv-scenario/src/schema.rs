@@ -31,7 +31,10 @@ pub use devices::{
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
-    /// Short name, used for output folders and in the summary.
+    /// Short name, used for output folders and file names and in the summary: 1 to
+    /// [`MAX_NAME_LEN`] characters of the portable file-name alphabet (letters, digits, `_`,
+    /// `-`, `.`), not starting with `.` or `-` ([`portable_name`]).
+    #[serde(deserialize_with = "portable_name")]
     pub name: String,
     /// One sentence on what the scenario shows.
     pub description: String,
@@ -100,6 +103,36 @@ pub struct Scenario {
     /// change the run.
     #[serde(default)]
     pub sensitivity: result_compare::Sensitivity,
+}
+
+/// The longest scenario name: it goes into file names with a suffix of its own
+/// (`NAME-run000042.parquet`), well within the 255 bytes of common file systems.
+pub const MAX_NAME_LEN: usize = 64;
+
+/// Whether `name` can be a scenario's name: 1 to [`MAX_NAME_LEN`] characters of the portable
+/// file-name alphabet (POSIX: `A–Z`, `a–z`, `0–9`, `_`, `-`, `.`), not starting with `.` (a
+/// hidden file, `..`) or `-` (an option). Such a name is a file name on every common system
+/// and cannot name a folder above or beside the results.
+pub fn is_portable_name(name: &str) -> bool {
+    (1..=MAX_NAME_LEN).contains(&name.len())
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        && !name.starts_with(['.', '-'])
+}
+
+/// Reads a scenario's name, refusing one that [`is_portable_name`] refuses with the rule (the
+/// parse error carries the line and column).
+pub fn portable_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<String, D::Error> {
+    let name = String::deserialize(d)?;
+    if is_portable_name(&name) {
+        Ok(name)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "the scenario name `{}` cannot be a file name: use 1 to {MAX_NAME_LEN} letters, digits, `_`, `-` or `.`, not starting with `.` or `-` (it names the result files)",
+            name.escape_debug()
+        )))
+    }
 }
 
 fn one() -> Count {

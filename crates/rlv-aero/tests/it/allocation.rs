@@ -161,7 +161,12 @@ fn the_odd_model_takes_the_flap_out_of_roll_and_yaw() {
         full.moments_at(&aero, &g, &at, &d, qbar).unwrap(),
         odd.moments_at(&aero, &g, &at, &d, qbar).unwrap(),
     );
-    assert!((a - b).norm() < 1e-9 * a.norm(), "{a} vs {b}");
+    for i in [0, 2] {
+        assert!(
+            (a[i] - b[i]).abs() < 1e-9 * a[i].abs(),
+            "row {i}: {a} vs {b}"
+        );
+    }
     // The slopes: no flap column in roll and yaw.
     let d = Deflections {
         flap: 5.0 * DEG,
@@ -217,4 +222,33 @@ fn with_roll_and_yaw_saturated_the_odd_model_meets_the_pitch_command() {
         "full model: {}",
         full.error
     );
+}
+
+/// On the tables (the polynomials interpolated on a grid) the odd model removes the even part
+/// of the interpolant: the flap's reach into roll and yaw, large in the data, nearly vanishes.
+#[test]
+fn on_the_tables_the_odd_model_nearly_takes_the_flap_out_of_roll_and_yaw() {
+    let (aero, g, fc, qbar) = reference();
+    let at = aero.point(&fc).unwrap();
+    let reach = |model: AllocationModel, i: usize| {
+        let at_flap = |flap: f64| {
+            let d = Deflections {
+                aileron: 8.0 * DEG,
+                flap,
+                tail: 3.0 * DEG,
+            };
+            model.moments_at(&aero, &g, &at, &d, qbar).unwrap()[i]
+        };
+        (at_flap(7.0 * DEG) - at_flap(-10.0 * DEG)).abs()
+    };
+    for i in [0, 2] {
+        let (full, odd) = (
+            reach(AllocationModel::Full, i),
+            reach(AllocationModel::OddRollYaw, i),
+        );
+        assert!(
+            full > 0.0 && odd < 0.05 * full,
+            "row {i}: full {full:e}, odd {odd:e}"
+        );
+    }
 }

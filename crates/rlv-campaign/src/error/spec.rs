@@ -69,7 +69,7 @@ pub enum SpecProblem {
     },
     /// A dispersion whose values all give the same run of a design: nothing reads the field in
     /// that design's configuration.
-    #[error("`{path}` has no effect in design `{design}`: its runs at {ends} are bit-identical (every state, measurement, input and metric){}; {}",
+    #[error("`{path}` has no effect in design `{design}`: its runs at {ends} (the ends of its distribution) are bit-identical (every state, measurement, input and metric){}; {}",
         .why.as_ref().map_or(String::new(), |w| format!(", because {w}")),
         match .instead {
             Some(i) => format!("disperse `{i}` instead, or mark the dispersion `intentionally_inert: true` if a column of values that act on nothing is what you want"),

@@ -131,7 +131,7 @@ pub struct DispersionEntry {
     pub distribution: String,
     /// The designs it applies to (empty: all).
     pub only: Vec<String>,
-    /// Marked as acting on nothing in some design.
+    /// Marked as acting on nothing in the designs it applies to.
     #[serde(default)]
     pub intentionally_inert: bool,
     /// What it does to each design it applies to, as checked before the runs (empty in a

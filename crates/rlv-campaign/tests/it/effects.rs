@@ -161,3 +161,25 @@ fn two_spellings_of_one_field_are_one_dispersion() {
         assert!(effects(&p)[0].acts());
     }
 }
+
+/// A metric's setting leaves the trajectory alone and moves the summary: it acts, on the
+/// metrics only (found by running to the end, past the first look).
+#[test]
+fn a_metric_setting_acts_on_the_metrics_only() {
+    let band = "(name: \"band\", path: \"metrics.settle_band_deg\", distribution: Uniform(low: 0.05, high: 0.2))";
+    let p = load("band", &["paper.ron"], band).unwrap();
+    assert_eq!(effects(&p), [Effect::MetricsOnly]);
+}
+
+/// A dispersed duration whose short end is within the first look: the runs of different
+/// lengths act (they differ where the shorter one ends), not two cut runs that agree.
+#[test]
+fn a_dispersed_short_duration_acts() {
+    let duration =
+        "(name: \"duration\", path: \"duration_s\", distribution: Uniform(low: 0.5, high: 2.0))";
+    let p = load("duration", &["paper.ron"], duration).unwrap();
+    match effects(&p)[..] {
+        [Effect::Trajectory { from_s }] => assert!((from_s - 0.5).abs() < 2e-3, "{from_s}"),
+        ref other => panic!("{other:?}"),
+    }
+}

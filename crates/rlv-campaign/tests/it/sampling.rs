@@ -178,7 +178,8 @@ fn bad_distributions_are_refused_with_the_fix() {
             "`std` is 0: it must be above 0",
         ),
         ("LogUniform(low: 0.0, high: 1.0)", "0 < low < high"),
-        ("Choice([])", "at least one value"),
+        ("Choice([])", "at least two different values"),
+        ("Choice([2.0, 2.0])", "at least two different values"),
         (
             "TruncatedNormal(mean: 0.0, std: 1.0, low: 40.0, high: 41.0)",
             "holds no probability",

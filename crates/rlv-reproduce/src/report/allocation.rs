@@ -17,6 +17,8 @@ pub(super) struct AllocationValues {
     allocation_claims: String,
     allocation_dependent: String,
     allocation_alpha_residual: String,
+    allocation_saturation: String,
+    allocation_surfaces: String,
 }
 
 /// The model's name as a scenario spells it.
@@ -40,6 +42,16 @@ fn summary_of<'a>(
     } else {
         &row.summary
     })
+}
+
+/// A channel's symbol (α, β, μ) from its name in the summary.
+fn symbol(name: &str) -> &str {
+    match name {
+        "alpha" => "α",
+        "beta" => "β",
+        "mu" => "μ",
+        other => other,
+    }
 }
 
 /// One table row: a scenario under one model.
@@ -139,16 +151,67 @@ pub(super) fn allocation_values(
                 .and_then(|c| c.residual_amplitude_deg.value())
         };
         match (a(AllocationModel::Full), a(AllocationModel::OddRollYaw)) {
-            (Some(f), Some(o)) if o > 0.0 => format!("a factor {:.0}", f / o),
-            _ => "a factor that cannot be computed (a residual is missing)".into(),
+            (Some(f), Some(o)) if o > 0.0 && f >= o => {
+                format!("lower with `OddRollYaw` by a factor {:.0}", f / o)
+            }
+            (Some(f), Some(o)) if f > 0.0 => {
+                format!("higher with `OddRollYaw` by a factor {:.0}", o / f)
+            }
+            _ => "a ratio that cannot be computed (a residual is missing or zero)".into(),
         }
     };
+    let paper = summary_of(runs, study, Case::Paper, AllocationModel::Full)?;
+    let share = |k: usize| {
+        paper.saturation.fraction[k]
+            .value()
+            .map_or("—".to_owned(), |f| format!("{:.0} %", 100.0 * f))
+    };
+    let saturation = format!(
+        "in `paper.ron` the aileron is at its limit in {} of the samples and the rudder in {}",
+        share(0),
+        share(2)
+    );
+    let mut held = false;
+    let surfaces: Vec<String> = MODELS
+        .iter()
+        .map(|&model| -> Result<String, ReproduceError> {
+            let m = summary_of(runs, study, Case::PaperSurfaces, model)?;
+            let worst = m
+                .channels
+                .iter()
+                .filter_map(|c| c.rms_error_deg.value().map(|e| (e, symbol(&c.name))))
+                .fold(None, |w: Option<(f64, &str)>, x| match w {
+                    Some(w) if w.0 >= x.0 => Some(w),
+                    _ => Some(x),
+                });
+            let settled = m.channels.iter().all(|c| c.settle_time_s.value().is_some());
+            held |= m.completed && settled;
+            Ok(match (m.completed, settled, worst) {
+                (false, ..) => format!(
+                    "with {} the run stops at {:.3} s",
+                    label(model),
+                    m.simulated_time_s
+                ),
+                (true, true, _) => format!("with {} it holds the case", label(model)),
+                (true, false, Some((e, name))) => format!(
+                    "with {} it completes without tracking (RMS error {e:.1}° on {name})",
+                    label(model)
+                ),
+                (true, false, None) => format!("with {} it completes unsettled", label(model)),
+            })
+        })
+        .collect::<Result<_, _>>()?;
     Ok(AllocationValues {
         allocation_rows: rows.join("\n"),
         allocation_claims: claim_rows.join("\n"),
         allocation_dependent: dependent,
+        allocation_saturation: saturation,
+        allocation_surfaces: format!(
+            "{}: neither model makes the design hold it",
+            and_list(&surfaces)
+        ),
         allocation_alpha_residual: format!(
-            "{} with {} and {} with {}, {ratio}",
+            "{} with {} and {} with {} ({ratio})",
             alpha(AllocationModel::Full)?,
             label(AllocationModel::Full),
             alpha(AllocationModel::OddRollYaw)?,

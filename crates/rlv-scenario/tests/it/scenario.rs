@@ -268,3 +268,46 @@ fn the_realistic_scenarios_share_their_devices() {
     }
     assert!(n >= 5, "{n} realistic scenarios");
 }
+
+/// A scenario's name names its result files: one that could leave the results folder, hide a
+/// file or not fit a file name is refused where it is read, with its line and the rule.
+#[test]
+fn a_name_that_cannot_be_a_file_name_is_refused_at_its_line() {
+    let text = std::fs::read_to_string(scenarios().join("paper.ron")).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.trim_start().starts_with("name: \"paper\""))
+        .expect("paper.ron names itself")
+        + 1;
+    let long = "a".repeat(rlv_scenario::MAX_NAME_LEN + 1);
+    for bad in [
+        "../escape",
+        "a/b",
+        ".hidden",
+        "-option",
+        "",
+        "with space",
+        long.as_str(),
+    ] {
+        let changed = text.replacen("name: \"paper\"", &format!("name: \"{bad}\""), 1);
+        let err = Scenario::from_ron("paper.ron", &changed).unwrap_err();
+        let message = err.to_string();
+        assert!(
+            message.contains("cannot be a file name"),
+            "{bad}: {message}"
+        );
+        assert!(
+            message.contains(&format!(":{line}:")),
+            "{bad}: line {line} in {message}"
+        );
+        assert!(!rlv_scenario::is_portable_name(bad), "{bad}");
+    }
+    let longest = "b".repeat(rlv_scenario::MAX_NAME_LEN);
+    for good in ["paper", "paper-smc_2.v1", longest.as_str()] {
+        let changed = text.replacen("name: \"paper\"", &format!("name: \"{good}\""), 1);
+        assert_eq!(
+            Scenario::from_ron("paper.ron", &changed).unwrap().name,
+            good
+        );
+    }
+}
