@@ -78,7 +78,8 @@ const OUTSIDE_EXAMPLE: &str = "examples/outside-plant/Cargo.toml";
 
 /// Packages every published crate (`cargo package` verifies each by building it from its
 /// tarball), then runs the outside example with its crates.io dependencies patched to the
-/// unpacked packages in `<target-dir>/package/`, so it sees only what a download would contain.
+/// unpacked packages in `<target-dir>/packaging/package/`, so it sees only what a download
+/// would contain.
 pub(crate) fn package(update_lock: bool) -> Result<()> {
     // A working tree with uncommitted changes is packaged as it is: CI checks the contents.
     let mut args = vec!["package", "--workspace", "--locked", "--allow-dirty"];
@@ -88,9 +89,26 @@ pub(crate) fn package(update_lock: bool) -> Result<()> {
     remove_stale_unpacks()?;
     // The packages are verified and the outside example built in the dev profile of a
     // published manifest (no workspace profile applies): without debug information, which
-    // only costs compile time here.
-    run_cargo("packaging", &args, &[NO_DEBUG_INFO])?;
-    let target = target_dir()?;
+    // only costs compile time here. They build in a target directory of their own, emptied
+    // first: without one named, Cargo builds each unpacked package in
+    // `package/NAME-VERSION/target`, all its dependencies again for every package; with one,
+    // the verifications share one build of each dependency (for each set of features a
+    // package asks for, so each package is still built as a download would be). Emptied,
+    // because Cargo takes a registry crate's build as current whatever its source: a build of
+    // an earlier packaging of the same version would stand in for this one.
+    let target = target_dir()?.join("packaging");
+    if target.exists() {
+        std::fs::remove_dir_all(&target)
+            .with_context(|| format!("emptying {}", target.display()))?;
+    }
+    let target_text = target
+        .to_str()
+        .context("the target directory is not valid UTF-8")?;
+    run_cargo(
+        "packaging",
+        &args,
+        &[NO_DEBUG_INFO, ("CARGO_TARGET_DIR", target_text)],
+    )?;
     let unpacked = target.join("package");
     let mut owned = Vec::new();
     for c in OUTSIDE_DEPENDENCIES {
@@ -108,13 +126,10 @@ pub(crate) fn package(update_lock: bool) -> Result<()> {
     for p in &owned {
         args.extend(["--config", p.as_str()]);
     }
-    let target = target
-        .to_str()
-        .context("the target directory is not valid UTF-8")?;
     run_cargo(
         "outside example",
         &args,
-        &[("CARGO_TARGET_DIR", target), NO_DEBUG_INFO],
+        &[("CARGO_TARGET_DIR", target_text), NO_DEBUG_INFO],
     )
 }
 
