@@ -59,6 +59,11 @@ const MISTAKES: &[(&str, &str, &str)] = &[
         "dispersions: [],",
     ),
     ("empty only", r#"only: ["realistic-proposed"]"#, "only: []"),
+    (
+        "inert field",
+        r#"path: "disturbances.mode_frequency_scale[0]""#,
+        r#"path: "disturbances.aero_scale[4]""#,
+    ),
 ];
 
 #[test]
@@ -111,7 +116,17 @@ fn bad_campaigns_name_the_field_and_the_fix() {
             "`only: []` selects no design",
             "leave `only` out",
         ],
+        &[
+            "dispersions[3].path",
+            "has no effect in design",
+            "disperse `disturbances.moment_effectiveness[1]` instead",
+        ],
     ];
+    assert_eq!(
+        MISTAKES.len(),
+        expected.len(),
+        "one list of fragments per mistake"
+    );
     for ((what, from, to), fragments) in MISTAKES.iter().zip(expected) {
         assert!(
             CAMPAIGN.contains(from),
