@@ -5,7 +5,7 @@ use rlv_aero::allocation::AllocationModel;
 use rlv_sim::summary::Summary;
 use serde::Serialize;
 
-use super::format::{and_list, joined, verdict_text};
+use super::format::{and_list, completion, joined, verdict_text};
 use crate::allocation::{AllocationStudy, CASES};
 use crate::cases::{Case, Runs};
 use crate::claims::{self, Claim};
@@ -60,11 +60,7 @@ fn row(name: &str, model: AllocationModel, m: &Summary) -> String {
     format!(
         "| `{name}` | {} | {} | {} | {} | {} | {} | {} |",
         label(model),
-        if m.completed {
-            "yes".to_owned()
-        } else {
-            format!("stopped at {:.3} s", m.simulated_time_s)
-        },
+        completion(m),
         joined(&m.channels, |c| format!("{:.4}", c.rms_error_deg)),
         joined(&m.channels, |c| format!("{:.1e}", c.residual_amplitude_deg)),
         flap.map_or("—".into(), |d| {

@@ -102,6 +102,15 @@ pub(super) fn joined<T>(items: &[T], f: impl Fn(&T) -> String) -> String {
     items.iter().map(f).collect::<Vec<_>>().join(" / ")
 }
 
+/// Whether a run completed, for a table cell: "yes", or when it stopped.
+pub(super) fn completion(m: &rlv_sim::summary::Summary) -> String {
+    if m.completed {
+        "yes".to_owned()
+    } else {
+        format!("stopped at {:.3} s", m.simulated_time_s)
+    }
+}
+
 /// A fraction in percent with `decimals` decimals, or "—".
 pub(super) fn pct(m: &Metric, decimals: usize) -> String {
     match m.value() {

@@ -3,7 +3,7 @@
 use rlv_sim::summary::Summary;
 use serde::Serialize;
 
-use super::format::{by_value, joined, sci, secs};
+use super::format::{by_value, completion, joined, sci, secs};
 use crate::cases::{Case, Runs};
 
 #[derive(Debug, Default, Serialize)]
@@ -40,11 +40,7 @@ fn metrics_row(name: &str, m: &Summary) -> String {
     };
     format!(
         "| `{name}` | {} | {} | {} | {} | {:.3} | {:.4} | {} | {} | {} | {:.0} % |",
-        if m.completed {
-            "yes".to_owned()
-        } else {
-            format!("stopped at {:.3} s", m.simulated_time_s)
-        },
+        completion(m),
         joined(&m.channels, |c| format!("{:.2}", c.settle_time_s)),
         joined(&m.channels, |c| format!("{:.4}", c.rms_error_deg)),
         joined(&m.channels, |c| match c.residual_amplitude_deg.value() {
