@@ -46,13 +46,17 @@ pub(crate) fn run_campaign(
                 runs,
                 jobs,
                 shard: None,
+                started: Some(std::time::Instant::now()),
             },
             &mut |m| {
                 if told {
                     mailbox.post(m);
                 }
             },
-            &|| interrupt.load(Ordering::Relaxed),
+            &|| match interrupt.load(Ordering::Relaxed) {
+                true => campaign::Halt::Soon,
+                false => campaign::Halt::No,
+            },
         )
     })?;
     let outcome = outcome.map_err(|e| input_error(py, &e))?;

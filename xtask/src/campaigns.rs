@@ -9,7 +9,8 @@
 //! of the last run again without running (after a change to the report alone).
 //!
 //! With `--check` (part of `cargo xtask ci`) nothing is written: the committed rows are run
-//! again from the campaign files through [`rlv_campaign::rerun`], which refuses a campaign
+//! again from the campaign files through [`rlv_campaign::rerun`] (in a scratch folder whose
+//! manifest records the committed rows as its runs table), which refuses a campaign
 //! or scenario file that no longer hashes as it did when the report was made, and each must
 //! agree with its row by the rules the reproduction's checks use for the design's
 //! `sensitivity` (the same bits on the machine that made them; within the rules elsewhere).
@@ -159,6 +160,14 @@ fn check_one(root: &Path, target: &Path, name: &str) -> Result<()> {
             )
         })?;
     }
+    // The committed rows are the first runs of the table the manifest records: the scratch
+    // manifest records them instead, so that the rerun verifies the table it compares with.
+    let path = scratch.join("manifest.json");
+    let mut m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path)?)?;
+    let rows = rlv_campaign::run::own_file(&scratch, "runs.csv")?;
+    m["files"] = serde_json::to_value([rows])?;
+    m["added"] = serde_json::json!([]);
+    std::fs::write(&path, serde_json::to_string_pretty(&m)?)?;
     let file = root.join(campaign_file(name));
     let stale =
         || format!("docs/campaigns/{name} is stale: regenerate it with `cargo xtask campaigns`");

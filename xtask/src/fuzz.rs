@@ -1,15 +1,20 @@
-//! `cargo xtask fuzz`: mutation testing of the three file parsers, in-process, on stable Rust.
+//! `cargo xtask fuzz`: mutation testing of the four file parsers, in-process, on stable Rust.
 //!
 //! Each input is a seed file (the scenarios in `scenarios/`, the vehicle in
-//! `crates/rlv-dynamics/data/`, and a small database cut from `crates/rlv-aero/data/`'s, whose
-//! 1.7 MB would make each parse cost milliseconds) changed by a few structure-aware edits:
-//! tokens deleted, duplicated, swapped or truncated after; numbers replaced by special values
-//! (NaN, infinities, −0, 1e308, 5e-324, 2⁵³, integers beyond 64 bits, `1e99999`, …);
-//! punctuation inserted; names replaced by long ones; values nested deeply; bytes that are not
-//! UTF-8; tokens spliced from another seed. Each input goes through the same parse and checks a
-//! user's file does ([`Target::check`]) under `catch_unwind`, and must either be accepted or be
-//! refused with a message that carries a location (`file:line:column`, or the file and a
-//! field) and is of bounded length.
+//! `crates/rlv-dynamics/data/`, a small database cut from `crates/rlv-aero/data/`'s, whose
+//! 1.7 MB would make each parse cost milliseconds, and the campaigns in `scenarios/campaigns/`)
+//! changed by a few structure-aware edits: tokens deleted, duplicated, swapped or truncated
+//! after; numbers replaced by special values (NaN, infinities, −0, 1e308, 5e-324, 2⁵³, integers
+//! beyond 64 bits, `1e99999`, …); punctuation inserted; names replaced by long ones; values
+//! nested deeply; bytes that are not UTF-8; tokens spliced from another seed. Each input goes
+//! through the same parse and checks a user's file does ([`Target::check`]) under
+//! `catch_unwind`, and must either be accepted or be refused with a message that carries a
+//! location (`file:line:column`, or the file and a field) and is of bounded length.
+//!
+//! A campaign input is parsed as a file beside the campaign seeds, so the scenario files it
+//! names are the real ones (an edited path is refused as a file that cannot be read, under its
+//! field `scenarios[i]`), and checked against those designs as `rlv-sim check` does, short of
+//! building and running them at the ends of each dispersion ([`check_campaign`]).
 //!
 //! Deterministic: input `i` of seed `s` is the same bytes on every machine (SplitMix64, seeded
 //! from `s` and `i`). A failing input is written to the failures directory; once fixed, it goes
@@ -24,11 +29,13 @@ use anyhow::{bail, Context, Result};
 use cascade_core::fmt::chain;
 use rlv_aero::database::{AeroDatabaseFile, AxisFile, TableFile};
 use rlv_aero::ron_text;
+use rlv_campaign::{CampaignError, Prepared};
 use rlv_dynamics::Vehicle;
 use rlv_scenario::{AeroSource, VehicleSource};
 use rlv_sim::Scenario;
 
-/// The name every input is parsed under (it starts every located message).
+/// The name every input is parsed under (it starts every located message); a campaign input
+/// is parsed as this file in the campaign seeds' folder ([`Target::file`]).
 const FILE: &str = "fuzz.ron";
 
 /// The longest message a rejection may print, in characters (input is echoed cut short).
@@ -41,6 +48,13 @@ use mutate::{mutate, Rng};
 /// The inputs of one CI run.
 pub const CI_INPUTS: u64 = 100_000;
 
+/// The folder of the campaign seeds, relative to the workspace root: a campaign input's
+/// scenario files are looked up from there.
+const CAMPAIGNS: &str = "scenarios/campaigns";
+
+/// The number of targets.
+const TARGETS: usize = Target::ALL.len();
+
 /// A parser under test.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
@@ -50,11 +64,19 @@ pub enum Target {
     Vehicle,
     /// `TableSet::from_ron` (parse and table checks).
     Aero,
+    /// `Prepared::check`: the campaign parsed and checked against its designs, without the
+    /// runs at the ends of each dispersion.
+    Campaign,
 }
 
 impl Target {
     /// Every target, in the order inputs cycle through them.
-    pub const ALL: [Target; 3] = [Target::Scenario, Target::Vehicle, Target::Aero];
+    pub const ALL: [Target; 4] = [
+        Target::Scenario,
+        Target::Vehicle,
+        Target::Aero,
+        Target::Campaign,
+    ];
 
     /// The folder name of the target's corpus.
     pub fn name(self) -> &'static str {
@@ -62,13 +84,25 @@ impl Target {
             Target::Scenario => "scenario",
             Target::Vehicle => "vehicle",
             Target::Aero => "aero",
+            Target::Campaign => "campaign",
         }
     }
 
-    /// Parses and checks `bytes` as a file of this kind: `Ok` if accepted, the refusal (the
-    /// loader's own error) if refused.
-    pub fn check(self, bytes: &[u8]) -> Result<(), Refusal> {
-        let text = ron_text::utf8(bytes).map_err(|e| Refusal::Text(e.in_file(FILE)))?;
+    /// The name an input is parsed under: [`FILE`], in the folder `campaigns` for a campaign
+    /// (whose scenario files are found from there).
+    pub fn file(self, campaigns: &Path) -> String {
+        match self {
+            Target::Campaign => campaigns.join(FILE).display().to_string(),
+            _ => FILE.to_owned(),
+        }
+    }
+
+    /// Parses and checks `bytes` as a file of this kind (a campaign as the file `fuzz.ron` of
+    /// the folder `campaigns`): `Ok` if accepted, the refusal (the loader's own error) if
+    /// refused.
+    pub fn check(self, bytes: &[u8], campaigns: &Path) -> Result<(), Refusal> {
+        let file = self.file(campaigns);
+        let text = ron_text::utf8(bytes).map_err(|e| Refusal::Text(e.in_file(file.as_str())))?;
         match self {
             Target::Scenario => check_scenario(text),
             Target::Vehicle => Vehicle::from_ron(FILE, text)
@@ -77,6 +111,9 @@ impl Target {
             Target::Aero => rlv_aero::TableSet::from_ron(FILE, text)
                 .map(drop)
                 .map_err(|e| Refusal::Aero(Box::new(e))),
+            Target::Campaign => {
+                check_campaign(&file, text).map_err(|e| Refusal::Campaign(Box::new(e)))
+            }
         }
     }
 }
@@ -96,6 +133,17 @@ pub enum Refusal {
     /// The aerodynamic database loader refused it.
     #[error(transparent)]
     Aero(Box<rlv_aero::DatabaseError>),
+    /// The campaign check refused it.
+    #[error(transparent)]
+    Campaign(Box<rlv_campaign::CampaignError>),
+}
+
+/// A campaign is parsed and checked against its designs ([`Prepared::check`], its scenario
+/// files relative to `file`'s folder) as `rlv-sim check` does, without building and running
+/// each design at the ends of each dispersion (half a second per shipped campaign): each
+/// dispersion's field is only set to the ends of its distribution in each design.
+fn check_campaign(file: &str, text: &str) -> Result<(), CampaignError> {
+    Prepared::check(Path::new(file), text, false).map(drop)
 }
 
 /// A scenario is parsed, then built (the checks between fields, the vehicle, the blocks and
@@ -127,10 +175,10 @@ pub enum Verdict {
 }
 
 /// Runs one input through `target` and judges the outcome.
-pub fn judge(target: Target, bytes: &[u8]) -> Verdict {
-    match catch_unwind(AssertUnwindSafe(|| target.check(bytes))) {
+pub fn judge(target: Target, bytes: &[u8], campaigns: &Path) -> Verdict {
+    match catch_unwind(AssertUnwindSafe(|| target.check(bytes, campaigns))) {
         Ok(Ok(())) => Verdict::Accepted,
-        Ok(Err(refusal)) => match unlocated(&chain(&refusal), bytes) {
+        Ok(Err(refusal)) => match unlocated(&chain(&refusal), &target.file(campaigns), bytes) {
             None => Verdict::Rejected,
             Some(why) => Verdict::Failed(format!(
                 "{why}: {}",
@@ -148,22 +196,23 @@ pub fn judge(target: Target, bytes: &[u8]) -> Verdict {
     }
 }
 
-/// Why a refusal's message is not acceptable, if it is not: it must name the file, then a
-/// line and column inside the input or a field (or table), and be at most [`MAX_MESSAGE`]
-/// characters long.
-fn unlocated(message: &str, bytes: &[u8]) -> Option<&'static str> {
+/// Why a refusal's message is not acceptable, if it is not: it must name the `file`, then a
+/// line and column inside the input or a field (or table, or a campaign's dispersion by its
+/// name), and be at most [`MAX_MESSAGE`] characters long.
+fn unlocated(message: &str, file: &str, bytes: &[u8]) -> Option<&'static str> {
     if message.chars().count() > MAX_MESSAGE {
         return Some("message too long");
     }
-    let Some(rest) = message.strip_prefix(FILE) else {
+    let Some(rest) = message.strip_prefix(file) else {
         return Some("the message does not start with the file");
     };
     if let Some((line, _column)) = line_column_prefix(rest) {
         let lines = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
         return (line == 0 || line > lines).then_some("line outside the input");
     }
-    let named = rest.starts_with(": ")
-        && (rest.contains("field `") || rest.contains("table `") || rest.contains("fields `"));
+    let named = rest.starts_with(": dispersion `")
+        || rest.starts_with(": ")
+            && (rest.contains("field `") || rest.contains("table `") || rest.contains("fields `"));
     (!named).then_some("no line, column or field")
 }
 
@@ -175,23 +224,38 @@ fn line_column_prefix(rest: &str) -> Option<(usize, usize)> {
     parts.next()?.starts_with(' ').then_some((line, column))
 }
 
-/// The seeds of each target, in [`Target::ALL`] order.
-pub fn seeds(root: &Path) -> Result<[Vec<String>; 3]> {
+/// The seed files of every target, and where a campaign input's scenario files are.
+pub struct Seeds {
+    /// The texts of each target's seeds, in [`Target::ALL`] order.
+    pub files: [Vec<String>; TARGETS],
+    /// The folder of the campaign seeds.
+    pub campaigns: PathBuf,
+}
+
+/// The seeds of each target.
+pub fn seeds(root: &Path) -> Result<Seeds> {
     let mut scenarios = Vec::new();
     for dir in ["scenarios", "scenarios/gain-study"] {
-        for path in ron_files(&root.join(dir))? {
-            scenarios
-                .push(std::fs::read_to_string(&path).with_context(|| path.display().to_string())?);
-        }
+        scenarios.extend(read_all(&root.join(dir))?);
     }
-    let mut vehicles = Vec::new();
-    for path in ron_files(&root.join("crates/rlv-dynamics/data"))? {
-        vehicles.push(std::fs::read_to_string(&path).with_context(|| path.display().to_string())?);
+    let vehicles = read_all(&root.join("crates/rlv-dynamics/data"))?;
+    let campaigns = root.join(CAMPAIGNS);
+    let campaign_seeds = read_all(&campaigns)?;
+    if scenarios.is_empty() || vehicles.is_empty() || campaign_seeds.is_empty() {
+        bail!("no seed files under scenarios/, crates/rlv-dynamics/data/ or {CAMPAIGNS}/");
     }
-    if scenarios.is_empty() || vehicles.is_empty() {
-        bail!("no seed files under scenarios/ or crates/rlv-dynamics/data/");
-    }
-    Ok([scenarios, vehicles, vec![small_database()?]])
+    Ok(Seeds {
+        files: [scenarios, vehicles, vec![small_database()?], campaign_seeds],
+        campaigns,
+    })
+}
+
+/// The texts of the `.ron` files of a folder, in [`ron_files`] order.
+fn read_all(dir: &Path) -> Result<Vec<String>> {
+    ron_files(dir)?
+        .iter()
+        .map(|path| std::fs::read_to_string(path).with_context(|| path.display().to_string()))
+        .collect()
 }
 
 /// The `.ron` files of a folder, sorted (so the seeds do not depend on the file system).
@@ -260,9 +324,9 @@ fn cut_table(t: &TableFile) -> TableFile {
 #[derive(Debug, Default)]
 pub struct Tally {
     /// Inputs accepted, per target.
-    pub accepted: [u64; 3],
+    pub accepted: [u64; TARGETS],
     /// Inputs refused with a located message, per target.
-    pub rejected: [u64; 3],
+    pub rejected: [u64; TARGETS],
     /// Failing inputs (index, target, what went wrong).
     pub failed: Vec<(u64, Target, String)>,
 }
@@ -305,20 +369,21 @@ pub fn run(root: &Path, inputs: u64, seed: u64, failures: &Path) -> Result<()> {
 }
 
 /// Input `index` of `seed`: its target and bytes.
-fn input(seeds: &[Vec<String>; 3], seed: u64, index: u64) -> (Target, Vec<u8>) {
-    let t = (index % 3) as usize;
+fn input(seeds: &Seeds, seed: u64, index: u64) -> (Target, Vec<u8>) {
+    let t = (index % TARGETS as u64) as usize;
     let mut rng = Rng::new(seed, index);
-    let base = rng.pick(&seeds[t]).clone();
-    (Target::ALL[t], mutate(&mut rng, &base, &seeds[t]))
+    let files = &seeds.files[t];
+    let base = rng.pick(files).clone();
+    (Target::ALL[t], mutate(&mut rng, &base, files))
 }
 
 /// Judges the inputs `range` of `seed`.
-fn fuzz(seeds: &[Vec<String>; 3], seed: u64, range: std::ops::Range<u64>) -> Tally {
+fn fuzz(seeds: &Seeds, seed: u64, range: std::ops::Range<u64>) -> Tally {
     let mut tally = Tally::default();
     for index in range {
         let (target, bytes) = input(seeds, seed, index);
         let t = target as usize;
-        match judge(target, &bytes) {
+        match judge(target, &bytes, &seeds.campaigns) {
             Verdict::Accepted => tally.accepted[t] += 1,
             Verdict::Rejected => tally.rejected[t] += 1,
             Verdict::Failed(why) => tally.failed.push((index, target, why)),
@@ -345,10 +410,12 @@ mod tests {
     }
 
     /// Every file of the committed corpus, which holds inputs that once failed or probe a
-    /// message, passes: no panic, and a located message if refused.
+    /// message, passes: no panic, and a located message if refused. A campaign's scenario
+    /// files are looked up from the campaign seeds' folder, as a fuzzed campaign's are.
     #[test]
     fn the_regression_corpus_passes() {
         let corpus = root().join("tests/fuzz-corpus");
+        let campaigns = root().join(CAMPAIGNS);
         let mut seen = 0;
         for target in Target::ALL {
             let dir = corpus.join(target.name());
@@ -359,7 +426,7 @@ mod tests {
             files.sort();
             for path in files {
                 let bytes = std::fs::read(&path).unwrap();
-                let verdict = judge(target, &bytes);
+                let verdict = judge(target, &bytes, &campaigns);
                 assert!(
                     !matches!(verdict, Verdict::Failed(_)),
                     "{}: {verdict:?}",
@@ -376,16 +443,17 @@ mod tests {
     #[test]
     fn the_seeds_are_valid_files() {
         let seeds = seeds(&root()).unwrap();
-        for (target, files) in Target::ALL.iter().zip(&seeds) {
+        for (target, files) in Target::ALL.iter().zip(&seeds.files) {
             for text in files {
                 assert_eq!(
-                    judge(*target, text.as_bytes()),
+                    judge(*target, text.as_bytes(), &seeds.campaigns),
                     Verdict::Accepted,
                     "{target:?}"
                 );
             }
         }
-        assert!(seeds[2][0].len() < 40_000, "{}", seeds[2][0].len());
+        let small = &seeds.files[Target::Aero as usize][0];
+        assert!(small.len() < 40_000, "{}", small.len());
     }
 
     /// The same seed gives the same inputs; another seed other inputs.
@@ -411,6 +479,16 @@ mod tests {
             ("fuzz.ron: field `initial`: outside", b"", None),
             ("fuzz.ron: table `CL_alpha`: missing", b"", None),
             (
+                "fuzz.ron: dispersion `seed` on design `paper`: the value 0.5: whole",
+                b"",
+                None,
+            ),
+            (
+                "fuzz.ron: the dispersion `seed`",
+                b"",
+                Some("no line, column or field"),
+            ),
+            (
                 "fuzz.ron:9:1: expected a number",
                 b"one line",
                 Some("line outside the input"),
@@ -427,10 +505,10 @@ mod tests {
             ),
         ];
         for (message, bytes, expected) in cases {
-            assert_eq!(unlocated(message, bytes), *expected, "{message}");
+            assert_eq!(unlocated(message, FILE, bytes), *expected, "{message}");
         }
         let long = format!("fuzz.ron:1:1: {}", "x ".repeat(MAX_MESSAGE));
-        assert_eq!(unlocated(&long, b""), Some("message too long"));
+        assert_eq!(unlocated(&long, FILE, b""), Some("message too long"));
         let caught = quietly(|| {
             catch_unwind(|| -> () { panic!("boom") }).map_err(|p| p.downcast_ref::<&str>().copied())
         });
@@ -441,7 +519,7 @@ mod tests {
     #[test]
     fn a_short_run_finds_no_failure() {
         let seeds = seeds(&root()).unwrap();
-        let tally = quietly(|| fuzz(&seeds, 1, 0..600));
+        let tally = quietly(|| fuzz(&seeds, 1, 0..800));
         assert!(tally.failed.is_empty(), "{:?}", tally.failed);
         // The mutations are not all fatal: some inputs of each target are still accepted.
         assert!(

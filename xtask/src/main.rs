@@ -21,8 +21,8 @@
 //!   shared dependency with the same features (see `features.rs` and `workspace-hack/`).
 //! - `cargo xtask proptest [--cases N] [--seed S]`: the tests with fresh random property cases,
 //!   the seed printed (CI fixes the seed; see `ci::CI_PROPTEST_SEED`).
-//! - `cargo xtask fuzz [--inputs N] [--seed S] [--failures DIR]`: mutate scenario, vehicle and
-//!   aero files and check that every parse either accepts or refuses with a located message,
+//! - `cargo xtask fuzz [--inputs N] [--seed S] [--failures DIR]`: mutate scenario, vehicle,
+//!   aero and campaign files and check that every parse either accepts or refuses with a located message,
 //!   never panics (see `fuzz.rs`); failing inputs are written to DIR.
 //! - `cargo xtask package [--update-lock]`: package every published crate (each verified by a
 //!   build from its own tarball), then build and run `examples/outside-plant`, a crate outside
@@ -89,8 +89,8 @@ enum Task {
     Ci,
     /// Package the published crates, then build and run examples/outside-plant against them.
     Package(PackageMode),
-    /// Mutate scenario, vehicle and aero files and check that every parse accepts or refuses
-    /// with a located message, never panics.
+    /// Mutate scenario, vehicle, aero and campaign files and check that every parse accepts or
+    /// refuses with a located message, never panics.
     Fuzz(FuzzArgs),
     /// Build the published crates with the stated minimum Rust version (installed with rustup
     /// when it can be; skipped, with a message, when it cannot).

@@ -219,7 +219,16 @@ struct Campaign {
 /// Same folder, same bytes. Errors name the file and what is wrong: a missing or unreadable
 /// file, a manifest that is not a campaign's, a missing column, a malformed value, a row out
 /// of place, no runs.
+///
+/// The folder is held for the whole report ([`rlv_campaign::run::hold`]); its files are
+/// verified against the manifest before they are read ([`rlv_campaign::verify`]); the report's
+/// files are each written whole under their name and recorded in the manifest's `added`.
 pub fn write_report(dir: &Path) -> Result<ReportFiles, ReportError> {
+    let _held = rlv_campaign::run::hold(
+        dir,
+        rlv_files::LockMode::Exclusive,
+        "rlv-sim campaign report",
+    )?;
     let campaign = read_campaign(dir)?;
     let out = dir.join("report");
     std::fs::create_dir_all(&out).map_err(|source| ReportError::Write {
@@ -235,14 +244,28 @@ pub fn write_report(dir: &Path) -> Result<ReportFiles, ReportError> {
     }
     let md = out.join("report.md");
     write_file(&md, &markdown)?;
+    let rels: Vec<String> = written
+        .iter()
+        .chain([&md])
+        .filter_map(|p| p.strip_prefix(dir).ok())
+        .map(|p| p.to_string_lossy().replace('\\', "/"))
+        .collect();
+    rlv_campaign::add_files(dir, &rels)?;
     Ok(ReportFiles {
         markdown: md,
         figures: written,
     })
 }
 
+/// Writes `text` whole under `path` (a temporary file renamed into place, never through a
+/// link).
 fn write_file(path: &Path, text: &str) -> Result<(), ReportError> {
-    std::fs::write(path, text).map_err(|source| ReportError::Write {
+    let write = || -> std::io::Result<()> {
+        let mut f = rlv_files::AtomicFile::create(path)?;
+        std::io::Write::write_all(&mut f, text.as_bytes())?;
+        f.commit().map(drop)
+    };
+    write().map_err(|source| ReportError::Write {
         path: path.to_owned(),
         source,
     })
@@ -250,6 +273,7 @@ fn write_file(path: &Path, text: &str) -> Result<(), ReportError> {
 
 fn read_campaign(dir: &Path) -> Result<Campaign, ReportError> {
     let manifest = rlv_campaign::read_manifest(dir)?;
+    rlv_campaign::verify(dir, &manifest)?;
     if manifest.designs.is_empty() {
         return Err(ReportError::NoDesigns {
             path: dir.join("manifest.json"),

@@ -10,11 +10,11 @@
 //! few short runs per dispersion and design.
 
 use std::hash::{Hash, Hasher};
-use std::path::Path;
 
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use rlv_dynamics::{RlvInput, State};
 use rlv_scenario::{Built, FieldPath};
+use rlv_sim::budget::Budget;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{DispersionProblem, SpecProblem};
@@ -215,47 +215,65 @@ fn same_metrics(a: &rlv_sim::summary::Summary, b: &rlv_sim::summary::Summary) ->
             .all(|((ka, va), (kb, vb))| ka == kb && bits(va) == bits(vb))
 }
 
+/// Sets the field of dispersion `d` to each end of its distribution in `design`, building
+/// nothing: the refusal of a value the field cannot hold, as [`at_extremes`] words it.
+pub(crate) fn overrides_apply(
+    file: &str,
+    d: &Dispersion,
+    fp: &FieldPath,
+    design: &Design,
+) -> Result<(), CampaignError> {
+    for value in d.distribution.extremes() {
+        design
+            .scenario
+            .with_overrides(&[(fp.clone(), value)])
+            .map_err(|error| CampaignError::Dispersion {
+                file: file.to_owned(),
+                dispersion: d.name.clone(),
+                design: design.name.clone(),
+                value,
+                problem: DispersionProblem::Override {
+                    error: Box::new(error),
+                },
+            })?;
+    }
+    Ok(())
+}
+
 /// Builds `design` at every end of `d`'s distribution (the campaign's dispersion `k`, its
-/// path parsed as `fp`), runs them, and returns the [`Effect`]; a dispersion that acts on
-/// nothing and is not marked, or is marked and acts, is refused naming the field of `file`.
+/// path parsed as `fp`), holds those builds to the limits of one run
+/// ([`crate::spec::limits`]), runs them, and returns the [`Effect`] with, when the dispersion
+/// sets the size of the design's runs, the end that makes the run largest and that run's budget.
+/// A dispersion that acts on nothing and is not marked, or is marked and acts, is refused naming
+/// the field of `file`.
 pub(crate) fn at_extremes(
     file: &str,
     k: usize,
     d: &Dispersion,
     fp: &FieldPath,
     design: &Design,
-) -> Result<Effect, CampaignError> {
+) -> Result<(Effect, Option<(f64, Budget)>), CampaignError> {
     let invalid = |field: &str, problem: SpecProblem| CampaignError::Invalid {
         file: file.to_owned(),
         field: format!("dispersions[{k}].{field}"),
         problem: Box::new(problem),
     };
     let extremes = d.distribution.extremes();
-    let mut builds = Vec::with_capacity(extremes.len());
-    for &v in &extremes {
-        let s = design
-            .scenario
-            .with_overrides(&[(fp.clone(), v)])
-            .map_err(|error| CampaignError::Dispersion {
-                file: file.to_owned(),
-                dispersion: d.name.clone(),
-                design: design.name.clone(),
-                value: v,
-                problem: DispersionProblem::Override {
-                    error: Box::new(error),
-                },
-            })?;
-        let sfile = design.file.display().to_string();
-        builds.push(
-            s.build(&sfile, design.file.parent().unwrap_or(Path::new(".")))
-                .map_err(|e| CampaignError::Dispersion {
-                    file: file.to_owned(),
-                    dispersion: d.name.clone(),
-                    design: design.name.clone(),
-                    value: v,
-                    problem: DispersionProblem::Build { error: Box::new(e) },
-                })?,
-        );
+    let built: Vec<Result<Built, DispersionProblem>> = extremes
+        .iter()
+        .map(|&v| crate::spec::limits::build_with(design, &[(fp.clone(), v)]))
+        .collect();
+    // The limits before any run: a run at an end beyond them must not start.
+    let largest = crate::spec::limits::check_ends(file, k, d, design, &extremes, &built)?;
+    let mut builds = Vec::with_capacity(built.len());
+    for (b, &v) in built.into_iter().zip(&extremes) {
+        builds.push(b.map_err(|problem| CampaignError::Dispersion {
+            file: file.to_owned(),
+            dispersion: d.name.clone(),
+            design: design.name.clone(),
+            value: v,
+            problem,
+        })?);
     }
     let effect = effect(&builds);
     match (effect.acts(), d.intentionally_inert) {
@@ -278,7 +296,7 @@ pub(crate) fn at_extremes(
             };
             Err(invalid("intentionally_inert", problem))
         }
-        _ => Ok(effect),
+        _ => Ok((effect, largest)),
     }
 }
 

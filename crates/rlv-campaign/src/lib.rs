@@ -38,8 +38,8 @@ pub use check::CampaignCheck;
 pub use effect::Effect;
 pub use error::CampaignError;
 pub use run::{
-    read_manifest, rerun, run_campaign, Manifest, Options, Outcome, Progress, Rerun, ShardEntry,
-    Tally, CHUNK_RUNS, MAX_JOBS,
+    add_files, read_manifest, rerun, run_campaign, verify, Halt, Manifest, Options, Outcome,
+    OwnFile, Progress, Rerun, ShardEntry, Stop, Tally, CHUNK_RUNS, HALT_EVERY, MAX_JOBS,
 };
 pub use sample::{Distribution, Sampling};
 pub use shard::{merge, resume, Merged, Shard};

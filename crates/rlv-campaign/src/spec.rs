@@ -9,6 +9,8 @@ use crate::sample::{Distribution, Sampler, Sampling};
 use crate::table::{self, MetricPattern};
 use rlv_scenario::{FieldPath, OverrideError, Scenario, Seconds};
 
+pub mod limits;
+
 /// The most runs one campaign may plan.
 pub const MAX_RUNS: u32 = 10_000_000;
 
@@ -220,6 +222,8 @@ pub struct Design {
     pub effects: Vec<crate::Effect>,
     /// The coarse-series decimation: samples per series row.
     pub series_every: u64,
+    /// Its largest run over the dispersions' supports, and its own ([`Prepared::largest_run`]).
+    pub largest_run: limits::LargestRun,
 }
 
 /// A campaign checked against its designs: every path exists and accepts the values its
@@ -316,14 +320,22 @@ fn read_input(path: &Path) -> Result<(String, Vec<u8>), CampaignError> {
 impl Prepared {
     /// Reads the campaign file and its scenarios and checks everything that can be checked
     /// before a run: names, paths (each dispersion's field exists in each design it applies to
-    /// and accepts both ends of its distribution, built), each dispersion's effect on each
-    /// design (run at those ends: a dispersion that changes nothing is refused unless marked,
-    /// [`crate::effect`]), the requirements' metric patterns.
+    /// and accepts both ends of its distribution, built), the limits of one run at those ends
+    /// ([`limits`]), each dispersion's effect on each design (run at those ends: a dispersion
+    /// that changes nothing is refused unless marked, [`crate::effect`]), the requirements'
+    /// metric patterns.
     pub fn load(path: &Path) -> Result<Self, CampaignError> {
+        Self::check(path, &read_input(path)?.0, true)
+    }
+
+    /// [`Prepared::load`] of a campaign file at `path` holding `text` (not read; its scenario
+    /// files are). With `effects` false no dispersion is built or run at the ends of its
+    /// distribution ([`Design::effects`] stays empty; each is only set there): only the
+    /// designs' metric probes run.
+    pub fn check(path: &Path, text: &str, effects: bool) -> Result<Self, CampaignError> {
         let file = path.display().to_string();
-        let (text, bytes) = read_input(path)?;
-        let campaign = Campaign::from_ron(&file, &text)?;
-        let mut hashes = vec![(file.clone(), sha256_hex(&bytes))];
+        let campaign = Campaign::from_ron(&file, text)?;
+        let mut hashes = vec![(file.clone(), sha256_hex(text.as_bytes()))];
         let invalid = |field: String, problem: SpecProblem| CampaignError::Invalid {
             file: file.clone(),
             field,
@@ -372,7 +384,8 @@ impl Prepared {
                     index: i,
                     source: Box::new(source),
                 })?;
-            rlv_sim::budget::estimate(&built)
+            let budget = rlv_sim::budget::estimate(&built);
+            budget
                 .check(&sname, false)
                 .map_err(|source| CampaignError::Budget {
                     file: file.clone(),
@@ -390,13 +403,16 @@ impl Prepared {
                 dispersions: Vec::new(),
                 effects: Vec::new(),
                 series_every: every,
+                largest_run: limits::own_run(&budget),
             });
         }
         let mut paths = Vec::new();
+        let mut largest = vec![Vec::new(); designs.len()];
+        let mut resolved = vec![Vec::new(); designs.len()];
         for (k, d) in campaign.dispersions.iter().enumerate() {
             let field = |f: &str| format!("dispersions[{k}].{f}");
             if !valid_name(&d.name) {
-                let name = d.name.clone();
+                let name = rlv_aero::ron_text::shorten(&d.name);
                 return Err(invalid(
                     field("name"),
                     SpecProblem::BadDispersionName { name },
@@ -420,26 +436,27 @@ impl Prepared {
             for o in &d.only {
                 if !designs.iter().any(|x| &x.name == o) {
                     let problem = SpecProblem::UnknownDesign {
-                        name: o.clone(),
+                        name: rlv_aero::ron_text::shorten(o),
                         designs: designs.iter().map(|x| x.name.clone()).collect(),
                     };
                     return Err(invalid(field("only"), problem));
                 }
             }
-            for design in designs.iter_mut() {
+            let each = designs.iter_mut().zip(&mut largest).zip(&mut resolved);
+            for ((design, largest), resolved) in each {
                 if !d.only.is_empty() && !d.only.contains(&design.name) {
                     continue;
                 }
                 // Two dispersions of one field in one design: the later would overwrite the
                 // earlier, whose column would record values never applied. Two spellings of
                 // one field (with or without an enum's variant) are one field.
-                let resolved = design.scenario.resolve(&fp).ok();
-                if let Some(&j) = design.dispersions.iter().find(|&&j| {
-                    paths[j] == fp
-                        || resolved.is_some() && design.scenario.resolve(&paths[j]).ok() == resolved
-                }) {
+                let here = design.scenario.resolve(&fp).ok();
+                let mut earlier = design.dispersions.iter().zip(&*resolved);
+                if let Some((&j, _)) =
+                    earlier.find(|(&j, r)| paths[j] == fp || here.is_some() && **r == here)
+                {
                     let problem = SpecProblem::DispersedTwice {
-                        path: d.path.clone(),
+                        path: rlv_aero::ron_text::shorten(&d.path),
                         other: campaign.dispersions[j].name.clone(),
                         design: design.name.clone(),
                     };
@@ -461,10 +478,20 @@ impl Prepared {
                     }
                 }
                 design.dispersions.push(k);
-                let effect = crate::effect::at_extremes(&file, k, d, &fp, design)?;
-                design.effects.push(effect);
+                resolved.push(here);
+                if effects {
+                    let (effect, end) = crate::effect::at_extremes(&file, k, d, &fp, design)?;
+                    design.effects.push(effect);
+                    largest.extend(end.map(|(v, budget)| (k, v, budget)));
+                } else {
+                    crate::effect::overrides_apply(&file, d, &fp, design)?;
+                }
             }
             paths.push(fp);
+        }
+        for (design, largest) in designs.iter_mut().zip(&largest) {
+            let (ds, ps) = (&campaign.dispersions, &paths);
+            design.largest_run = limits::check_together(&file, ds, ps, design, largest)?;
         }
         // The metric columns: the union of the designs' flattened summaries, from a run of a
         // few samples each.

@@ -9,7 +9,14 @@
 //!   read, whatever the file's stated size.
 //! - [`AtomicFile`]: an output written to a temporary file in the same directory and renamed
 //!   onto its final name by [`AtomicFile::commit`]; dropped without a commit, the temporary
-//!   file is removed. A reader never sees a truncated file under the final name.
+//!   file is removed. A reader never sees a truncated file under the final name. The
+//!   temporary file is created exclusively under a random name, never through a link.
+//! - [`FolderLock`]: an exclusive (or shared) lock on a folder, held for the whole of a command
+//!   that writes into it; refused with the holder's process id while another holds it.
+
+mod lock;
+
+pub use lock::{FolderLock, LockError, LockMode, LOCK_FILE};
 
 use std::fs::{File, Metadata};
 use std::io::{self, Read, Write};
@@ -215,18 +222,18 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Creates the temporary file for `target` (replacing a stale temporary file of the same
-    /// name).
+    /// Creates the temporary file for `target`: a new hidden file in the target's directory,
+    /// named after the target, the process and a random suffix
+    /// (`.NAME.PID.RANDOM.tmp`), created exclusively (`O_CREAT | O_EXCL`, and `O_NOFOLLOW`
+    /// on Unix): an existing file or a symbolic link of that name is never opened, so a
+    /// link planted beside the target cannot redirect the write.
     pub fn create(target: impl Into<PathBuf>) -> io::Result<Self> {
         let target = target.into();
         let name = target
             .file_name()
-            .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "no file name"))?;
-        let mut temp_name = std::ffi::OsString::from(".");
-        temp_name.push(name);
-        temp_name.push(format!(".{}.tmp", std::process::id()));
-        let temp = target.with_file_name(temp_name);
-        let file = File::create(&temp)?;
+            .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "no file name"))?
+            .to_owned();
+        let (file, temp) = create_temp(&target, &name)?;
         Ok(Self {
             file,
             temp,
@@ -267,10 +274,69 @@ impl Write for AtomicFile {
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if !self.committed {
-            // Nothing to do if it cannot be removed: it is hidden and named after the process.
+            // Nothing to do if it cannot be removed: it is hidden, named after the process, and
+            // removed as an orphan by the next command that holds the folder's lock.
             let _ = std::fs::remove_file(&self.temp);
         }
     }
+}
+
+/// The suffix of every temporary file [`AtomicFile`] makes.
+pub const TEMP_SUFFIX: &str = ".tmp";
+
+/// Creates `.NAME.PID.RANDOM.tmp` beside `target` exclusively, trying new random suffixes on a
+/// collision.
+fn create_temp(target: &Path, name: &std::ffi::OsStr) -> io::Result<(File, PathBuf)> {
+    let mut last = None;
+    for _ in 0..16 {
+        let mut temp_name = std::ffi::OsString::from(".");
+        temp_name.push(name);
+        temp_name.push(format!(
+            ".{}.{:016x}{TEMP_SUFFIX}",
+            std::process::id(),
+            random_u64()
+        ));
+        let temp = target.with_file_name(temp_name);
+        match create_new(&temp) {
+            Ok(file) => return Ok((file, temp)),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => last = Some(e),
+            Err(e) => return Err(e),
+        }
+    }
+    Err(last.unwrap_or_else(|| io::Error::other("no free temporary name")))
+}
+
+/// Opens a new file for writing: refused if anything (a file, a link) has the name.
+pub fn create_new(path: &Path) -> io::Result<File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true).create_new(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC);
+    }
+    options.open(path)
+}
+
+/// A random 64-bit number for a temporary name (the standard library's per-process random
+/// hash keys, mixed with a counter and the clock): names need only be unpredictable and
+/// unlikely to collide, since a collision is retried.
+pub fn random_u64() -> u64 {
+    use std::hash::{BuildHasher, Hasher};
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u64(COUNTER.fetch_add(1, Ordering::Relaxed));
+    h.write_u32(std::process::id());
+    if let Ok(t) = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH) {
+        h.write_u128(t.as_nanos());
+    }
+    h.finish()
+}
+
+/// Whether `name` is a temporary file's name as [`AtomicFile`] makes them.
+pub fn is_temp_name(name: &str) -> bool {
+    name.starts_with('.') && name.ends_with(TEMP_SUFFIX)
 }
 
 /// Removes `path` if it exists (a stale output of an earlier run).

@@ -46,8 +46,10 @@ enum Action {
         #[arg(long, value_name = "FILE")]
         campaign: Option<PathBuf>,
     },
-    /// Run only the runs that no shard in DIR holds (of failed, killed or preempted tasks) into
-    /// DIR/resume-k/; then merge.
+    /// Run only the runs that an interrupted campaign in DIR did not reach, or that no shard in
+    /// DIR holds (of failed, killed or preempted tasks), into DIR/resume-k/. An interrupted
+    /// campaign is merged at once (its results become the whole campaign's, bit for bit); the
+    /// shards are merged with `campaign merge`.
     Resume {
         /// The results folder holding the shards.
         dir: PathBuf,
@@ -156,13 +158,15 @@ fn estimate(p: &Prepared, runs: u64, jobs: usize) -> Result<String> {
     let costs = sample_cost(p)?;
     let mut samples = 0.0;
     let mut cpu = 0.0;
-    for (d, c) in p.designs.iter().zip(&costs) {
-        let n = d.scenario.samples() as f64 * runs as f64;
+    // Each design at the ends of its dispersions that make its runs largest: a bound.
+    for (i, c) in costs.iter().enumerate() {
+        let run = p.largest_run(i);
+        let n = run.samples() as f64 * runs as f64;
         samples += n;
-        cpu += n * c;
+        cpu += n * c * run.sample_cost_factor();
     }
     Ok(format!(
-        "{runs} runs × {} designs = {} simulations, {samples:.3e} samples; about {cpu:.0} CPU-s, {:.0} s on {jobs} threads (measured on a short run of each design)",
+        "{runs} runs × {} designs = {} simulations, at most {samples:.3e} samples; at most about {cpu:.0} CPU-s, {:.0} s on {jobs} threads (measured on a short run of each design, at the dispersions' largest runs)",
         p.designs.len(),
         runs * p.designs.len() as u64,
         cpu / jobs as f64
@@ -197,35 +201,26 @@ fn progress_bar(total: u64) -> indicatif::ProgressBar {
     bar
 }
 
-/// Runs a campaign (or its shard, or a resume) with a progress bar, stopping between chunks
-/// on SIGINT or SIGTERM; the outcome with its wall time written into its manifest, and the
-/// signal caught.
+/// Runs a campaign (or its shard, or a resume) with a progress bar, stopping within a second
+/// on SIGINT or SIGTERM (at once on a second one, [`campaign::Halt`]); the outcome (its
+/// manifest with the wall time since `started`), and the signal caught.
 fn with_progress(
     total: u64,
     work: impl FnOnce(
         &mut dyn FnMut(Progress),
-        &dyn Fn() -> bool,
+        campaign::Stop,
     ) -> Result<Option<campaign::Outcome>, campaign::CampaignError>,
 ) -> Result<(Option<campaign::Outcome>, Option<usize>)> {
     let interrupts = Interrupts::register().context("catching SIGINT and SIGTERM")?;
     let bar = progress_bar(total);
-    let t0 = Instant::now();
     let mut show = |pr: Progress| {
         bar.set_length(pr.total);
         bar.set_position(pr.done);
         bar.set_message(format!("{} failed", pr.failed));
     };
-    let stop = || interrupts.caught().is_some();
+    let stop = || interrupts.halt();
     let outcome = work(&mut show, &stop)?;
     bar.finish_and_clear();
-    let outcome = match outcome {
-        Some(mut o) => {
-            o.manifest.wall_time_s = Some(t0.elapsed().as_secs_f64());
-            campaign::run::write_manifest(&o.dir, &o.manifest)?;
-            Some(o)
-        }
-        None => None,
-    };
     Ok((outcome, interrupts.caught()))
 }
 
@@ -264,13 +259,42 @@ fn print_tallies(manifest: &campaign::Manifest, console: &mut Console) {
     }
 }
 
-/// The exit code after a signal, with the message saying what was kept.
-fn interrupted(signal: usize, done: u64, console: &mut Console) -> u8 {
-    let (name, code) = signal_name(signal);
+/// The exit code after a campaign that caught `signal`, as its manifest says: interrupted
+/// (128 + the signal's number, with what was kept) when it is not complete; 0 with a note when
+/// the signal came after the last run.
+fn interrupted(
+    signal: Option<usize>,
+    manifest: &campaign::Manifest,
+    dir: &Path,
+    console: &mut Console,
+) -> u8 {
+    let code = exit_code(signal, manifest.complete);
+    let Some(signal) = signal else {
+        return code;
+    };
+    let (name, _) = signal_name(signal);
+    if manifest.complete {
+        console.err(format_args!(
+            "{name} came after the last run: the campaign is complete (manifest: complete = true)\n"
+        ));
+        return 0;
+    }
     console.err(format_args!(
-        "interrupted by {name}: the {done} runs done are written (manifest: complete = false)\n"
+        "interrupted by {name}: the {} runs done are written (manifest: complete = false); \
+         `rlv-sim campaign resume {}` does the rest\n",
+        manifest.runs_done,
+        dir.display()
     ));
     code
+}
+
+/// The exit code of a campaign command: 0 unless a signal stopped it before its end (128 + the
+/// signal's number), as its manifest's `complete` says.
+fn exit_code(signal: Option<usize>, complete: bool) -> u8 {
+    match signal {
+        Some(s) if !complete => signal_name(s).1,
+        _ => 0,
+    }
 }
 
 fn run(
@@ -291,12 +315,18 @@ fn run(
         }
         None => total,
     };
+    let started = Some(Instant::now());
     let (outcome, signal) = with_progress(mine, |show, stop| {
         campaign::run_campaign(
             &p,
             &path.display().to_string(),
             out,
-            Options { runs, jobs, shard },
+            Options {
+                runs,
+                jobs,
+                shard,
+                started,
+            },
             show,
             stop,
         )
@@ -316,10 +346,7 @@ fn run(
             out.display()
         )),
     }
-    if let Some(signal) = signal {
-        return Ok(interrupted(signal, outcome.manifest.runs_done, console));
-    }
-    Ok(0)
+    Ok(interrupted(signal, &outcome.manifest, out, console))
 }
 
 fn merge(dir: &Path, file: Option<&Path>, console: &mut Console) -> Result<u8> {
@@ -349,8 +376,13 @@ fn resume(
 ) -> Result<u8> {
     let jobs = threads(jobs);
     // The runs to do are known after the survey: the bar takes its length from the progress.
+    let options = Options {
+        jobs,
+        started: Some(Instant::now()),
+        ..Options::default()
+    };
     let (outcome, signal) = with_progress(0, |show, stop| {
-        campaign::resume(dir, file, jobs, show, stop)
+        campaign::resume(dir, file, options, show, stop)
     })?;
     let Some(outcome) = outcome else {
         console.out(format_args!(
@@ -364,16 +396,22 @@ fn resume(
         .manifest
         .shard
         .as_ref()
-        .map_or(0, |s| s.runs.iter().map(|[a, b]| b - a).sum());
+        .map_or(outcome.manifest.requested_runs, |s| {
+            s.runs.iter().map(|[a, b]| b - a).sum()
+        });
     print_outcome(&outcome, assigned, jobs, console);
-    console.out(format_args!(
-        "  now merge: rlv-sim campaign merge {}\n",
-        dir.display()
-    ));
-    if let Some(signal) = signal {
-        return Ok(interrupted(signal, outcome.manifest.runs_done, console));
+    if outcome.manifest.shard.is_some() {
+        console.out(format_args!(
+            "  now merge: rlv-sim campaign merge {}\n",
+            dir.display()
+        ));
+    } else {
+        console.out(format_args!(
+            "  merged into the interrupted campaign's results; report: rlv-sim campaign report {}\n",
+            dir.display()
+        ));
     }
-    Ok(0)
+    Ok(interrupted(signal, &outcome.manifest, dir, console))
 }
 
 fn report(dir: &Path, console: &mut Console) -> Result<u8> {
@@ -414,4 +452,24 @@ fn rerun(
         }
     }
     Ok(code)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exit code says what the manifest says: a signal after the last run leaves a
+    /// complete campaign and exit 0; one before, 128 + its number.
+    #[test]
+    fn the_exit_code_agrees_with_the_manifest() {
+        let (int, term) = (
+            signal_hook::consts::SIGINT as usize,
+            signal_hook::consts::SIGTERM as usize,
+        );
+        assert_eq!(exit_code(None, true), 0);
+        assert_eq!(exit_code(None, false), 0);
+        assert_eq!(exit_code(Some(int), true), 0);
+        assert_eq!(exit_code(Some(int), false), 130);
+        assert_eq!(exit_code(Some(term), false), 143);
+    }
 }

@@ -230,6 +230,22 @@ fn write_summary(summary: &Summary, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Holds the output folder `out` (created if missing) for the whole run, and removes the
+/// temporary files that runs killed in it left (holding it, no other run is writing there).
+fn hold(out: &Path, what: &str) -> Result<rlv_files::FolderLock> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let lock = rlv_files::FolderLock::acquire(out, rlv_files::LockMode::Exclusive, what)?;
+    let entries = std::fs::read_dir(out).with_context(|| format!("listing {}", out.display()))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if rlv_files::is_temp_name(&name) && entry.file_type().is_ok_and(|t| t.is_file()) {
+            remove_stale(&entry.path())
+                .with_context(|| format!("removing {}", entry.path().display()))?;
+        }
+    }
+    Ok(lock)
+}
+
 pub(crate) fn run(
     path: &Path,
     out: &Path,
@@ -245,6 +261,7 @@ pub(crate) fn run(
         _ => cost,
     };
     cost.check(&path.display().to_string(), allow_large)?;
+    let _held = hold(out, &format!("rlv-sim run {}", path.display()))?;
     let outputs = Outputs::prepare(out, format)?;
     let recorders = outputs.recorders(&b, &s.name)?;
     let interrupts = Interrupts::register().context("catching SIGINT and SIGTERM")?;

@@ -5,6 +5,8 @@ use std::io;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
+use rlv_campaign::Halt;
+
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use rlv_dynamics::{RlvInput, State};
 
@@ -35,29 +37,57 @@ impl Probe<State, RlvInput> for Progress {
     }
 }
 
-/// SIGINT and SIGTERM, caught: the run ends at the next sample with its files written.
+/// SIGINT and SIGTERM, caught: the run ends at the next sample with its files written. A
+/// campaign asks how many came ([`Interrupts::halt`]): after one it stops its runs and writes
+/// what is done; after a second it also skips the kept trajectories not yet written.
 #[derive(Clone, Default)]
-pub(crate) struct Interrupts(Arc<AtomicUsize>);
+pub(crate) struct Interrupts(Arc<Caught>);
+
+/// The last signal's number and how many came.
+#[derive(Default)]
+pub(crate) struct Caught {
+    last: AtomicUsize,
+    count: AtomicUsize,
+}
 
 impl Interrupts {
-    /// Catches SIGINT and SIGTERM from now on (the flag holds the last signal's number).
+    /// Catches SIGINT and SIGTERM from now on: a thread of its own receives them (the signal
+    /// handler only wakes it), so that each is counted.
     pub(crate) fn register() -> io::Result<Self> {
+        use signal_hook::consts::{SIGINT, SIGTERM};
         let flag = Self::default();
-        for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-            signal_hook::flag::register_usize(signal, Arc::clone(&flag.0), signal as usize)?;
-        }
+        let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+        let caught = Arc::clone(&flag.0);
+        std::thread::Builder::new()
+            .name("signals".into())
+            .spawn(move || {
+                for signal in signals.forever() {
+                    caught.last.store(signal as usize, Ordering::SeqCst);
+                    caught.count.fetch_add(1, Ordering::SeqCst);
+                }
+            })?;
         Ok(flag)
     }
 
-    /// Sets the flag as a caught `signal` would (for tests).
+    /// Counts a signal as a caught one would be (for tests).
     #[cfg(test)]
     pub(crate) fn set(&self, signal: usize) {
-        self.0.store(signal, Ordering::Relaxed);
+        self.0.last.store(signal, Ordering::SeqCst);
+        self.0.count.fetch_add(1, Ordering::SeqCst);
     }
 
-    /// The signal caught, if any.
+    /// The signal caught last, if any.
     pub(crate) fn caught(&self) -> Option<usize> {
-        Some(self.0.load(Ordering::Relaxed)).filter(|&s| s != 0)
+        Some(self.0.last.load(Ordering::SeqCst)).filter(|&s| s != 0)
+    }
+
+    /// What a campaign does now: go on, stop (one signal), stop at once (two or more).
+    pub(crate) fn halt(&self) -> Halt {
+        match self.0.count.load(Ordering::SeqCst) {
+            0 => Halt::No,
+            1 => Halt::Soon,
+            _ => Halt::Now,
+        }
     }
 }
 

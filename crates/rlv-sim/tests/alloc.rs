@@ -2,8 +2,9 @@
 //! allocates nothing, observing 10⁵ samples allocates nothing either, and a step of the
 //! realistic loop (the RLV plant with its allocation, sensors, actuators and delays, the
 //! observer, the filter, the controller, measured by the metrics) allocates nothing. A counting
-//! global allocator counts every thread's allocations, so this binary has one test (the test
-//! harness's own thread would allocate while a second test ran).
+//! global allocator counts every thread's allocations, so this binary has no test harness (its
+//! threads allocate while a test runs, now and then): `main` runs the checks on the one thread
+//! there is, and a failed check panics, which fails `cargo test`.
 
 use std::alloc::System;
 
@@ -19,10 +20,10 @@ mod common;
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-#[test]
-fn metrics_and_steps_allocate_nothing() {
+fn main() {
     observing_samples_allocates_nothing();
     a_step_of_the_realistic_loop_allocates_nothing();
+    println!("metrics_and_steps_allocate_nothing: ok");
 }
 
 fn observing_samples_allocates_nothing() {

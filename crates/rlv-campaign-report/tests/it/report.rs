@@ -85,6 +85,9 @@ fn manifest(runs_done: u64) -> Manifest {
         series_every_s: 0.1,
         retained: Vec::new(),
         tallies: Vec::new(),
+        files: Vec::new(),
+        added: Vec::new(),
+        requested_runs: RUNS,
         wall_time_s: None,
         shard: None,
     }
@@ -205,10 +208,47 @@ fn write_series(dir: &Path) {
 /// A synthetic results folder, and the text of its `runs.csv`.
 fn synthetic(tag: &str) -> (TempDir, String) {
     let dir = TempDir::new(tag);
-    write_manifest(&dir.0, &manifest(RUNS));
     let csv = write_runs(&dir.0);
     write_series(&dir.0);
+    let mut m = manifest(RUNS);
+    m.files = ["runs.csv", "series.parquet"]
+        .map(|f| rlv_campaign::run::own_file(&dir.0, f).unwrap())
+        .to_vec();
+    write_manifest(&dir.0, &m);
     (dir, csv)
+}
+
+/// The report reads only files that are what the manifest records (a changed byte, a table
+/// cut short: refused, naming the file), and records its own files in the manifest.
+#[test]
+fn the_report_verifies_what_it_reads_and_records_what_it_writes() {
+    let (dir, csv) = synthetic("integrity");
+    let files = write_report(&dir.0).unwrap();
+    let m = rlv_campaign::read_manifest(&dir.0).unwrap();
+    let added: Vec<&str> = m.added.iter().map(|f| f.file.as_str()).collect();
+    assert!(added.contains(&"report/report.md"), "{added:?}");
+    assert_eq!(added.len(), files.figures.len() + 1, "{added:?}");
+    rlv_campaign::verify(&dir.0, &m).unwrap();
+    // One digit changed in a metric: same size, another hash.
+    let changed = csv.replacen("0.0", "0.1", 1);
+    assert_eq!(changed.len(), csv.len());
+    assert_ne!(changed, csv);
+    std::fs::write(dir.0.join("runs.csv"), &changed).unwrap();
+    let e = write_report(&dir.0).unwrap_err().to_string();
+    assert!(
+        e.contains("runs.csv") && e.contains("does not hold what manifest.json records"),
+        "{e}"
+    );
+    // Cut short.
+    std::fs::write(dir.0.join("runs.csv"), &csv[..csv.len() / 2]).unwrap();
+    let e = write_report(&dir.0).unwrap_err().to_string();
+    assert!(e.contains(&format!("{} bytes", csv.len() / 2)), "{e}");
+    // The report's own files are no input: edited, they are written again.
+    std::fs::write(dir.0.join("runs.csv"), &csv).unwrap();
+    let text = std::fs::read_to_string(&files.markdown).unwrap();
+    std::fs::write(&files.markdown, "edited\n").unwrap();
+    write_report(&dir.0).unwrap();
+    assert_eq!(std::fs::read_to_string(&files.markdown).unwrap(), text);
 }
 
 /// The markdown table row that starts with `prefix`.

@@ -25,8 +25,9 @@ pub use spec::{DispersionProblem, PatternError, PatternHint, RunCountError, Spec
 #[non_exhaustive]
 pub enum CampaignError {
     /// The campaign file (or a scenario it names, or a manifest) cannot be read: missing, not a
-    /// regular file, too large, not UTF-8.
-    #[error("{file}: cannot read it")]
+    /// regular file, too large, not UTF-8. A path longer than [`PATH_SHOWN`] characters (a
+    /// name no file system takes, from an edited campaign) is shown cut in the middle.
+    #[error("{}: cannot read it", path_shown(.file))]
     Input {
         /// The file.
         file: String,
@@ -162,12 +163,30 @@ pub enum CampaignError {
         /// What the thread pool said.
         error: rayon::ThreadPoolBuildError,
     },
+    /// The results folder is held by another command (or its lock file is not one).
+    #[error(transparent)]
+    Locked(#[from] rlv_files::LockError),
+}
+
+/// The longest path a message shows whole, in characters.
+pub const PATH_SHOWN: usize = 512;
+
+/// `path`, or its first and last [`PATH_SHOWN`]/2 characters around `…` when longer.
+fn path_shown(path: &str) -> std::borrow::Cow<'_, str> {
+    let n = path.chars().count();
+    if n <= PATH_SHOWN {
+        return path.into();
+    }
+    let half = PATH_SHOWN / 2;
+    let head: String = path.chars().take(half).collect();
+    let tail: String = path.chars().skip(n - half).collect();
+    format!("{head}…{tail}").into()
 }
 
 impl CampaignError {
     /// The variant's stable name in snake case: `"input"`, `"parse"`, `"invalid"`,
     /// `"scenario"`, `"scenario_file"`, `"budget"`, `"dispersion"`, `"io"`, `"table"`,
-    /// `"results"`, `"runs"`, `"missing_runs"`, `"selection"`, `"threads"`. What a caller that
+    /// `"results"`, `"runs"`, `"missing_runs"`, `"selection"`, `"threads"`, `"locked"`. What a caller that
     /// cannot match on the enum tells failures apart by (the Python package's exceptions carry
     /// it as `kind`, `"campaign.selection"`). A name keeps its meaning; a new variant gets a
     /// new one.
@@ -187,6 +206,7 @@ impl CampaignError {
             CampaignError::MissingRuns { .. } => "missing_runs",
             CampaignError::Selection(_) => "selection",
             CampaignError::Threads { .. } => "threads",
+            CampaignError::Locked(_) => "locked",
         }
     }
 }
@@ -298,7 +318,20 @@ mod tests {
                 jobs: 1,
                 error: threads,
             },
+            CampaignError::Locked(rlv_files::LockError::Link {
+                path: "out/.rlv-sim.lock".into(),
+            }),
         ]
+    }
+
+    /// A path too long for any file system is shown cut in the middle, its ends whole.
+    #[test]
+    fn a_path_beyond_the_limit_is_shown_cut_in_the_middle() {
+        let long = format!("/data/{}/scenario.ron", "x".repeat(5000));
+        let shown = path_shown(&long);
+        assert_eq!(shown.chars().count(), PATH_SHOWN + 1);
+        assert!(shown.starts_with("/data/xx") && shown.ends_with("xx/scenario.ron"));
+        assert_eq!(path_shown("a/b.ron"), "a/b.ron");
     }
 
     /// Every variant has its own name, the documented one.
@@ -308,7 +341,7 @@ mod tests {
         let distinct: std::collections::BTreeSet<&str> = kinds.iter().copied().collect();
         assert_eq!(distinct.len(), kinds.len(), "{kinds:?}");
         let expected = "input parse invalid scenario scenario_file budget dispersion io table \
-                        results runs missing_runs selection threads";
+                        results runs missing_runs selection threads locked";
         assert_eq!(kinds.join(" "), expected);
     }
 }

@@ -31,6 +31,30 @@ pub enum ResultsProblem {
         /// Its SHA-256 now, hex.
         now: String,
     },
+    /// A file the manifest lists does not hold what it records (the path is the file's).
+    #[error("does not hold what manifest.json records for it ({found_bytes} bytes with SHA-256 {found}; recorded {bytes} bytes with SHA-256 {sha256}): it was changed, cut short or replaced after the campaign wrote it; restore it, or rerun the campaign (or the shard) that made it")]
+    Damaged {
+        /// The bytes recorded.
+        bytes: u64,
+        /// The SHA-256 recorded, hex.
+        sha256: String,
+        /// The bytes found.
+        found_bytes: u64,
+        /// The SHA-256 found, hex.
+        found: String,
+    },
+    /// A file the manifest lists is missing, or is not a regular file (the path is the
+    /// file's).
+    #[error("is listed in manifest.json but {what}: restore it, or rerun the campaign (or the shard) that made it")]
+    Absent {
+        /// What it is instead: `missing`, `a symbolic link`, `a directory`, ….
+        what: String,
+    },
+    /// A folder of the results (the results folder itself, `trajectories/`, `report/`,
+    /// `rerun/`) is a symbolic link: the campaign writes and cleans only its own files, and
+    /// never through a link.
+    #[error("is a symbolic link: a results folder and its subfolders are the campaign's own, and a campaign never writes or cleans through a link; replace it with a real folder, or give --out the link's target")]
+    Link,
     /// A `shard-i/` or `resume-k/` folder whose manifest is a whole campaign's.
     #[error("its manifest is not a shard's (no `shard` entry): move it out of the results folder")]
     NotAShard,

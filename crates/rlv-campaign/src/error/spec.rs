@@ -97,6 +97,42 @@ pub enum SpecProblem {
         /// How its runs differ, in words ([`crate::Effect`]).
         evidence: String,
     },
+    /// An end of a dispersion's support is beyond a limit of one run of a design: a scenario
+    /// file with the value is refused ([`crate::spec::limits`]).
+    #[error("`{path}` = {} at the {end} end of its distribution is beyond a limit every run of design `{design}` is held to: {exceeded}. Narrow the distribution so that the whole of it is within the limit (a scenario file with this value is refused)", cascade_core::fmt::Num(*.value))]
+    BeyondLimit {
+        /// The field path, as written.
+        path: String,
+        /// The design.
+        design: String,
+        /// The value at the end.
+        value: f64,
+        /// Which end.
+        end: crate::spec::limits::SupportEnd,
+        /// The limit, and by how much.
+        exceeded: crate::spec::limits::LimitExceeded,
+    },
+    /// An unbounded distribution (a normal) on a field that sets the size of a design's runs.
+    #[error("`{path}` sets the size of the runs of design `{design}` (their samples, sub-steps or trajectory rows), and {distribution} has no ends: every value it can give must be within the limits of one run, and a normal reaches past any limit; use a bounded distribution (TruncatedNormal, Uniform, LogUniform or Choice)")]
+    UnboundedSize {
+        /// The field path, as written.
+        path: String,
+        /// The design.
+        design: String,
+        /// The distribution, as the campaign file writes it.
+        distribution: String,
+    },
+    /// The ends of the dispersions that make a design's runs largest are each within the
+    /// limits of one run, and together beyond one.
+    #[error("at the ends of their distributions that make the runs of design `{design}` largest, {} together reach beyond a limit every run is held to: {exceeded}. Narrow one of these distributions (each is within the limit alone)", crate::spec::limits::ends_in_words(.ends))]
+    BeyondLimitTogether {
+        /// The design.
+        design: String,
+        /// Each dispersion's name and the end tried, in the campaign's order.
+        ends: Vec<(String, f64)>,
+        /// The limit, and by how much.
+        exceeded: crate::spec::limits::LimitExceeded,
+    },
     /// Two requirements of one name.
     #[error("`{name}` is used twice")]
     DuplicateRequirement {
@@ -125,8 +161,9 @@ pub enum DispersionProblem {
         /// What the field said of 0.5.
         error: Box<OverrideError>,
     },
-    /// The field refuses the value.
-    #[error("{error}")]
+    /// The field refuses the value (what it says quotes the path, as long as the campaign file
+    /// writes it: cut to the echo limit).
+    #[error("{}", rlv_aero::ron_text::shorten_runs(&.error.to_string()))]
     Override {
         /// What the field said.
         error: Box<OverrideError>,

@@ -4,6 +4,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::OwnFile;
 use crate::error::{CampaignError, ResultsProblem, TableError};
 use crate::spec::Prepared;
 use rlv_files::AtomicFile;
@@ -56,6 +57,9 @@ pub struct Manifest {
     /// The runs done: runs 0..runs_done of a whole campaign; of a shard, the first runs_done
     /// of its assigned runs.
     pub runs_done: u64,
+    /// The runs asked for: the campaign's `runs`, or `--runs N` (for a shard, of the campaign
+    /// that was split).
+    pub requested_runs: u64,
     /// Whether every requested run was done (false after an interruption).
     pub complete: bool,
     /// `Plain` or `LatinHypercube`.
@@ -74,6 +78,13 @@ pub struct Manifest {
     pub retained: Vec<Retained>,
     /// Pass counts per design.
     pub tallies: Vec<Tally>,
+    /// Every file the campaign wrote into this folder but the manifest (its tables and kept
+    /// trajectories), with its size and SHA-256: what [`verify`](super::verify) checks before
+    /// anything reads them.
+    pub files: Vec<OwnFile>,
+    /// The files a report or a rerun added to the folder since, likewise recorded: the
+    /// folder's own, retired with it when a new campaign replaces it.
+    pub added: Vec<OwnFile>,
     /// Wall time of the campaign, s (filled by the command; not part of the results).
     #[serde(default)]
     pub wall_time_s: Option<f64>,
@@ -149,14 +160,18 @@ pub struct RequirementEntry {
     pub description: String,
 }
 
-/// The manifest of the campaign `p` run from `campaign_file` (without wall time or shard).
+/// The manifest of the campaign `p` run from `campaign_file` (without wall time or shard), of
+/// `requested` runs of which `done` were done, with its `files`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn manifest(
     p: &Prepared,
     campaign_file: &str,
+    requested: u64,
     done: u64,
     complete: bool,
     retained: Vec<Retained>,
     tallies: Vec<Tally>,
+    files: Vec<OwnFile>,
 ) -> Manifest {
     Manifest {
         campaign: p.campaign.name.clone(),
@@ -174,6 +189,7 @@ pub(crate) fn manifest(
         master_seed: p.campaign.seed,
         runs: u64::from(p.campaign.runs.get()),
         runs_done: done,
+        requested_runs: requested,
         complete,
         sampling: format!("{:?}", p.campaign.sampling),
         designs: p.designs.iter().map(|d| d.name.clone()).collect(),
@@ -215,6 +231,8 @@ pub(crate) fn manifest(
         series_every_s: p.campaign.retention.series_every_s.get(),
         retained,
         tallies,
+        files,
+        added: Vec::new(),
         wall_time_s: None,
         shard: None,
     }
@@ -255,7 +273,14 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, CampaignError> {
     })
 }
 
-/// Refuses a campaign whose files do not hash as they did when `manifest`'s results were made.
+/// Whether two lists of file hashes are of the same files: the same contents in the same
+/// order, however their paths were written (`./c.ron`, `/abs/c.ron`).
+pub(crate) fn same_contents(a: &[FileHash], b: &[FileHash]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.sha256 == y.sha256)
+}
+
+/// Refuses a campaign whose files do not hash as they did when `manifest`'s results were made
+/// (compared by content: the paths may be written differently).
 pub(crate) fn check_hashes(p: &Prepared, manifest: &Manifest) -> Result<(), CampaignError> {
     let changed = p.hashes.len() != manifest.hashes.len();
     for (now, then) in p.hashes.iter().zip(&manifest.hashes) {

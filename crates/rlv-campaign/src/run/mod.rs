@@ -3,7 +3,8 @@
 //!
 //! - [`manifest`](Manifest): `manifest.json`, written and read;
 //! - `one`: one design of one run, and the bookkeeping of the runs kept at full rate;
-//! - `folder`: the results folder made fresh, and refused when it holds someone else's files;
+//! - `folder`: the results folder held ([`hold`]), its files verified ([`verify`]), and replaced
+//!   only when the new campaign is complete;
 //! - [`rerun`]: one run again, compared with its row.
 
 mod folder;
@@ -15,8 +16,9 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-pub(crate) use folder::fresh_results_folder;
-pub(crate) use manifest::{check_hashes, manifest};
+pub use folder::{add_files, hold, own_file, verify, OwnFile};
+pub(crate) use folder::{preflight, result_files, Stage};
+pub(crate) use manifest::{check_hashes, manifest, same_contents};
 pub use manifest::{
     read_manifest, write_manifest, DesignTiming, DispersionEntry, FileHash, Manifest,
     RequirementEntry, Retained, ShardEntry, Tally,
@@ -41,8 +43,30 @@ pub const CHUNK_RUNS: u64 = 32;
 /// anything is written. A campaign never starts more threads than it has runs.
 pub const MAX_JOBS: usize = 1024;
 
+/// Samples between two questions to [`Halt`] within a run: a run of the paper's 1 ms sample
+/// time asks every 0.256 s of simulated time, some milliseconds of computing.
+pub const HALT_EVERY: u64 = 256;
+
+/// Whether to stop, asked between runs and every [`HALT_EVERY`] samples within one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+pub enum Halt {
+    /// Go on.
+    #[default]
+    No,
+    /// Stop: the runs under way are abandoned at their next question (their chunk is not
+    /// written), and the runs done before are written with their kept trajectories and
+    /// `complete: false`.
+    Soon,
+    /// Stop at once: as `Soon`, and the kept trajectories not yet written are not made (the
+    /// manifest lists those that are). The tables are those `Soon` writes.
+    Now,
+}
+
+/// What a campaign asks whether to stop (it is asked from the runner's threads).
+pub type Stop<'a> = &'a (dyn Fn() -> Halt + Sync);
+
 /// How to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Options {
     /// Run only the first N runs (a prefix of the campaign); `None`: every planned run.
     pub runs: Option<u64>,
@@ -51,6 +75,9 @@ pub struct Options {
     /// Run only this shard of the runs, into `out/shard-i/` ([`Shard`]); `None`: every run
     /// into `out`.
     pub shard: Option<Shard>,
+    /// When the command started, for the manifest's wall time (`None`: none recorded; the
+    /// library reads no clock otherwise).
+    pub started: Option<std::time::Instant>,
 }
 
 /// Where the campaign is, shown after each chunk.
@@ -128,19 +155,23 @@ pub(crate) fn write_chunk(
 }
 
 /// Runs the first `options.runs` runs (or all) of the campaign into `out`: `runs.csv`,
-/// `runs.parquet`, `series.parquet`, `trajectories/` and `manifest.json`, each renamed into
-/// place when complete. With `options.shard` = shard *i* of *N*, only that shard's runs
-/// ([`Shard::runs`]) into `out/shard-i/`, which is written as `out/.shard-i.partial/` and
-/// renamed into place when its manifest is written, so a killed task leaves no folder that
-/// looks like a shard. `progress` is shown after each chunk; `stop` is asked between chunks
-/// and ends the campaign early with the runs done so far written (`complete: false`).
+/// `runs.parquet`, `series.parquet`, `trajectories/` and `manifest.json` (which lists the
+/// others with their hashes, [`verify`]), written beside the results already there and put in
+/// their place when complete, with `out` held against other commands from start to end
+/// ([`hold`]). With `options.shard` = shard *i* of
+/// *N*, only that shard's runs ([`Shard::runs`]) into `out/shard-i/`, which is written as
+/// `out/.shard-i.partial/` and renamed into place when its manifest is written, so a killed
+/// task leaves no folder that looks like a shard; the shards of a campaign share `out`.
+/// `progress` is shown after each chunk; `stop` is asked between runs and within them
+/// ([`Halt`]) and ends the campaign early with the runs done so far written
+/// (`complete: false`; `campaign resume` does the rest).
 pub fn run_campaign(
     p: &Prepared,
     campaign_file: &str,
     out: &Path,
     options: Options,
     progress: &mut dyn FnMut(Progress),
-    stop: &dyn Fn() -> bool,
+    stop: Stop,
 ) -> Result<Outcome, CampaignError> {
     let planned = u64::from(p.campaign.runs.get());
     let total = options.runs.unwrap_or(planned);
@@ -154,32 +185,61 @@ pub fn run_campaign(
         }
         .into());
     }
+    if options.jobs > MAX_JOBS {
+        return Err(SelectionError::TooManyJobs { jobs: options.jobs }.into());
+    }
+    let what = format!("rlv-sim campaign {campaign_file}");
+    if !out.as_os_str().is_empty() {
+        std::fs::create_dir_all(out).map_err(|source| CampaignError::Io {
+            path: out.display().to_string(),
+            what: "creating the results folder",
+            source,
+        })?;
+    }
     match options.shard {
-        None => run_ranges(
-            p,
-            campaign_file,
-            out,
-            &[[0, total]],
-            None,
-            options.jobs,
-            progress,
-            stop,
-        ),
+        None => {
+            let _held = hold(out, rlv_files::LockMode::Exclusive, &what)?;
+            let earlier = preflight(out)?;
+            let stage = Stage::begin(out)?;
+            let mut outcome = run_ranges(
+                p,
+                campaign_file,
+                stage.dir(),
+                &[[0, total]],
+                None,
+                total,
+                options,
+                progress,
+                stop,
+            )?;
+            stage.commit(&outcome.manifest, earlier.as_ref())?;
+            outcome.dir = out.to_path_buf();
+            Ok(outcome)
+        }
         Some(s) => {
             let range = s.runs(total)?;
+            let _shared = hold(out, rlv_files::LockMode::Shared, &what)?;
+            let name = s.folder();
+            let _mine = rlv_files::FolderLock::acquire_named(
+                out,
+                &format!(".{name}.lock"),
+                rlv_files::LockMode::Exclusive,
+                &format!("{what} --shard {s}"),
+            )?;
             let entry = ShardEntry {
                 label: s.to_string(),
                 runs: vec![[range.start, range.end]],
                 of_runs: total,
             };
-            shard::run_into_folder(out, &s.folder(), |dir| {
+            shard::run_into_folder(out, &name, |dir| {
                 run_ranges(
                     p,
                     campaign_file,
                     dir,
                     &entry.runs.clone(),
                     Some(entry),
-                    options.jobs,
+                    total,
+                    options,
                     progress,
                     stop,
                 )
@@ -188,7 +248,8 @@ pub fn run_campaign(
     }
 }
 
-/// Runs the runs of `ranges` into `out` (see [`run_campaign`]).
+/// Runs the runs of `ranges` of a campaign of `requested` runs into the empty folder `out`
+/// (see [`run_campaign`]).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run_ranges(
     p: &Prepared,
@@ -196,15 +257,21 @@ pub(crate) fn run_ranges(
     out: &Path,
     ranges: &[[u64; 2]],
     shard: Option<ShardEntry>,
-    jobs: usize,
+    requested: u64,
+    options: Options,
     progress: &mut dyn FnMut(Progress),
-    stop: &dyn Fn() -> bool,
+    stop: Stop,
 ) -> Result<Outcome, CampaignError> {
     let total: u64 = ranges.iter().map(|[a, b]| b - a).sum();
+    let jobs = options.jobs;
     if jobs > MAX_JOBS {
         return Err(SelectionError::TooManyJobs { jobs }.into());
     }
-    fresh_results_folder(out)?;
+    std::fs::create_dir_all(out.join("trajectories")).map_err(|source| CampaignError::Io {
+        path: out.display().to_string(),
+        what: "creating the results folder",
+        source,
+    })?;
     let (mut runs, mut series) = writers(p, out)?;
     let threads = usize::try_from(total).map_or(jobs, |t| jobs.min(t.max(1)));
     let pool = rayon::ThreadPoolBuilder::new()
@@ -215,29 +282,36 @@ pub(crate) fn run_ranges(
     let mut done = 0;
     let mut complete = true;
     for chunk in chunks(ranges) {
-        if stop() {
+        if stop() != Halt::No {
             complete = false;
             break;
         }
-        let results: Vec<Result<Vec<RunOutput>, CampaignError>> = pool.install(|| {
+        let results: Vec<Result<Option<Vec<RunOutput>>, CampaignError>> = pool.install(|| {
             chunk
                 .par_iter()
                 .map(|&run| {
                     let values = p.values(run);
                     (0..p.designs.len())
-                        .map(|d| run_one(p, run, d, &values, None))
+                        .map(|d| run_one(p, run, d, &values, None, Some(stop)))
                         .collect()
                 })
                 .collect()
         });
+        let mut outputs = Vec::new();
+        for r in results {
+            outputs.push(r?);
+        }
+        // A run abandoned half-way: the chunk is not written, the campaign ends before it.
+        let Some(outputs) = outputs.into_iter().collect::<Option<Vec<_>>>() else {
+            complete = false;
+            break;
+        };
         let mut rows = Vec::new();
         let mut chunk_series = Vec::new();
-        for r in results {
-            for (row, s) in r? {
-                books.add(p, &row);
-                chunk_series.push((row.run, row.design, s));
-                rows.push(row);
-            }
+        for (row, s) in outputs.into_iter().flatten() {
+            books.add(p, &row);
+            chunk_series.push((row.run, row.design, s));
+            rows.push(row);
         }
         write_chunk(&mut runs, &mut series, &rows, &chunk_series)?;
         done += chunk.len() as u64;
@@ -249,9 +323,20 @@ pub(crate) fn run_ranges(
     }
     runs.finish()?;
     series.finish()?;
-    let retained = keep_trajectories(p, out, &books, &|_| None)?;
-    let mut manifest = manifest(p, campaign_file, done, complete, retained, books.tallies);
+    let retained = keep_trajectories(p, out, &books, &|_| None, stop)?;
+    let files = result_files(out, &retained)?;
+    let mut manifest = manifest(
+        p,
+        campaign_file,
+        requested,
+        done,
+        complete,
+        retained,
+        books.tallies,
+        files,
+    );
     manifest.shard = shard;
+    manifest.wall_time_s = options.started.map(|t| t.elapsed().as_secs_f64());
     write_manifest(out, &manifest)?;
     Ok(Outcome {
         manifest,

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use cascade_sim::{Flow, Probe, ProbeError, Record};
 use rlv_dynamics::{idx, RlvInput, State};
 
-use super::{Retained, Tally};
+use super::{Halt, Retained, Stop, Tally, HALT_EVERY};
 use crate::chain;
 use crate::error::{CampaignError, TableError};
 use crate::spec::{Prepared, Requirement};
@@ -46,6 +46,24 @@ impl Probe<State, RlvInput> for SeriesProbe {
     }
 }
 
+/// Asks `stop` every [`HALT_EVERY`] samples and interrupts the run at `level` or beyond.
+struct HaltProbe<'a> {
+    stop: Stop<'a>,
+    level: Halt,
+    halted: bool,
+}
+
+impl Probe<State, RlvInput> for HaltProbe<'_> {
+    #[inline]
+    fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
+        if r.k.is_multiple_of(HALT_EVERY) && (self.stop)() >= self.level {
+            self.halted = true;
+            return Ok(Flow::Interrupt);
+        }
+        Ok(Flow::Continue)
+    }
+}
+
 /// A row for a run whose scenario could not be made or built: `message`, the error's text
 /// with its causes, is the row's stop message (data of the row, as a stop's message is).
 fn invalid_row(p: &Prepared, run: u64, design: usize, values: &[f64], message: String) -> RunRow {
@@ -63,35 +81,50 @@ fn invalid_row(p: &Prepared, run: u64, design: usize, values: &[f64], message: S
 }
 
 /// Runs one design in one run: its row, and its coarse series; `trajectory` also records every
-/// sample as Parquet.
+/// sample as Parquet. With `stop`, the run is abandoned (`None`, and no trajectory written)
+/// when it says [`Halt::Soon`] or beyond, or [`Halt::Now`] for a kept trajectory.
 pub(crate) fn run_one(
     p: &Prepared,
     run: u64,
     design: usize,
     values: &[f64],
     trajectory: Option<&Path>,
-) -> Result<(RunRow, Vec<SeriesRow>), CampaignError> {
+    stop: Option<Stop>,
+) -> Result<Option<(RunRow, Vec<SeriesRow>)>, CampaignError> {
     let d = &p.designs[design];
     let s = match p.scenario(design, values) {
         Ok(s) => s,
         Err(e) => {
-            return Ok((
+            return Ok(Some((
                 invalid_row(p, run, design, values, e.to_string()),
                 Vec::new(),
-            ))
+            )))
         }
     };
     let file = d.file.display().to_string();
     let built = match s.build(&file, d.file.parent().unwrap_or(Path::new("."))) {
         Ok(b) => b,
-        Err(e) => return Ok((invalid_row(p, run, design, values, chain(&e)), Vec::new())),
+        Err(e) => {
+            let row = invalid_row(p, run, design, values, chain(&e));
+            return Ok(Some((row, Vec::new())));
+        }
     };
     let mut series = SeriesProbe {
         every: d.series_every,
         rows: Vec::new(),
     };
+    let never = || Halt::No;
+    let mut halt = HaltProbe {
+        stop: stop.unwrap_or(&never),
+        level: if trajectory.is_some() {
+            Halt::Now
+        } else {
+            Halt::Soon
+        },
+        halted: false,
+    };
     let report = match trajectory {
-        None => run_scenario_watched(&built, &mut (), &mut series),
+        None => run_scenario_watched(&built, &mut (), &mut (&mut series, &mut halt)),
         Some(path) => {
             let io = |source| CampaignError::Io {
                 path: path.display().to_string(),
@@ -104,12 +137,19 @@ pub(crate) fn run_one(
                 source: TableError::Trajectory(e),
             };
             let mut rec = ParquetRecorder::new(&built.plant, f, &s.name).map_err(recorder)?;
-            let report = run_scenario_watched(&built, &mut (), &mut (&mut series, &mut rec));
+            let report =
+                run_scenario_watched(&built, &mut (), &mut (&mut series, (&mut rec, &mut halt)));
             let f = rec.finish().map_err(recorder)?;
+            if halt.halted {
+                return Ok(None); // the temporary file goes with `f`
+            }
             f.commit().map_err(io)?;
             report
         }
     };
+    if halt.halted {
+        return Ok(None);
+    }
     let summary = &report.summary;
     let mut metrics = vec![None; p.metrics.len()];
     for (k, v) in table::flatten(summary) {
@@ -150,7 +190,7 @@ pub(crate) fn run_one(
         metrics,
         requirements,
     };
-    Ok((row, series.rows))
+    Ok(Some((row, series.rows)))
 }
 
 /// What one design in one run gives: its row and its coarse series.
@@ -240,12 +280,14 @@ impl Books {
 
 /// Writes the full-rate trajectories of the runs `books` keeps into `out/trajectories/`: copied
 /// from `found` where a shard already has one (the same bits), run again otherwise (a run is a
-/// function of its index). The manifest's list of them.
+/// function of its index). The manifest's list of them. At [`Halt::Now`] the trajectories not
+/// yet kept are not made.
 pub(crate) fn keep_trajectories(
     p: &Prepared,
     out: &Path,
     books: &Books,
     found: &dyn Fn(&str) -> Option<PathBuf>,
+    stop: Stop,
 ) -> Result<Vec<Retained>, CampaignError> {
     let mut retained = Vec::new();
     for (d, run, reason) in books.kept() {
@@ -265,7 +307,11 @@ pub(crate) fn keep_trajectories(
                 to.commit().map_err(io)?;
             }
             None => {
-                run_one(p, run, d, &p.values(run), Some(&target))?;
+                if stop() == Halt::Now
+                    || run_one(p, run, d, &p.values(run), Some(&target), Some(stop))?.is_none()
+                {
+                    break;
+                }
             }
         }
         retained.push(Retained {

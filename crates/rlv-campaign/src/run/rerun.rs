@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{check_hashes, read_manifest, run_one};
+use super::{add_files, check_hashes, hold, preflight, read_manifest, run_one, verify};
 use crate::error::{CampaignError, SelectionError};
 use crate::spec::Prepared;
 use crate::table::{self, RunRow, RunsLayout, RunsTable};
@@ -19,16 +19,24 @@ pub struct Rerun {
 }
 
 /// Runs run `run` of the campaign in `dir` again, for every design or the one named, writing
-/// its full-rate trajectory to `dir/rerun/`, and compares each row with the campaign's.
-/// `campaign_file` replaces the manifest's path to the campaign file (run from another
-/// folder); the files must hash as they did.
+/// its full-rate trajectory to `dir/rerun/` (recorded in the manifest's `added`), and compares
+/// each row with the campaign's. `campaign_file` replaces the manifest's path to the campaign
+/// file (run from another folder); the files must hash as they did, and the folder's files
+/// must be what its manifest records ([`verify`]). The folder is held for the whole rerun.
 pub fn rerun(
     dir: &Path,
     run: u64,
     design: Option<&str>,
     campaign_file: Option<&Path>,
 ) -> Result<Vec<Rerun>, CampaignError> {
+    let _held = hold(
+        dir,
+        rlv_files::LockMode::Exclusive,
+        &format!("rlv-sim campaign rerun --run {run}"),
+    )?;
+    preflight(dir)?;
     let manifest = read_manifest(dir)?;
+    verify(dir, &manifest)?;
     let file =
         campaign_file.map_or_else(|| PathBuf::from(&manifest.campaign_file), Path::to_path_buf);
     let p = Prepared::load(&file)?;
@@ -73,7 +81,11 @@ pub fn rerun(
     for d in designs {
         let values = p.values(run);
         let trajectory = format!("rerun/{}-run{run:06}.parquet", names[d]);
-        let (row, _) = run_one(&p, run, d, &values, Some(&dir.join(&trajectory)))?;
+        // Without a stop, a run is never abandoned.
+        let Some((row, _)) = run_one(&p, run, d, &values, Some(&dir.join(&trajectory)), None)?
+        else {
+            continue;
+        };
         let now = table::csv_fields(&row, &names);
         let then = rows.iter().find(|r| r.design == d);
         let differences = match then {
@@ -92,5 +104,7 @@ pub fn rerun(
             differences,
         });
     }
+    let written: Vec<String> = out.iter().map(|r| r.trajectory.clone()).collect();
+    add_files(dir, &written)?;
     Ok(out)
 }

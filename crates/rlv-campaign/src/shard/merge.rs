@@ -7,10 +7,14 @@ use super::series::SeriesReader;
 use super::{io, run_into_folder};
 use crate::error::{CampaignError, ResultsProblem, SelectionError};
 use crate::run::{
-    check_hashes, chunks, fresh_results_folder, keep_trajectories, manifest, read_manifest,
-    run_ranges, write_chunk, write_manifest, writers, Books, Manifest, Outcome, Progress,
-    ShardEntry,
+    check_hashes, chunks, hold, keep_trajectories, manifest, preflight, read_manifest,
+    result_files, run_ranges, same_contents, verify, write_chunk, write_manifest, writers, Books,
+    Halt, Manifest, Options, Outcome, Progress, ShardEntry, Stage, Stop,
 };
+use rlv_files::LockMode;
+
+/// The name the results of an interrupted single-process campaign go by among the shards.
+const INTERRUPTED: &str = "the interrupted campaign (top level)";
 use crate::spec::Prepared;
 use crate::table::{RunRow, RunsLayout, RunsTable};
 
@@ -43,6 +47,20 @@ impl Survey {
     fn of(dir: &Path, campaign_file: Option<&Path>) -> Result<Self, CampaignError> {
         let mut shards = Vec::new();
         let mut unfinished = Vec::new();
+        // An interrupted single-process campaign holds runs 0..runs_done of its requested runs.
+        if let Some(m) = preflight(dir)?.filter(|m| m.shard.is_none() && !m.complete) {
+            verify(dir, &m)?;
+            shards.push(Found {
+                name: INTERRUPTED.into(),
+                dir: dir.to_path_buf(),
+                entry: ShardEntry {
+                    label: "whole".into(),
+                    runs: vec![[0, m.runs_done]],
+                    of_runs: m.requested_runs,
+                },
+                manifest: m,
+            });
+        }
         let entries = std::fs::read_dir(dir).map_err(io(dir, "listing the results folder"))?;
         for entry in entries {
             let path = entry.map_err(io(dir, "listing the results folder"))?.path();
@@ -59,7 +77,14 @@ impl Survey {
             if !(name.starts_with("shard-") || name.starts_with("resume-")) {
                 continue;
             }
+            if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink()) {
+                return Err(CampaignError::Results {
+                    path: path.display().to_string(),
+                    problem: ResultsProblem::Link,
+                });
+            }
             let manifest = read_manifest(&path)?;
+            verify(&path, &manifest)?;
             let Some(entry) = manifest.shard.clone() else {
                 return Err(CampaignError::Results {
                     path: path.display().to_string(),
@@ -95,7 +120,7 @@ impl Survey {
                     first: first.name.clone(),
                     first_version: first.manifest.version.clone(),
                 })
-            } else if m.hashes != first.manifest.hashes {
+            } else if !same_contents(&m.hashes, &first.manifest.hashes) {
                 Some(ResultsProblem::ShardFiles {
                     first: first.name.clone(),
                 })
@@ -197,13 +222,26 @@ pub struct Merged {
     pub shards: Vec<String>,
 }
 
-/// Merges the shards in `dir` (`shard-i/`, `resume-k/`) into the results of one campaign in
-/// `dir` itself: `runs.csv`, `runs.parquet`, `series.parquet`, `trajectories/`,
-/// `manifest.json`. Refuses, naming them, missing runs (and the unfinished attempts found),
-/// runs in two shards, and shards of another campaign, version or run count.
-/// `campaign_file` replaces the path the shards' manifests record; its files must hash as
-/// they did.
+/// Merges the shards in `dir` (`shard-i/`, `resume-k/`, and the runs of an interrupted
+/// single-process campaign at its top level) into the results of one campaign in `dir`
+/// itself: `runs.csv`, `runs.parquet`, `series.parquet`, `trajectories/`, `manifest.json`,
+/// written beside the results there and put in their place when complete. Refuses, naming
+/// them, missing runs (and the unfinished attempts found), runs in two shards, shards of
+/// another campaign, version or run count, and a shard's file that is not what its manifest
+/// records. `campaign_file` replaces the path the shards' manifests record; its files must
+/// hash as they did. `dir` is held for the whole merge, and refused while a shard is being
+/// written into it.
 pub fn merge(dir: &Path, campaign_file: Option<&Path>) -> Result<Merged, CampaignError> {
+    let _held = hold(dir, LockMode::Exclusive, "rlv-sim campaign merge")?;
+    merge_held(dir, campaign_file, None)
+}
+
+/// [`merge`] of a folder the caller holds; `started` for the wall time of a resume.
+fn merge_held(
+    dir: &Path,
+    campaign_file: Option<&Path>,
+    started: Option<std::time::Instant>,
+) -> Result<Merged, CampaignError> {
     let survey = Survey::of(dir, campaign_file)?;
     survey.refuse_duplicates(dir)?;
     let missing = survey.missing();
@@ -217,8 +255,10 @@ pub fn merge(dir: &Path, campaign_file: Option<&Path>) -> Result<Merged, Campaig
         });
     }
     let p = &survey.prepared;
-    fresh_results_folder(dir)?;
-    let (mut runs, mut series) = writers(p, dir)?;
+    let earlier = preflight(dir)?;
+    let stage = Stage::begin(dir)?;
+    let out = stage.dir();
+    let (mut runs, mut series) = writers(p, out)?;
     let mut readers: Vec<Option<SeriesReader>> = survey.shards.iter().map(|_| None).collect();
     let mut books = Books::new(p);
     // Every shard's rows are in run order; walk them as the single process wrote its chunks.
@@ -248,27 +288,38 @@ pub fn merge(dir: &Path, campaign_file: Option<&Path>) -> Result<Merged, Campaig
     runs.finish()?;
     series.finish()?;
     let shard_dirs: Vec<&Path> = survey.shards.iter().map(|s| s.dir.as_path()).collect();
-    let retained = keep_trajectories(p, dir, &books, &|file| {
-        shard_dirs
-            .iter()
-            .map(|d| d.join(file))
-            .find(|f| f.is_file())
-    })?;
+    let retained = keep_trajectories(
+        p,
+        out,
+        &books,
+        &|file| {
+            shard_dirs
+                .iter()
+                .map(|d| d.join(file))
+                .find(|f| f.is_file())
+        },
+        &|| Halt::No,
+    )?;
+    let files = result_files(out, &retained)?;
     let first = &survey.shards[0].manifest;
     let mut merged = manifest(
         p,
         &first.campaign_file,
         survey.total,
+        survey.total,
         true,
         retained,
         books.tallies,
+        files,
     );
     merged.wall_time_s = survey
         .shards
         .iter()
         .map(|s| s.manifest.wall_time_s)
-        .sum::<Option<f64>>();
-    write_manifest(dir, &merged)?;
+        .sum::<Option<f64>>()
+        .map(|w| w + started.map_or(0.0, |t| t.elapsed().as_secs_f64()));
+    write_manifest(out, &merged)?;
+    stage.commit(&merged, earlier.as_ref())?;
     Ok(Merged {
         outcome: Outcome {
             manifest: merged,
@@ -278,25 +329,39 @@ pub fn merge(dir: &Path, campaign_file: Option<&Path>) -> Result<Merged, Campaig
     })
 }
 
-/// Runs the runs that no shard in `dir` holds (those of a failed, killed or preempted task)
-/// into `dir/resume-k/` (k the first free number), so that [`merge`] then finds every run;
-/// `None` when no run is missing. The campaign file as for [`merge`].
+/// Runs the runs that no shard in `dir` holds (those of a failed, killed or preempted task, or
+/// those an interrupted single-process campaign did not reach) into `dir/resume-k/` (k the
+/// first free number), so that [`merge`] then finds every run; `None` when no run is missing.
+/// An interrupted single-process campaign is then merged at once: its results become the
+/// complete campaign's, bit for bit those of an uninterrupted run, and the resume folders
+/// merged into it are removed. Stopped again, a resume keeps what it did, and the next resume
+/// goes on from there. The campaign file as for [`merge`]; `dir` is held throughout.
 pub fn resume(
     dir: &Path,
     campaign_file: Option<&Path>,
-    jobs: usize,
+    options: Options,
     progress: &mut dyn FnMut(Progress),
-    stop: &dyn Fn() -> bool,
+    stop: Stop,
 ) -> Result<Option<Outcome>, CampaignError> {
-    let survey = Survey::of(dir, campaign_file)?;
+    let _held = hold(dir, LockMode::Exclusive, "rlv-sim campaign resume")?;
+    let whole = preflight(dir)?.is_some_and(|m| m.shard.is_none() && m.complete);
+    let survey = match Survey::of(dir, campaign_file) {
+        // A complete campaign and no shard: nothing to resume.
+        Err(CampaignError::Results {
+            problem: ResultsProblem::NoShards,
+            ..
+        }) if whole => return Ok(None),
+        survey => survey?,
+    };
     survey.refuse_duplicates(dir)?;
+    let single = survey.shards.iter().any(|s| s.name == INTERRUPTED);
     let missing = survey.missing();
     if missing.is_empty() {
         return Ok(None);
     }
     let name = (0..)
         .map(|k| format!("resume-{k}"))
-        .find(|n| !dir.join(n).exists())
+        .find(|n| std::fs::symlink_metadata(dir.join(n)).is_err())
         .unwrap_or_else(|| "resume".into());
     let first = &survey.shards[0].manifest;
     let entry = ShardEntry {
@@ -304,17 +369,33 @@ pub fn resume(
         runs: missing.clone(),
         of_runs: survey.total,
     };
-    run_into_folder(dir, &name, |work| {
+    let resumed = run_into_folder(dir, &name, |work| {
         run_ranges(
             &survey.prepared,
             &first.campaign_file,
             work,
             &missing,
             Some(entry),
-            jobs,
+            survey.total,
+            Options {
+                shard: None,
+                runs: None,
+                ..options
+            },
             progress,
             stop,
         )
-    })
-    .map(Some)
+    })?;
+    if !single || !resumed.manifest.complete {
+        return Ok(Some(resumed));
+    }
+    let merged = merge_held(dir, campaign_file, None)?;
+    // The resume folders are the interrupted campaign's, now merged into it.
+    for s in survey.shards.iter().map(|s| &s.name).chain([&name]) {
+        if s.starts_with("resume") {
+            let path = dir.join(s);
+            std::fs::remove_dir_all(&path).map_err(io(&path, "removing a merged resume"))?;
+        }
+    }
+    Ok(Some(merged.outcome))
 }

@@ -108,7 +108,7 @@ impl MetricPattern {
                 }
             };
             return Err(PatternError {
-                text: text.to_owned(),
+                text: rlv_aero::ron_text::shorten(text),
                 hint,
             });
         }

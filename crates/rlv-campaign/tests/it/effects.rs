@@ -2,34 +2,12 @@
 //! runs them and refuses a dispersion whose runs are bit-identical, unless it is marked
 //! `intentionally_inert`; two spellings of one field are one dispersion.
 
-use std::path::{Path, PathBuf};
-
 use rlv_campaign::error::SpecProblem;
 use rlv_campaign::{CampaignError, Effect, Prepared};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// A campaign of the `scenarios` (files of `scenarios/`) with `dispersions` as written.
 fn load(tag: &str, scenarios: &[&str], dispersions: &str) -> Result<Prepared, CampaignError> {
-    let dir =
-        std::env::temp_dir().join(format!("rlv-campaign-effects-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let files: Vec<String> = scenarios
-        .iter()
-        .map(|s| format!("\"{}\"", root().join("scenarios").join(s).display()))
-        .collect();
-    let text = format!(
-        "Campaign(name: \"effects\", scenarios: [{}], runs: 4, seed: 1, dispersions: [{dispersions}], requirements: [])",
-        files.join(", ")
-    );
-    let path = dir.join("campaign.ron");
-    std::fs::write(&path, text).unwrap();
-    let out = Prepared::load(&path);
-    let _ = std::fs::remove_dir_all(&dir);
-    out
+    crate::common::load("effects", tag, scenarios, dispersions)
 }
 
 fn scale(name: &str, path: &str, extra: &str) -> String {

@@ -6,17 +6,11 @@ use std::path::{Path, PathBuf};
 use rlv_campaign::error::{PatternHint, ResultsProblem, SelectionError, SpecProblem};
 use rlv_campaign::{merge, read_manifest, run_campaign, CampaignError, Options, Prepared, Shard};
 
-/// The workspace's root.
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use crate::common::root;
 
 /// A fresh folder under the system's temporary directory.
 fn folder(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rlv-campaign-errors-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    crate::common::folder("errors", tag)
 }
 
 /// A campaign of the paper's scenario with `dispersions` and `requirements` as written.
@@ -104,6 +98,7 @@ fn runs_shards_and_threads_the_campaign_does_not_have_are_selection_errors() {
             runs,
             jobs,
             shard: None,
+            started: None,
         };
         run_campaign(
             &p,
@@ -111,7 +106,7 @@ fn runs_shards_and_threads_the_campaign_does_not_have_are_selection_errors() {
             &d.join("out"),
             options,
             &mut |_| {},
-            &|| false,
+            &|| rlv_campaign::Halt::No,
         )
         .unwrap_err()
     };

@@ -90,3 +90,35 @@ fn reading_is_bounded_and_locates_invalid_text() {
     assert!(matches!(e, FileError::Io { .. }), "{e}");
     assert_eq!(e.kind(), "io");
 }
+
+/// Temporary names are unpredictable and made exclusively: two outputs of one target at once
+/// get different files, and `create_new` refuses a name that a link (or any file) holds, so a
+/// link planted in the folder is never written through.
+#[test]
+fn temporary_files_are_created_exclusively_under_random_names() {
+    let dir = temp("exclusive");
+    let target = dir.join("runs.csv");
+    let a = AtomicFile::create(&target).unwrap();
+    let b = AtomicFile::create(&target).unwrap();
+    assert_ne!(a.temp(), b.temp());
+    for t in [a.temp(), b.temp()] {
+        let name = t.file_name().unwrap().to_str().unwrap();
+        assert!(files::is_temp_name(name), "{name}");
+        assert!(name.starts_with(".runs.csv."), "{name}");
+    }
+    drop((a, b));
+    assert!(names(&dir).is_empty());
+    #[cfg(unix)]
+    {
+        let victim = dir.join("victim");
+        std::fs::write(&victim, "the user's file\n").unwrap();
+        let link = dir.join(".planted.tmp");
+        std::os::unix::fs::symlink(&victim, &link).unwrap();
+        let e = files::create_new(&link).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::AlreadyExists, "{e}");
+        assert_eq!(
+            std::fs::read_to_string(&victim).unwrap(),
+            "the user's file\n"
+        );
+    }
+}

@@ -424,9 +424,19 @@ fn interrupted_run(dir: &Path, signal: &str) -> (ExitStatus, PathBuf) {
         .spawn()
         .unwrap();
     let mut child = child;
-    let temp_csv = out.join(format!(".trajectory.csv.{}.tmp", child.id()));
+    let prefix = format!(".trajectory.csv.{}.", child.id());
+    let temp_csv = || {
+        std::fs::read_dir(&out)
+            .ok()?
+            .flatten()
+            .find(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+            .map(|e| e.path())
+    };
     // The event: the trajectory's temporary file holds its first rows.
-    while std::fs::metadata(&temp_csv).map_or(true, |m| m.len() < 20_000) {
+    while temp_csv()
+        .and_then(|p| std::fs::metadata(p).ok())
+        .is_none_or(|m| m.len() < 20_000)
+    {
         if let Some(status) = child.try_wait().unwrap() {
             panic!("the run ended ({status}) before it wrote its first rows");
         }
@@ -482,4 +492,58 @@ fn a_signal_stops_the_run_and_keeps_what_was_computed() {
             .collect();
         assert_eq!(names.len(), 2, "no temporary file is left: {names:?}");
     }
+}
+
+/// A second run into a folder another holds is refused at once with the holder's process id,
+/// and writes nothing; the orphan temporary file of a killed run is removed by the next run.
+#[test]
+fn a_run_into_a_folder_in_use_is_refused_with_its_holder() {
+    let dir = temp("in-use");
+    let scen = short_scenario(&dir, "0.1");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let held = rlv_files::FolderLock::acquire(
+        &out,
+        rlv_files::LockMode::Exclusive,
+        "rlv-sim run other.ron",
+    )
+    .unwrap();
+    let args = [
+        "run",
+        scen.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = output_within(
+        {
+            let mut c = bin();
+            c.args(args);
+            c
+        },
+        WATCHDOG,
+        "a run into a held folder",
+    );
+    let stderr = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    let holder = format!("in use by process {}", std::process::id());
+    assert!(
+        stderr.contains(&holder) && stderr.contains("other.ron"),
+        "{stderr}"
+    );
+    assert!(!out.join("summary.json").exists());
+    drop(held);
+    let orphan = out.join(".trajectory.csv.1.00000000000000ff.tmp");
+    std::fs::write(&orphan, "half").unwrap();
+    let o = output_within(
+        {
+            let mut c = bin();
+            c.args(args);
+            c
+        },
+        WATCHDOG,
+        "a run into a free folder",
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(out.join("summary.json").is_file() && !orphan.exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -64,6 +64,16 @@ const MISTAKES: &[(&str, &str, &str)] = &[
         r#"path: "disturbances.mode_frequency_scale[0]""#,
         r#"path: "disturbances.aero_scale[4]""#,
     ),
+    (
+        "size past a limit",
+        r#"path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)"#,
+        r#"path: "plant_substeps", distribution: Choice([1.0, 5000.0])"#,
+    ),
+    (
+        "normal on a size field",
+        r#"path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)"#,
+        r#"path: "sample_time_s", distribution: Normal(mean: 0.001, std: 0.0001)"#,
+    ),
 ];
 
 #[test]
@@ -121,6 +131,17 @@ fn bad_campaigns_name_the_field_and_the_fix() {
             "has no effect in design",
             "disperse `disturbances.moment_effectiveness[1]` instead",
         ],
+        &[
+            "dispersions[0].distribution",
+            "`plant_substeps` = 5000 at the upper end",
+            "more than the limit of 1000",
+            "Narrow the distribution",
+        ],
+        &[
+            "dispersions[0].distribution",
+            "has no ends",
+            "use a bounded distribution",
+        ],
     ];
     assert_eq!(
         MISTAKES.len(),
@@ -176,6 +197,7 @@ fn thread_counts_out_of_range_are_refused_before_anything_is_written() {
         runs: Some(2),
         jobs: rlv_campaign::MAX_JOBS + 1,
         shard: None,
+        started: None,
     };
     let e = rlv_campaign::run_campaign(
         &p,
@@ -183,7 +205,7 @@ fn thread_counts_out_of_range_are_refused_before_anything_is_written() {
         &d.join("y"),
         options,
         &mut |_| {},
-        &|| false,
+        &|| rlv_campaign::Halt::No,
     )
     .unwrap_err()
     .to_string();
@@ -228,6 +250,7 @@ fn a_folder_that_holds_files_of_no_campaign_is_not_overwritten() {
         runs: Some(1),
         jobs: 1,
         shard: None,
+        started: None,
     };
     let e = rlv_campaign::run_campaign(
         &p,
@@ -235,7 +258,7 @@ fn a_folder_that_holds_files_of_no_campaign_is_not_overwritten() {
         Path::new(""),
         options,
         &mut |_| {},
-        &|| false,
+        &|| rlv_campaign::Halt::No,
     )
     .unwrap_err()
     .to_string();

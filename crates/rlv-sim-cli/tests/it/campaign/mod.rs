@@ -6,8 +6,10 @@
 //! - `tables`: the bytes of a campaign for any thread count and prefix, and what its tables hold;
 //! - `rerun`: a rerun bit for bit, and `check` of a campaign;
 //! - `mistakes`: campaigns, thread counts and folders refused before anything runs;
-//! - `shards`: shards, merge, resume, and the shard arguments.
+//! - `shards`: shards, merge, resume, and the shard arguments;
+//! - `interrupt`: a campaign stopped by a signal.
 
+mod interrupt;
 mod mistakes;
 mod rerun;
 mod shards;

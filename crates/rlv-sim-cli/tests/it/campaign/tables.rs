@@ -10,13 +10,23 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 #[test]
 fn a_campaign_is_the_same_bytes_on_one_or_two_threads_and_a_prefix_is_the_same_runs() {
     let d = setup("jobs", CAMPAIGN);
-    // A trajectory kept by an earlier campaign in the same folder is removed.
+    // The trajectories an earlier campaign in the same folder kept are retired with it; a file
+    // that no campaign made stays.
     let (c0, o0, e0) = rlv_sim_in(
         &d,
         &["campaign", "campaign.ron", "--out", "one", "--runs", "2"],
     );
     assert_eq!(c0, 0, "{o0}{e0}");
-    std::fs::write(d.join("one/trajectories/old-run000099.parquet"), b"stale").unwrap();
+    let earlier: serde_json::Value =
+        serde_json::from_slice(&read(&d.join("one/manifest.json"))).unwrap();
+    let earlier_kept: Vec<String> = earlier["retained"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k["file"].as_str().unwrap().to_owned())
+        .collect();
+    assert!(!earlier_kept.is_empty());
+    std::fs::write(d.join("one/trajectories/old-run000099.parquet"), b"user's").unwrap();
     let (c1, o1, e1) = rlv_sim_in(
         &d,
         &["campaign", "campaign.ron", "--out", "one", "--jobs", "1"],
@@ -173,14 +183,22 @@ fn a_campaign_is_the_same_bytes_on_one_or_two_threads_and_a_prefix_is_the_same_r
             "{k}"
         );
     }
-    assert!(!d.join("one/trajectories/old-run000099.parquet").exists());
+    assert_eq!(
+        read(&d.join("one/trajectories/old-run000099.parquet")),
+        b"user's",
+        "a file no campaign made is left alone"
+    );
+    for f in &earlier_kept {
+        let now = kept.iter().any(|k| k["file"].as_str() == Some(f.as_str()));
+        assert_eq!(d.join("one").join(f).exists(), now, "{f}");
+    }
     let files = std::fs::read_dir(d.join("one/trajectories"))
         .unwrap()
         .count();
     assert_eq!(
         files,
-        kept.len(),
-        "only the kept trajectories are in the folder"
+        kept.len() + 1,
+        "the kept trajectories and the user's file are in the folder"
     );
 
     // The coarse series of a kept run are its full-rate trajectory every 0.1 s, the nine
