@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 
-use crate::packaging::{msrv, package};
+use crate::packaging::package;
 use crate::{
     campaigns, features, fuzz, gen_aero, python, reproduce, root, run_cargo, target_dir, FuzzArgs,
 };
@@ -77,8 +77,9 @@ pub(crate) fn ci() -> Result<()> {
     println!("== campaign reports");
     campaigns::run(&root(), &target_dir()?, true, false)?;
     slurm_local()?;
-    package(false)?;
-    msrv()
+    // Checks the packages with the stated Rust version, so `cargo xtask msrv` (the same check on
+    // `crates/`) need not run too.
+    package(false)
 }
 
 /// The `rlv-sim` the test step built (`target/debug/rlv-sim`), built now where it is missing.

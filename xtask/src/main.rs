@@ -12,8 +12,8 @@
 //!   clippy with warnings denied, the documentation with warnings denied, the block crates
 //!   without their default features, the test suite, `fuzz` with 10⁵ inputs, a Parquet
 //!   trajectory read by pyarrow (where it is installed), the Python package (`python`), the three
-//!   generators in `--check` mode, the campaign rows, the one-node Slurm test, `package` and the
-//!   MSRV build.
+//!   generators in `--check` mode, the campaign rows, the one-node Slurm test and `package`
+//!   (which checks the packages with the stated minimum Rust version).
 //! - `cargo xtask python`: build the Python package with maturin into a fresh virtual
 //!   environment (`pip install ./python`), run its pytest suite and its examples (see
 //!   `python.rs`).
@@ -22,11 +22,12 @@
 //! - `cargo xtask proptest [--cases N] [--seed S]`: the tests with fresh random property cases,
 //!   the seed printed (CI fixes the seed; see `ci::CI_PROPTEST_SEED`).
 //! - `cargo xtask fuzz [--inputs N] [--seed S] [--failures DIR]`: mutate scenario, vehicle,
-//!   aero and campaign files and check that every parse either accepts or refuses with a located message,
-//!   never panics (see `fuzz.rs`); failing inputs are written to DIR.
-//! - `cargo xtask package [--update-lock]`: package every published crate (each verified by a
-//!   build from its own tarball), then build and run `examples/outside-plant`, a crate outside
-//!   the workspace, against the unpacked packages (see docs/packaging.md). `--update-lock`
+//!   aero and campaign files and check that every parse either accepts or refuses with a
+//!   located message, never panics (see `fuzz.rs`); failing inputs are written to DIR.
+//! - `cargo xtask package [--update-lock]`: package every published crate, check each alone
+//!   from its unpacked tarball with the stated minimum Rust version, then build and run
+//!   `examples/outside-plant`, a crate outside the workspace, against the unpacked packages
+//!   (see docs/packaging.md). `--update-lock`
 //!   lets cargo rewrite the example's `Cargo.lock` instead of requiring it to be current.
 //! - `cargo xtask bench [--write] [--binary PATH]`: instruction counts (callgrind), CPU time, peak RSS and
 //!   throughput of the release `rlv-sim` on `scenarios/paper.ron` (see docs/performance.md);
@@ -85,15 +86,18 @@ enum Task {
     /// clippy and rustdoc with warnings denied, the block crates without their default features,
     /// the tests (property tests with a fixed seed), `features`, `fuzz` with 10⁵ inputs, a
     /// Parquet trajectory read by pyarrow, `python`, `gen-aero --check`, `reproduce --check`,
-    /// `campaigns --check`, the one-node Slurm campaign (as root), `package` and `msrv`.
+    /// `campaigns --check`, the one-node Slurm campaign (as root) and `package` (with the
+    /// stated minimum Rust version).
     Ci,
-    /// Package the published crates, then build and run examples/outside-plant against them.
+    /// Package the published crates, check each alone from its tarball with the stated minimum
+    /// Rust version, then build and run examples/outside-plant against them.
     Package(PackageMode),
     /// Mutate scenario, vehicle, aero and campaign files and check that every parse accepts or
     /// refuses with a located message, never panics.
     Fuzz(FuzzArgs),
-    /// Build the published crates with the stated minimum Rust version (installed with rustup
-    /// when it can be; skipped, with a message, when it cannot).
+    /// Check the workspace's crates (`crates/`) with the stated minimum Rust version (installed
+    /// with rustup when it can be; skipped, with a message, when it cannot): a quick local
+    /// check; CI checks the packages with it in `package`.
     Msrv,
     /// Measure the release rlv-sim on scenarios/paper.ron: instructions per sample and per
     /// process (callgrind), CPU time, peak RSS, throughput on both cores.
