@@ -335,8 +335,21 @@ pub fn random_u64() -> u64 {
 }
 
 /// Whether `name` is a temporary file's name as [`AtomicFile`] makes them.
+/// (`.NAME.PID.RANDOM.tmp`: a process id of digits, 16 hexadecimal digits).
 pub fn is_temp_name(name: &str) -> bool {
-    name.starts_with('.') && name.ends_with(TEMP_SUFFIX)
+    let Some(stem) = name.strip_suffix(TEMP_SUFFIX) else {
+        return false;
+    };
+    let mut parts = stem.rsplitn(3, '.');
+    let (Some(random), Some(pid), Some(target)) = (parts.next(), parts.next(), parts.next()) else {
+        return false;
+    };
+    target.len() > 1
+        && target.starts_with('.')
+        && !pid.is_empty()
+        && pid.bytes().all(|b| b.is_ascii_digit())
+        && random.len() == 16
+        && random.bytes().all(|b| b.is_ascii_hexdigit())
 }
 
 /// Removes `path` if it exists (a stale output of an earlier run).

@@ -113,6 +113,18 @@ impl FolderLock {
             let text = read_holder(&mut file);
             let took_over = (mode == LockMode::Exclusive && !text.trim().is_empty())
                 .then(|| text.trim().to_owned());
+            // Anyone who may share the folder may lock it (a file made by another user's
+            // command is theirs to chmod; where it is not, the open above says so).
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::PermissionsExt;
+                let _ = file.set_permissions(std::fs::Permissions::from_mode(0o666));
+            }
+            // No exclusive holder can exist now: a dead one's line goes, so that a refusal
+            // while shards hold the folder does not name it.
+            if mode == LockMode::Shared && !text.is_empty() {
+                let _ = file.set_len(0);
+            }
             if mode == LockMode::Exclusive {
                 file.set_len(0).map_err(io)?;
                 file.rewind().map_err(io)?;

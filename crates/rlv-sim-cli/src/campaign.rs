@@ -346,7 +346,12 @@ fn run(
             out.display()
         )),
     }
-    Ok(interrupted(signal, &outcome.manifest, out, console))
+    Ok(interrupted(
+        signal,
+        &outcome.manifest,
+        &outcome.dir,
+        console,
+    ))
 }
 
 fn merge(dir: &Path, file: Option<&Path>, console: &mut Console) -> Result<u8> {
@@ -386,7 +391,7 @@ fn resume(
     })?;
     let Some(outcome) = outcome else {
         console.out(format_args!(
-            "{}: no run is missing; merge it: rlv-sim campaign merge {}\n",
+            "{}: no run is missing (if it holds shards: rlv-sim campaign merge {})\n",
             dir.display(),
             dir.display()
         ));
@@ -400,7 +405,12 @@ fn resume(
             s.runs.iter().map(|[a, b]| b - a).sum()
         });
     print_outcome(&outcome, assigned, jobs, console);
-    if outcome.manifest.shard.is_some() {
+    if !outcome.manifest.complete {
+        console.out(format_args!(
+            "  stopped again: rlv-sim campaign resume {} goes on from here\n",
+            dir.display()
+        ));
+    } else if outcome.manifest.shard.is_some() {
         console.out(format_args!(
             "  now merge: rlv-sim campaign merge {}\n",
             dir.display()

@@ -41,51 +41,62 @@ impl Probe<State, RlvInput> for Progress {
 /// campaign asks how many came ([`Interrupts::halt`]): after one it stops its runs and writes
 /// what is done; after a second it also skips the kept trajectories not yet written.
 #[derive(Clone, Default)]
-pub(crate) struct Interrupts(Arc<Caught>);
-
-/// The last signal's number and how many came.
-#[derive(Default)]
-pub(crate) struct Caught {
-    last: AtomicUsize,
-    count: AtomicUsize,
+pub(crate) struct Interrupts {
+    /// The last signal's number (0: none).
+    last: Arc<AtomicUsize>,
+    /// How many came (where they can be counted: on Unix).
+    count: Arc<AtomicUsize>,
 }
 
 impl Interrupts {
     /// Catches SIGINT and SIGTERM from now on: a thread of its own receives them (the signal
     /// handler only wakes it), so that each is counted.
+    #[cfg(unix)]
     pub(crate) fn register() -> io::Result<Self> {
         use signal_hook::consts::{SIGINT, SIGTERM};
         let flag = Self::default();
         let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
-        let caught = Arc::clone(&flag.0);
+        let (last, count) = (Arc::clone(&flag.last), Arc::clone(&flag.count));
         std::thread::Builder::new()
             .name("signals".into())
             .spawn(move || {
                 for signal in signals.forever() {
-                    caught.last.store(signal as usize, Ordering::SeqCst);
-                    caught.count.fetch_add(1, Ordering::SeqCst);
+                    last.store(signal as usize, Ordering::SeqCst);
+                    count.fetch_add(1, Ordering::SeqCst);
                 }
             })?;
+        Ok(flag)
+    }
+
+    /// Catches SIGINT and SIGTERM from now on (without signal-hook's iterator, off Unix: the
+    /// last is kept, and any counts as the first).
+    #[cfg(not(unix))]
+    pub(crate) fn register() -> io::Result<Self> {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        let flag = Self::default();
+        for signal in [SIGINT, SIGTERM] {
+            signal_hook::flag::register_usize(signal, Arc::clone(&flag.last), signal as usize)?;
+        }
         Ok(flag)
     }
 
     /// Counts a signal as a caught one would be (for tests).
     #[cfg(test)]
     pub(crate) fn set(&self, signal: usize) {
-        self.0.last.store(signal, Ordering::SeqCst);
-        self.0.count.fetch_add(1, Ordering::SeqCst);
+        self.last.store(signal, Ordering::SeqCst);
+        self.count.fetch_add(1, Ordering::SeqCst);
     }
 
     /// The signal caught last, if any.
     pub(crate) fn caught(&self) -> Option<usize> {
-        Some(self.0.last.load(Ordering::SeqCst)).filter(|&s| s != 0)
+        Some(self.last.load(Ordering::SeqCst)).filter(|&s| s != 0)
     }
 
     /// What a campaign does now: go on, stop (one signal), stop at once (two or more).
     pub(crate) fn halt(&self) -> Halt {
-        match self.0.count.load(Ordering::SeqCst) {
-            0 => Halt::No,
-            1 => Halt::Soon,
+        match self.count.load(Ordering::SeqCst) {
+            0 if self.caught().is_none() => Halt::No,
+            0 | 1 => Halt::Soon,
             _ => Halt::Now,
         }
     }

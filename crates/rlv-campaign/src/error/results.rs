@@ -50,6 +50,12 @@ pub enum ResultsProblem {
         /// What it is instead: `missing`, `a symbolic link`, `a directory`, ….
         what: String,
     },
+    /// A manifest names a file outside its results folder (the path is the manifest's).
+    #[error("names `{file}` among its files, which is not a path inside the results folder (relative, without `..`): the manifest was edited; restore it, or rerun the campaign")]
+    Outside {
+        /// The path as the manifest writes it.
+        file: String,
+    },
     /// A folder of the results (the results folder itself, `trajectories/`, `report/`,
     /// `rerun/`) is a symbolic link: the campaign writes and cleans only its own files, and
     /// never through a link.

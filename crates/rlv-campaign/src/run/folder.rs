@@ -68,8 +68,27 @@ fn not_regular(path: &Path) -> Option<String> {
     }
 }
 
+/// Whether `rel` is a path inside a results folder as a manifest writes them: relative,
+/// `/`-separated, without `.`, `..` or empty parts.
+pub(crate) fn inside(rel: &str) -> bool {
+    !rel.is_empty()
+        && !rel.contains('\\')
+        && rel
+            .split('/')
+            .all(|p| !p.is_empty() && p != "." && p != "..")
+        && !Path::new(rel).is_absolute()
+}
+
 /// Refuses a symbolic link among the folders between `dir` and `dir/rel`.
 fn no_link_between(dir: &Path, rel: &str) -> Result<(), CampaignError> {
+    if !inside(rel) {
+        return Err(refuse(
+            &dir.join("manifest.json"),
+            ResultsProblem::Outside {
+                file: rel.to_owned(),
+            },
+        ));
+    }
     let mut at = dir.to_path_buf();
     let parts: Vec<&str> = rel.split('/').collect();
     for part in &parts[..parts.len().saturating_sub(1)] {
@@ -327,6 +346,29 @@ impl Stage {
         &self.dir
     }
 
+    /// Keeps the new results as the results folder `out/NAME` (replacing an earlier one of the
+    /// campaign's: a folder with a manifest), leaving `out`'s own untouched.
+    pub(crate) fn keep_as(mut self, name: &str) -> Result<PathBuf, CampaignError> {
+        let target = self.out.join(name);
+        if std::fs::symlink_metadata(&target).is_ok_and(|m| m.file_type().is_symlink()) {
+            return Err(refuse(&target, ResultsProblem::Link));
+        }
+        if target.exists() {
+            if read_manifest(&target).is_err() {
+                return Err(refuse(
+                    &target,
+                    ResultsProblem::NotAResultsFolder {
+                        found: vec![format!("{name}/")],
+                    },
+                ));
+            }
+            remove_dir(&target)?;
+        }
+        std::fs::rename(&self.dir, &target).map_err(io(&target, "keeping the interrupted runs"))?;
+        self.done = true;
+        Ok(target)
+    }
+
     /// Puts the new results (the files `new` lists, and `manifest.json`) in the place of
     /// `earlier`'s, whose files (tables, trajectories, added files, manifest) are retired.
     pub(crate) fn commit(
@@ -380,6 +422,7 @@ fn roll_forward(
     let retire_one = |rel: &str| -> Result<(), CampaignError> {
         let from = out.join(rel);
         if no_link_between(out, rel).is_err() || std::fs::symlink_metadata(&from).is_err() {
+            // Not a path inside the folder, reached through a link, or gone.
             return Ok(());
         }
         let to = old.join(rel);

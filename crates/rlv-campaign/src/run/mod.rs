@@ -43,6 +43,11 @@ pub const CHUNK_RUNS: u64 = 32;
 /// anything is written. A campaign never starts more threads than it has runs.
 pub const MAX_JOBS: usize = 1024;
 
+/// Where a campaign stopped before its end keeps its runs when the results folder holds a
+/// complete campaign (which it does not replace): `out/interrupted/`, a results folder of its
+/// own that `campaign resume` finishes.
+pub const INTERRUPTED: &str = "interrupted";
+
 /// Samples between two questions to [`Halt`] within a run: a run of the paper's 1 ms sample
 /// time asks every 0.256 s of simulated time, some milliseconds of computing.
 pub const HALT_EVERY: u64 = 256;
@@ -212,6 +217,12 @@ pub fn run_campaign(
                 progress,
                 stop,
             )?;
+            // Stopped before its end, it does not replace complete results: it is kept beside
+            // them, in `out/interrupted/`, for `campaign resume` to finish.
+            if !outcome.manifest.complete && earlier.as_ref().is_some_and(|m| m.complete) {
+                outcome.dir = stage.keep_as(INTERRUPTED)?;
+                return Ok(outcome);
+            }
             stage.commit(&outcome.manifest, earlier.as_ref())?;
             outcome.dir = out.to_path_buf();
             Ok(outcome)
@@ -324,6 +335,9 @@ pub(crate) fn run_ranges(
     runs.finish()?;
     series.finish()?;
     let retained = keep_trajectories(p, out, &books, &|_| None, stop)?;
+    // A second stop after the last run leaves trajectories unkept: not complete, and a resume
+    // keeps them.
+    complete &= retained.len() == books.kept().len();
     let files = result_files(out, &retained)?;
     let mut manifest = manifest(
         p,

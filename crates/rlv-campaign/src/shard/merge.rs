@@ -14,7 +14,7 @@ use crate::run::{
 use rlv_files::LockMode;
 
 /// The name the results of an interrupted single-process campaign go by among the shards.
-const INTERRUPTED: &str = "the interrupted campaign (top level)";
+const TOP_LEVEL: &str = "the interrupted campaign (top level)";
 use crate::spec::Prepared;
 use crate::table::{RunRow, RunsLayout, RunsTable};
 
@@ -51,7 +51,7 @@ impl Survey {
         if let Some(m) = preflight(dir)?.filter(|m| m.shard.is_none() && !m.complete) {
             verify(dir, &m)?;
             shards.push(Found {
-                name: INTERRUPTED.into(),
+                name: TOP_LEVEL.into(),
                 dir: dir.to_path_buf(),
                 entry: ShardEntry {
                     label: "whole".into(),
@@ -354,9 +354,19 @@ pub fn resume(
         survey => survey?,
     };
     survey.refuse_duplicates(dir)?;
-    let single = survey.shards.iter().any(|s| s.name == INTERRUPTED);
+    let single = survey.shards.iter().any(|s| s.name == TOP_LEVEL);
+    // A resume killed after its merge, before it removed its folders: they are merged.
+    if whole && survey.shards.iter().all(|s| s.name.starts_with("resume-")) {
+        remove_resumes(dir, survey.shards.iter().map(|s| &s.name))?;
+        return Ok(None);
+    }
     let missing = survey.missing();
     if missing.is_empty() {
+        // Every run is there, some kept trajectories are not (a second stop after the last
+        // run): the merge keeps them.
+        if single {
+            return Ok(Some(merge_held(dir, campaign_file, None)?.outcome));
+        }
         return Ok(None);
     }
     let name = (0..)
@@ -391,11 +401,18 @@ pub fn resume(
     }
     let merged = merge_held(dir, campaign_file, None)?;
     // The resume folders are the interrupted campaign's, now merged into it.
-    for s in survey.shards.iter().map(|s| &s.name).chain([&name]) {
-        if s.starts_with("resume") {
-            let path = dir.join(s);
-            std::fs::remove_dir_all(&path).map_err(io(&path, "removing a merged resume"))?;
-        }
-    }
+    remove_resumes(dir, survey.shards.iter().map(|s| &s.name).chain([&name]))?;
     Ok(Some(merged.outcome))
+}
+
+/// Removes the resume folders among `names` in `dir` (merged into its results).
+fn remove_resumes<'a>(
+    dir: &Path,
+    names: impl Iterator<Item = &'a String>,
+) -> Result<(), CampaignError> {
+    for s in names.filter(|s| s.starts_with("resume")) {
+        let path = dir.join(s);
+        std::fs::remove_dir_all(&path).map_err(io(&path, "removing a merged resume"))?;
+    }
+    Ok(())
 }

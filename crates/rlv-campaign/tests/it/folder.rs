@@ -333,7 +333,8 @@ fn a_stop_acts_between_samples_and_a_second_one_skips_the_kept_trajectories() {
     // each later run of the chunk stops at its first question.
     assert_eq!(asked.load(Ordering::SeqCst), 1 + 2 + 3);
     verify(&d.join("soon"), &o.manifest).unwrap();
-    // Once every run is done: one stop still keeps the trajectories, a second does not.
+    // Once every run is done: one stop still keeps the trajectories; a second does not, and
+    // the campaign is then not complete: a resume keeps them.
     for (halt, kept) in [(Halt::Soon, true), (Halt::Now, false)] {
         let done = AtomicBool::new(false);
         let out = d.join(format!("{halt:?}"));
@@ -352,9 +353,18 @@ fn a_stop_acts_between_samples_and_a_second_one_skips_the_kept_trajectories() {
             },
         )
         .unwrap();
-        assert!(o.manifest.complete, "{halt:?}: every run was done");
+        assert_eq!(o.manifest.runs_done, 4);
+        assert_eq!(o.manifest.complete, kept, "{halt:?}");
         assert_eq!(!o.manifest.retained.is_empty(), kept, "{halt:?}");
         verify(&out, &o.manifest).unwrap();
+        if !kept {
+            let r = resume(&out, None, options(None), &mut |_| {}, &|| Halt::No)
+                .unwrap()
+                .unwrap();
+            assert!(r.manifest.complete && !r.manifest.retained.is_empty());
+            let soon = read_manifest(&d.join("Soon")).unwrap();
+            assert_eq!(r.manifest.files, soon.files);
+        }
     }
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -420,5 +430,66 @@ fn an_interrupted_campaign_resumes_into_the_bytes_of_an_uninterrupted_one() {
             .unwrap()
             .is_none()
     );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_stopped_campaign_over_complete_results_keeps_them_and_its_runs_beside_them() {
+    let d = folder("beside");
+    let p = Prepared::load(&campaign(&d, 40, "0.2")).unwrap();
+    let out = d.join("out");
+    let earlier = run(&p, &out, options(Some(2))).unwrap();
+    let first_chunk = AtomicBool::new(false);
+    let o = run_campaign(
+        &p,
+        file(&p),
+        &out,
+        options(None),
+        &mut |pr| first_chunk.store(pr.done >= rlv_campaign::CHUNK_RUNS, Ordering::SeqCst),
+        &|| {
+            if first_chunk.load(Ordering::SeqCst) {
+                Halt::Soon
+            } else {
+                Halt::No
+            }
+        },
+    )
+    .unwrap();
+    assert!(!o.manifest.complete);
+    assert_eq!(o.dir, out.join(rlv_campaign::run::INTERRUPTED));
+    assert_eq!(
+        read_manifest(&out).unwrap(),
+        earlier,
+        "the complete results stay"
+    );
+    verify(&out, &earlier).unwrap();
+    let done = resume(&o.dir, None, options(None), &mut |_| {}, &|| Halt::No)
+        .unwrap()
+        .unwrap();
+    assert!(done.manifest.complete);
+    assert_eq!(done.manifest.runs_done, 40);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_manifest_naming_a_file_outside_its_folder_is_refused() {
+    let d = folder("outside");
+    let p = Prepared::load(&campaign(&d, 2, "0.3")).unwrap();
+    let out = d.join("out");
+    let mut m = run(&p, &out, options(None)).unwrap();
+    std::fs::write(d.join("victim.txt"), "the user's").unwrap();
+    m.files[0].file = "../victim.txt".into();
+    match verify(&out, &m).unwrap_err() {
+        CampaignError::Results {
+            problem: ResultsProblem::Outside { file },
+            ..
+        } => assert_eq!(file, "../victim.txt"),
+        other => panic!("{other}"),
+    }
+    // A campaign retiring such a manifest leaves the file where it is.
+    m.added = m.files.clone();
+    rlv_campaign::run::write_manifest(&out, &m).unwrap();
+    run(&p, &out, options(None)).unwrap();
+    assert_eq!(read(&d.join("victim.txt")), b"the user's");
     let _ = std::fs::remove_dir_all(&d);
 }

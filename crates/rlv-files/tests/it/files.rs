@@ -122,3 +122,20 @@ fn temporary_files_are_created_exclusively_under_random_names() {
         );
     }
 }
+
+/// Only names of the temporary files `AtomicFile` makes count as such (a user's `.notes.tmp`
+/// is not one).
+#[test]
+fn only_atomic_files_temporary_names_are_recognised() {
+    for (name, is) in [
+        (".runs.csv.1234.00000000000000ff.tmp", true),
+        (".a.b.c.7.0123456789abcdef.tmp", true),
+        (".my-notes.tmp", false),
+        (".runs.csv.12x4.00000000000000ff.tmp", false),
+        (".runs.csv.1234.ff.tmp", false),
+        ("runs.csv.1234.00000000000000ff.tmp", false),
+        (".runs.csv.1234.00000000000000ff", false),
+    ] {
+        assert_eq!(files::is_temp_name(name), is, "{name}");
+    }
+}
