@@ -62,6 +62,27 @@ fn run(p: &Prepared, out: &Path, o: Options) -> Result<Manifest, CampaignError> 
     run_campaign(p, file(p), out, o, &mut |_| {}, &|| Halt::No).map(|o| o.manifest)
 }
 
+/// Runs `p` into `out`, stopped once its first chunk is written (an event of the campaign's
+/// own).
+fn stopped_after_the_first_chunk(p: &Prepared, out: &Path) -> rlv_campaign::Outcome {
+    let first_chunk = AtomicBool::new(false);
+    run_campaign(
+        p,
+        file(p),
+        out,
+        options(None),
+        &mut |pr| first_chunk.store(pr.done >= rlv_campaign::CHUNK_RUNS, Ordering::SeqCst),
+        &|| {
+            if first_chunk.load(Ordering::SeqCst) {
+                Halt::Soon
+            } else {
+                Halt::No
+            }
+        },
+    )
+    .unwrap()
+}
+
 fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
@@ -376,23 +397,7 @@ fn an_interrupted_campaign_resumes_into_the_bytes_of_an_uninterrupted_one() {
     let whole = d.join("whole");
     run(&p, &whole, options(None)).unwrap();
     let part = d.join("part");
-    // Stopped once the first chunk is written (an event of the campaign's own).
-    let first_chunk = AtomicBool::new(false);
-    let o = run_campaign(
-        &p,
-        file(&p),
-        &part,
-        options(None),
-        &mut |pr| first_chunk.store(pr.done >= rlv_campaign::CHUNK_RUNS, Ordering::SeqCst),
-        &|| {
-            if first_chunk.load(Ordering::SeqCst) {
-                Halt::Soon
-            } else {
-                Halt::No
-            }
-        },
-    )
-    .unwrap();
+    let o = stopped_after_the_first_chunk(&p, &part);
     assert!(!o.manifest.complete);
     assert_eq!(o.manifest.runs_done, rlv_campaign::CHUNK_RUNS);
     assert_eq!(o.manifest.requested_runs, 40);
@@ -439,22 +444,7 @@ fn a_stopped_campaign_over_complete_results_keeps_them_and_its_runs_beside_them(
     let p = Prepared::load(&campaign(&d, 40, "0.2")).unwrap();
     let out = d.join("out");
     let earlier = run(&p, &out, options(Some(2))).unwrap();
-    let first_chunk = AtomicBool::new(false);
-    let o = run_campaign(
-        &p,
-        file(&p),
-        &out,
-        options(None),
-        &mut |pr| first_chunk.store(pr.done >= rlv_campaign::CHUNK_RUNS, Ordering::SeqCst),
-        &|| {
-            if first_chunk.load(Ordering::SeqCst) {
-                Halt::Soon
-            } else {
-                Halt::No
-            }
-        },
-    )
-    .unwrap();
+    let o = stopped_after_the_first_chunk(&p, &out);
     assert!(!o.manifest.complete);
     assert_eq!(o.dir, out.join(rlv_campaign::run::INTERRUPTED));
     assert_eq!(
