@@ -1,15 +1,17 @@
 """Quick start: the paper's case (Section 4) from Python.
 
-    python examples/python/quickstart.py [--plot quickstart.png]
+    python examples/python/quickstart.py [--plot FILE]
 
 Runs scenarios/paper.ron, prints the gain audit and the tracking errors, and with Matplotlib
-installed plots the attitude against its command (the paper's Fig. 2).
+installed (``pip install "./python[plot]"``) plots the attitude against its command (the
+paper's Fig. 1) into out/quickstart/attitude.png, or FILE.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -46,7 +48,10 @@ def main() -> None:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        print("matplotlib is not installed: no figure (pip install matplotlib)")
+        print(
+            'no figure: Matplotlib is not installed (pip install "./python[plot]" adds it)',
+            file=sys.stderr,
+        )
         return
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 6))
     for ax, x, label in zip(axes, ("alpha", "beta", "mu"), ("α", "β", "μ")):
@@ -57,7 +62,8 @@ def main() -> None:
     axes[-1].set_xlabel("t, s")
     fig.suptitle("Attitude tracking, scenarios/paper.ron")
     fig.tight_layout()
-    out = args.plot or Path("quickstart.png")
+    out = args.plot or ROOT / "out" / "quickstart" / "attitude.png"
+    out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
     print(f"figure: {out}")
 

@@ -19,25 +19,35 @@ UNITS: Dict[str, str] = dict(zip(_native.COLUMNS, _native.UNITS))
 STATE: Tuple[str, ...] = tuple(_native.STATE)
 
 PathLike = Union[str, "os.PathLike[str]"]
-Overrides = Optional[Mapping[str, float]]
+Overrides = Optional[Mapping[str, Union[float, str]]]
 
 
-def overrides_pairs(overrides: Overrides) -> List[Tuple[str, float]]:
-    """The overrides as (path, value) pairs, in the mapping's order; types checked here."""
+def overrides_pairs(overrides: Overrides) -> List[Tuple[str, Union[float, str]]]:
+    """The overrides as (path, value) pairs, in the mapping's order; types checked here. A value
+    is a number, or text: the field's value written as in a scenario file (RON), for any field,
+    enums included (``{"filter": "FirstOrder(tau_s: 0.05)"}``), as ``rlv-sim run --set``."""
     if overrides is None:
         return []
     if not isinstance(overrides, Mapping):
         raise argument_type(
-            "overrides: expected a mapping of field paths to numbers, "
-            f"e.g. {{'initial.beta_deg': 0.5}}; got {type(overrides).__name__}",
+            "overrides: expected a mapping of field paths to numbers or to values written as in "
+            "a scenario file, e.g. {'initial.beta_deg': 0.5, 'controller.derivative': 'AsPrinted'}; "
+            f"got {type(overrides).__name__}",
             "overrides",
         )
     pairs = []
     for path, value in overrides.items():
         if not isinstance(path, str):
             raise argument_type(f"overrides: a field path is text, got {path!r}", "overrides")
+        if isinstance(value, str):
+            pairs.append((path, value))
+            continue
         if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise argument_type(f"overrides: `{path}` takes a number, got {value!r}", path)
+            raise argument_type(
+                f"overrides: `{path}` takes a number, or its value written as in a scenario file "
+                f"(text, such as 'FirstOrder(tau_s: 0.05)'), got {value!r}",
+                path,
+            )
         pairs.append((path, real(f"overrides: `{path}`", value, exact=True, field=path)))
     return pairs
 

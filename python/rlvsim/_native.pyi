@@ -10,7 +10,7 @@ Every exception these functions raise for bad input (``ValueError``, ``FileNotFo
 ``column: Optional[int]`` (``None`` where the error does not know them).
 """
 
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -22,7 +22,7 @@ STATE: List[str]
 
 def run(
     path: str,
-    overrides: Sequence[Tuple[str, float]] = ...,
+    overrides: Sequence[Tuple[str, Union[float, str]]] = ...,
     trajectory: bool = ...,
     allow_large: bool = ...,
 ) -> Dict[str, Any]:
@@ -30,7 +30,7 @@ def run(
 
 def check(
     path: str,
-    overrides: Sequence[Tuple[str, float]] = ...,
+    overrides: Sequence[Tuple[str, Union[float, str]]] = ...,
     allow_large: bool = ...,
 ) -> str:
     """The JSON text of the check of a scenario or a campaign (``rlv_sim::check::ScenarioCheck``,
@@ -55,7 +55,7 @@ def run_campaign(
 
 def start_simulation(
     path: str,
-    overrides: Sequence[Tuple[str, float]] = ...,
+    overrides: Sequence[Tuple[str, Union[float, str]]] = ...,
     record: bool = ...,
     allow_large: bool = ...,
 ) -> Tuple[Optional[NativeSimulation], Optional[str]]:

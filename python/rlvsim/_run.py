@@ -86,7 +86,9 @@ def run(
 
     ``overrides`` maps field paths to numbers (``{"initial.beta_deg": 0.5,
     "disturbances.aero_scale[2]": 1.1}``): the paths of campaign dispersions, checked the same
-    way. A run that stops early raises the :class:`RunStopped` subclass of its reason, whose
+    way; or to text, the field's value written as in a scenario file, for any field, enums
+    included (``{"filter": "FirstOrder(tau_s: 0.05)", "controller.derivative": "AsPrinted"}``,
+    as ``rlv-sim run --set``). A run that stops early raises the :class:`RunStopped` subclass of its reason, whose
     ``result`` holds the run up to the stop; with ``raise_on_stop=False`` it is returned
     instead (``completed`` false). A trajectory too large for memory raises ``MemoryError``
     before the run starts; bad input raises as for :func:`check`. The GIL is released while

@@ -22,7 +22,7 @@ use crate::run::{json, load};
 pub(crate) fn check(
     py: Python<'_>,
     path: PathBuf,
-    overrides: Vec<(String, f64)>,
+    overrides: Vec<(String, crate::run::OverrideValue)>,
     allow_large: bool,
 ) -> PyResult<String> {
     let file = path.display().to_string();

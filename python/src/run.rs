@@ -9,7 +9,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rlv_output::MemoryRecorder;
-use rlv_scenario::FieldPath;
+use rlv_scenario::{FieldPath, Setting};
 use rlv_sim::{budget, run_scenario_watched, Built, Scenario};
 use serde::Serialize;
 
@@ -20,25 +20,43 @@ use crate::trajectory::{column_room, columns, logged_rows, room};
 /// How a call allows a run above the soft limits: the Python argument, named in the refusal.
 const ALLOW: &str = "allow_large=True";
 
+/// The value of one override: a number ([`Scenario::with_overrides`]), or the field's value
+/// as RON text ([`Scenario::with_settings`], any field, as `rlv-sim run --set`).
+#[derive(Debug, Clone, FromPyObject)]
+pub(crate) enum OverrideValue {
+    /// A number.
+    Number(f64),
+    /// A value written as in a scenario file.
+    Text(String),
+}
+
 /// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do;
-/// the output limit counts the trajectory only when one is kept (`trajectory`).
+/// the output limit counts the trajectory only when one is kept (`trajectory`). The numbers
+/// are set first, then the values given as text, each group in order.
 pub(crate) fn load(
     py: Python<'_>,
     path: &Path,
-    overrides: &[(String, f64)],
+    overrides: &[(String, OverrideValue)],
     allow_large: bool,
     trajectory: bool,
 ) -> PyResult<Built> {
     let file = path.display().to_string();
     let mut scenario = Scenario::load(path).map_err(|e| input_error(py, &e))?;
     if !overrides.is_empty() {
-        let mut parsed = Vec::with_capacity(overrides.len());
+        let (mut numbers, mut texts) = (Vec::new(), Vec::new());
         for (text, value) in overrides {
             let field: FieldPath = text.parse().map_err(|e| override_error(py, &file, &e))?;
-            parsed.push((field, *value));
+            match value {
+                OverrideValue::Number(x) => numbers.push((field, *x)),
+                OverrideValue::Text(v) => texts.push(Setting {
+                    path: field,
+                    value: v.clone(),
+                }),
+            }
         }
         scenario = scenario
-            .with_overrides(&parsed)
+            .with_overrides(&numbers)
+            .and_then(|s| s.with_settings(&texts))
             .map_err(|e| override_error(py, &file, &e))?;
     }
     let built = scenario
@@ -68,7 +86,7 @@ pub(crate) fn json(value: &impl Serialize) -> PyResult<String> {
 pub(crate) fn run<'py>(
     py: Python<'py>,
     path: PathBuf,
-    overrides: Vec<(String, f64)>,
+    overrides: Vec<(String, OverrideValue)>,
     trajectory: bool,
     allow_large: bool,
 ) -> PyResult<Bound<'py, PyDict>> {

@@ -263,7 +263,7 @@ impl NativeSimulation {
 pub(crate) fn start_simulation(
     py: Python<'_>,
     path: PathBuf,
-    overrides: Vec<(String, f64)>,
+    overrides: Vec<(String, crate::run::OverrideValue)>,
     record: bool,
     allow_large: bool,
 ) -> PyResult<(Option<NativeSimulation>, Option<String>)> {

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import rlvsim
-from support import CLI, PAPER, SHORT, needs_cli, raises, write
+from support import CLI, PAPER, SHORT, needs_cli, raises, without_wall_time, write
 
 
 def test_a_malformed_scenario_is_a_value_error_with_file_line_column(tmp_path: Path) -> None:
@@ -98,11 +98,20 @@ def test_bad_overrides_are_value_errors(overrides: dict, kind: str, field: str) 
 
 @pytest.mark.parametrize(
     "overrides, field",
-    [({"initial.beta_deg": "1"}, "initial.beta_deg"), ({"initial.beta_deg": True}, "initial.beta_deg"), ([("a", 1.0)], "overrides")],
+    [({"initial.beta_deg": b"1"}, "initial.beta_deg"), ({"initial.beta_deg": True}, "initial.beta_deg"), ([("a", 1.0)], "overrides")],
 )
 def test_overrides_of_the_wrong_type_are_type_errors(overrides: object, field: str) -> None:
     with raises(TypeError, "argument.type", field):
         rlvsim.run(PAPER, overrides)  # type: ignore[arg-type]
+
+
+def test_an_override_as_text_is_the_value_written_in_a_file() -> None:
+    # Text is read as the field's value in a scenario file: "1" is the number 1, "x1" is not one.
+    as_text = rlvsim.run(PAPER, {**SHORT, "initial.beta_deg": "1"}, trajectory=False)
+    as_number = rlvsim.run(PAPER, {**SHORT, "initial.beta_deg": 1.0}, trajectory=False)
+    assert without_wall_time(as_text.summary) == without_wall_time(as_number.summary)
+    with raises(ValueError, "override.refused", "initial.beta_deg"):
+        rlvsim.run(PAPER, {"initial.beta_deg": "x1"})
 
 
 def test_bad_stepping_arguments_are_value_errors() -> None:

@@ -67,6 +67,46 @@ def test_overrides_change_the_run_as_the_file_would(tmp_path: Path) -> None:
     assert other.trajectory["beta_rad"][0] != from_override.trajectory["beta_rad"][0]
 
 
+def test_a_value_as_text_sets_any_field_as_the_file_would(tmp_path: Path) -> None:
+    text = PAPER.read_text(encoding="utf-8")
+    edited = text.replace("duration_s: 40.0", "duration_s: 2.0").replace(
+        "derivative: Corrected", "derivative: AsPrinted"
+    )
+    assert edited.count("AsPrinted") == 1
+    from_file = rlvsim.run(write(tmp_path, "printed.ron", edited), trajectory=False)
+    from_text = rlvsim.run(
+        PAPER, {**SHORT, "controller.derivative": "AsPrinted"}, trajectory=False
+    )
+    assert without_wall_time(from_file.summary) == without_wall_time(from_text.summary)
+    # A layer over the paper's case, and its settings on the command line's terms.
+    layer = write(tmp_path, "paper.ron", text)
+    smc = write(
+        tmp_path,
+        "smc.ron",
+        '(base: "paper.ron", name: "smc", observer: None, filter: FirstOrder(tau_s: 0.02),'
+        " controller: ConventionalSmc(outer: (k: 2.0, rho: 0.02, phi: 0.01),"
+        " inner: (k: 30.0, rho: 8.0, phi: 0.02)))",
+    )
+    from_layer = rlvsim.run(smc, SHORT, trajectory=False)
+    switched = rlvsim.run(
+        layer,
+        {
+            **SHORT,
+            "name": '"smc"',
+            "observer": "None",
+            "filter": "FirstOrder(tau_s: 0.02)",
+            "controller": "ConventionalSmc(outer: (k: 2.0, rho: 0.02, phi: 0.01),"
+            " inner: (k: 30.0, rho: 8.0, phi: 0.02))",
+        },
+        trajectory=False,
+    )
+    assert without_wall_time(from_layer.summary) == without_wall_time(switched.summary)
+    with raises(ValueError, "override.refused", "controller.SuperTwisting.derivative"):
+        rlvsim.run(PAPER, {"controller.derivative": "Printed"})
+    with raises(TypeError, "argument.type", "initial.beta_deg"):
+        rlvsim.run(PAPER, {"initial.beta_deg": [1.0]})
+
+
 def test_a_run_without_a_trajectory_has_none_to_give() -> None:
     bare = rlvsim.run(PAPER, SHORT, trajectory=np.bool_(False))
     assert bare.trajectory is None and bare.completed

@@ -1,6 +1,6 @@
 //! `cargo xtask fuzz`: mutation testing of the four file parsers, in-process, on stable Rust.
 //!
-//! Each input is a seed file (the scenarios in `scenarios/`, the vehicle in
+//! Each input is a seed file (the full scenarios in `scenarios/`, the vehicle in
 //! `crates/rlv-dynamics/data/`, a small database cut from `crates/rlv-aero/data/`'s, whose
 //! 1.7 MB would make each parse cost milliseconds, and the campaigns in `scenarios/campaigns/`)
 //! changed by a few structure-aware edits: tokens deleted, duplicated, swapped or truncated
@@ -234,9 +234,16 @@ pub struct Seeds {
 
 /// The seeds of each target.
 pub fn seeds(root: &Path) -> Result<Seeds> {
+    // The full scenario files: a layer (`base: …`) names another file, which the fuzzer does
+    // not read (the layers' own tests cover their parse).
     let mut scenarios = Vec::new();
-    for dir in ["scenarios", "scenarios/gain-study"] {
-        scenarios.extend(read_all(&root.join(dir))?);
+    for dir in ["scenarios", "scenarios/gain-study", "scenarios/realistic"] {
+        let dir = root.join(dir);
+        scenarios.extend(
+            read_all(&dir)?
+                .into_iter()
+                .filter(|text| rlv_scenario::layers::bases(&dir.join("seed.ron"), text).is_empty()),
+        );
     }
     let vehicles = read_all(&root.join("crates/rlv-dynamics/data"))?;
     let campaigns = root.join(CAMPAIGNS);

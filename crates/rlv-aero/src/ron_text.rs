@@ -149,6 +149,24 @@ pub fn from_str<T: DeserializeOwned>(text: &str) -> Result<T, RonError> {
     Ok(value)
 }
 
+/// Reads RON `text` with the caller's `read` (a deserializer method and its visitor, or a
+/// borrowed [`ron::value::RawValue`]), under the limits and with the errors of [`from_str`]:
+/// located in `text` and explained, the field taken from the text before the error. For values
+/// read where the type is known only to the caller (a field given on a command line, a part
+/// of a file read later); nothing may follow the value but blanks and comments.
+pub fn read_with<'de, T>(
+    text: &'de str,
+    read: impl FnOnce(&mut ron::Deserializer<'de>) -> Result<T, ron::Error>,
+) -> Result<T, RonError> {
+    let options = ron::Options::default().with_recursion_limit(RECURSION_LIMIT);
+    let mut de = ron::Deserializer::from_str_with_options(text, &options)
+        .map_err(|e| diagnose(text, &e, None))?;
+    let value = read(&mut de).map_err(|e| diagnose(text, &de.span_error(e), None))?;
+    de.end()
+        .map_err(|e| diagnose(text, &de.span_error(e), None))?;
+    Ok(value)
+}
+
 /// The text of a file's bytes, or where its first byte that is not UTF-8 is.
 pub fn utf8(bytes: &[u8]) -> Result<&str, RonError> {
     std::str::from_utf8(bytes).map_err(|e| {

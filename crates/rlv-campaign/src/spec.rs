@@ -9,7 +9,10 @@ use crate::sample::{Distribution, Sampler, Sampling};
 use crate::table::{self, MetricPattern};
 use rlv_scenario::{FieldPath, OverrideError, Scenario, Seconds};
 
+mod inputs;
 pub mod limits;
+
+use inputs::sha256_hex;
 
 /// The most runs one campaign may plan.
 pub const MAX_RUNS: u32 = 10_000_000;
@@ -281,12 +284,6 @@ pub fn is_campaign_text(text: &str) -> bool {
         .is_some_and(|r| r.trim_start().starts_with('('))
 }
 
-fn sha256_hex(bytes: &[u8]) -> String {
-    use sha2::Digest;
-    let digest = sha2::Sha256::digest(bytes);
-    digest.iter().map(|b| format!("{b:02x}")).collect()
-}
-
 impl Campaign {
     /// Parses a campaign from RON text; `file` names it in errors (line, column, field).
     pub fn from_ron(file: &str, text: &str) -> Result<Self, CampaignError> {
@@ -360,14 +357,13 @@ impl Prepared {
                 index: i,
                 source: Box::new(e),
             })?;
-            let scenario =
-                Scenario::from_ron(&sfile.display().to_string(), &stext).map_err(|source| {
-                    CampaignError::ScenarioFile {
-                        file: file.clone(),
-                        index: i,
-                        source: Box::new(source),
-                    }
-                })?;
+            let scenario = Scenario::from_file_text(&sfile, &stext).map_err(|source| {
+                CampaignError::ScenarioFile {
+                    file: file.clone(),
+                    index: i,
+                    source: Box::new(source),
+                }
+            })?;
             if designs.iter().any(|d| d.name == scenario.name) {
                 let name = scenario.name.clone();
                 return Err(invalid(
@@ -392,7 +388,7 @@ impl Prepared {
                     index: i,
                     source: Box::new(source),
                 })?;
-            hashes.push((sfile.display().to_string(), sha256_hex(&sbytes)));
+            inputs::hash_into(&mut hashes, &sfile, &stext, &sbytes);
             let every = (campaign.retention.series_every_s.get() / scenario.sample_time_s.get())
                 .round()
                 .max(1.0) as u64;

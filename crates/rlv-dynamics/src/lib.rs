@@ -27,13 +27,12 @@
 //!
 //! # Example: the plant at the paper's initial condition
 //!
-//! The cascade terms of [`cascade_core::Plant::sample`], a state derivative, and the bending
-//! modes found again in the [Jacobian](linearize::jacobian).
+//! The cascade terms of [`cascade_core::Plant::sample`] and a state derivative (the plant
+//! linearized, with its open-loop modes, is the crate `rlv-linearize`).
 //!
 //! ```rust
 //! use cascade_core::Plant;
 //! use rlv_aero::AeroData;
-//! use rlv_dynamics::linearize::{block, jacobian, modes};
 //! use rlv_dynamics::state::paper_initial_state;
 //! use rlv_dynamics::{idx, model, RlvInput, RlvPlant, Vehicle};
 //!
@@ -44,18 +43,12 @@
 //!     assert_eq!(y.terms.g_omega, model::g_omega(x[idx::ALPHA], x[idx::BETA])); // Eq. (23)
 //!     let x_dot = plant.derivative(0.0, &x, &RlvInput::ZERO)?;
 //!     assert!(x_dot.iter().all(|v| v.is_finite()));
-//!     // The elastic block of the Jacobian has the vehicle's bending modes.
-//!     let a = jacobian(&plant, 0.0, &x, &RlvInput::ZERO)?;
-//!     let elastic = modes(&block(&a, &(idx::ETA..idx::ETA + 6).collect::<Vec<_>>()))?;
-//!     let first = plant.vehicle().modes[0].frequency;
-//!     assert!(elastic.iter().any(|m| (m.frequency - first).abs() < 1e-4));
 //!     Ok(())
 //! }
 //! ```
 
 pub mod actuators;
 pub mod authority;
-pub mod linearize;
 pub mod model;
 pub mod sensing;
 pub mod state;

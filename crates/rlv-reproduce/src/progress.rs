@@ -79,7 +79,17 @@ impl fmt::Display for Progress<'_> {
             }
             Progress::EqualEffort { scenario, scale } => {
                 let name = scenario.name();
-                write!(f, "  equal effort: {name} at bandwidth scale {scale:?}")
+                match scale {
+                    Some(scale) => write!(
+                        f,
+                        "  equal effort: {name} at bandwidth scale {}",
+                        cascade_core::fmt::Num(*scale)
+                    ),
+                    None => write!(
+                        f,
+                        "  equal effort: {name}: no bandwidth scale tried completes within the activity"
+                    ),
+                }
             }
         }
     }
@@ -117,6 +127,11 @@ mod tests {
                 scale: Some(0.5),
             }
             .to_string(),
+            Progress::EqualEffort {
+                scenario: Case::RealisticNdi,
+                scale: None,
+            }
+            .to_string(),
         ];
         assert_eq!(
             lines,
@@ -125,7 +140,8 @@ mod tests {
                 "  paper                         40001 samples  completed",
                 "  paper-literal                    12 samples  STOPPED: left the domain",
                 "  sample-time study of paper: 8 points",
-                "  equal effort: realistic-ndi at bandwidth scale Some(0.5)",
+                "  equal effort: realistic-ndi at bandwidth scale 0.5",
+                "  equal effort: realistic-ndi: no bandwidth scale tried completes within the activity",
             ]
         );
     }

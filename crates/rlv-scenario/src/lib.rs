@@ -36,6 +36,7 @@ mod commands;
 pub mod domain;
 mod error;
 mod inert;
+pub mod layers;
 pub mod limits;
 mod overrides;
 mod problem;
@@ -47,7 +48,7 @@ pub use build::Built;
 pub use commands::SineCommands;
 pub use error::ScenarioError;
 pub use inert::InertReason;
-pub use overrides::{FieldPath, OverrideError, PathProblem, SerializeProblem};
+pub use overrides::{FieldPath, OverrideError, PathProblem, SerializeProblem, Setting};
 pub use problem::{
     CommandedAngle, DomainProblem, InvalidScenario, PerturbationScale, ScenarioDevice,
     SubstepCount, WrappedAngle,
@@ -96,18 +97,29 @@ impl Scenario {
         ron_text::from_str(text).map_err(|e| ScenarioError::parse(file, e))
     }
 
-    /// Reads and parses a scenario file.
+    /// Reads and parses a scenario file: a full scenario, or a layer over a `base` file
+    /// ([`layers`]).
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let (file, text) = read(path)?;
-        Self::from_ron(&file, &text)
+        let (_, text) = read(path)?;
+        Self::from_file_text(path, &text)
+    }
+
+    /// Parses the text of the scenario file at `path` (named so in errors): a full scenario,
+    /// or a layer whose `base` is read from the file's folder ([`layers`]). For callers that
+    /// read the file themselves (to hash what they read, say).
+    pub fn from_file_text(path: &Path, text: &str) -> Result<Self, ScenarioError> {
+        let file = path.display().to_string();
+        layers::parse(&file, text, path.parent().unwrap_or(Path::new(".")), 0)
     }
 
     /// Reads, parses, checks and builds a scenario file. Relative vehicle and aero paths are
     /// resolved against the file's folder.
     pub fn load_and_build(path: &Path) -> Result<Built, ScenarioError> {
-        let (file, text) = read(path)?;
-        let s = Self::from_ron(&file, &text)?;
-        s.build(&file, path.parent().unwrap_or(Path::new(".")))
+        let s = Self::load(path)?;
+        s.build(
+            &path.display().to_string(),
+            path.parent().unwrap_or(Path::new(".")),
+        )
     }
 
     /// Scales the disturbance inputs (`disturbances.f_omega_fraction` and

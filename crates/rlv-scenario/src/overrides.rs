@@ -30,15 +30,18 @@ use serde::Serialize;
 use crate::schema::Scenario;
 
 mod fill;
-mod node;
+pub(crate) mod node;
 mod path;
 mod scale;
+mod settings;
+mod walk;
 
 use fill::{tree, unfill};
 
 use node::Node;
-use path::{push_segment, Segment};
 pub use path::{FieldPath, PathProblem};
+pub use settings::Setting;
+use walk::Walk;
 
 /// Why a field could not be read or overridden. Each variant names the path as its canonical
 /// text and says what to do.
@@ -145,6 +148,12 @@ pub enum OverrideError {
         /// a file with the value gets.
         message: String,
     },
+    /// A setting without `=VALUE` (see [`Setting`]).
+    #[error("`{text}` is not a setting: write PATH=VALUE, the value as in a scenario file (`initial.beta_deg=1.5`, `controller.derivative=Paper`, `filter=FirstOrder(tau_s: 0.02)`)")]
+    NoValue {
+        /// The text given (cut when long).
+        text: String,
+    },
     /// The scenario cannot be serialized (only a scenario holding values its types would not
     /// have accepted gets here).
     #[error("the scenario cannot be serialized to apply overrides: {problem}")]
@@ -170,6 +179,7 @@ impl OverrideError {
             OverrideError::NotSet { .. } => "not_set",
             OverrideError::NotAnInteger { .. } => "not_an_integer",
             OverrideError::Refused { .. } => "refused",
+            OverrideError::NoValue { .. } => "no_value",
             OverrideError::Unrepresentable { .. } => "unrepresentable",
         }
     }
@@ -236,7 +246,10 @@ impl Scenario {
             resolved.push(set(&mut tree, path, *value)?);
         }
         unfill(&mut tree);
-        serde_path_to_error::deserialize(tree).map_err(|e| refused(&e, overrides, &resolved))
+        serde_path_to_error::deserialize(tree).map_err(|e| {
+            let paths: Vec<&FieldPath> = overrides.iter().map(|(p, _)| p).collect();
+            refused(&e, &paths, &resolved)
+        })
     }
 }
 
@@ -257,7 +270,7 @@ impl Scenario {
 }
 
 /// Sets the number at `path`; returns the path as the deserializer names it.
-fn set(tree: &mut Node, path: &FieldPath, value: f64) -> Result<String, OverrideError> {
+fn set(tree: &mut Node<'_>, path: &FieldPath, value: f64) -> Result<String, OverrideError> {
     let mut walk = Walk::new(path);
     let leaf = walk.down(tree, 0)?;
     match leaf {
@@ -286,7 +299,7 @@ fn whole(path: &FieldPath, value: f64) -> Result<u64, OverrideError> {
 /// check names the loop).
 fn refused(
     e: &serde_path_to_error::Error<de::value::Error>,
-    overrides: &[(FieldPath, f64)],
+    paths: &[&FieldPath],
     resolved: &[String],
 ) -> OverrideError {
     let field = e.path().to_string();
@@ -294,11 +307,11 @@ fn refused(
         .iter()
         .rposition(|r| under(r, &field) || under(&field, r))
     {
-        Some(k) => overrides[k].0.to_string(),
-        None if overrides.is_empty() => "(no override)".to_owned(),
-        None => overrides
+        Some(k) => paths[k].to_string(),
+        None if paths.is_empty() => "(no override)".to_owned(),
+        None => paths
             .iter()
-            .map(|(p, _)| p.to_string())
+            .map(|p| p.to_string())
             .collect::<Vec<_>>()
             .join(", "),
     };
@@ -315,7 +328,7 @@ fn under(a: &str, b: &str) -> bool {
         .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
 }
 
-fn not_a_number(path: &FieldPath, found: &Node) -> OverrideError {
+fn not_a_number(path: &FieldPath, found: &Node<'_>) -> OverrideError {
     OverrideError::NotANumber {
         path: path.to_string(),
         found: describe(found),
@@ -323,7 +336,7 @@ fn not_a_number(path: &FieldPath, found: &Node) -> OverrideError {
 }
 
 /// What a node holds, for a message.
-fn describe(node: &Node) -> String {
+fn describe(node: &Node<'_>) -> String {
     match node {
         Node::Null => "not set".to_owned(),
         Node::Bool(b) => format!("the flag `{b}`"),
@@ -331,6 +344,7 @@ fn describe(node: &Node) -> String {
         Node::I64(n) => format!("the number {n}"),
         Node::F64(x) => format!("the number {}", cascade_core::fmt::Num(*x)),
         Node::Str(s) => format!("the name or text `{s}`"),
+        Node::Raw(text) => format!("the value `{}`", rlv_aero::ron_text::shorten(text)),
         Node::Seq(items) => list(items.len()),
         Node::Map(fields) => match fields.as_slice() {
             [(name, _)] if is_variant(name) => format!("the variant `{name}`"),
@@ -343,12 +357,12 @@ fn list(len: usize) -> String {
     format!("a list of {len} values (index it, e.g. `[0]`)")
 }
 
-fn group(fields: &[(String, Node)]) -> String {
+fn group(fields: &[(String, Node<'_>)]) -> String {
     format!("a group of fields ({})", names(fields).join(", "))
 }
 
 /// The sorted names of a group's fields.
-fn names(fields: &[(String, Node)]) -> Vec<String> {
+fn names(fields: &[(String, Node<'_>)]) -> Vec<String> {
     let mut names: Vec<String> = fields.iter().map(|(k, _)| k.clone()).collect();
     names.sort();
     names
@@ -360,147 +374,14 @@ fn is_variant(key: &str) -> bool {
 }
 
 /// The variant's name when a map is an enum layer: one key, a variant's name.
-fn variant_of(fields: &[(String, Node)]) -> Option<String> {
+fn variant_of(fields: &[(String, Node<'_>)]) -> Option<String> {
     match fields {
         [(name, _)] if is_variant(name) => Some(name.clone()),
         _ => None,
     }
 }
 
-/// A walk of a path down a tree: the path, the enum layer last passed through, and the path as
-/// the deserializer names it (with the variants).
-struct Walk<'p> {
-    path: &'p FieldPath,
-    /// The enum field (as the path's prefix) and its variant, while inside that variant.
-    variant: Option<(String, String)>,
-    resolved: String,
-}
-
-impl<'p> Walk<'p> {
-    fn new(path: &'p FieldPath) -> Self {
-        Walk {
-            path,
-            variant: None,
-            resolved: String::new(),
-        }
-    }
-
-    fn resolve(&mut self, step: &Segment) {
-        let first = self.resolved.is_empty();
-        push_segment(&mut self.resolved, first, step);
-    }
-
-    /// The node at the path's segments from `i` on, below `node`.
-    fn down<'n>(&mut self, node: &'n mut Node, i: usize) -> Result<&'n mut Node, OverrideError> {
-        let seg = self.path.segments.get(i);
-        match node {
-            Node::Map(fields) => match variant_of(fields) {
-                Some(name) => {
-                    let named = matches!(seg, Some(Segment::Field(f)) if *f == name);
-                    self.resolve(&Segment::Field(name.clone()));
-                    self.variant = Some((self.path.prefix(i), name));
-                    match fields.first_mut() {
-                        Some((_, inner)) => self.down(inner, i + usize::from(named)),
-                        None => Err(OverrideError::Unrepresentable {
-                            problem: SerializeProblem::EnumWithoutVariant,
-                        }),
-                    }
-                }
-                None => match seg {
-                    None => Err(OverrideError::NotANumber {
-                        path: self.path.to_string(),
-                        found: group(fields),
-                    }),
-                    Some(Segment::Field(f)) => match fields.iter().position(|(k, _)| k == f) {
-                        Some(p) => {
-                            self.variant = None;
-                            self.resolve(&Segment::Field(f.clone()));
-                            self.down(&mut fields[p].1, i + 1)
-                        }
-                        None => Err(self.unknown(i, f, fields)),
-                    },
-                    Some(Segment::Index(k)) => Err(OverrideError::NotAContainer {
-                        path: self.path.to_string(),
-                        at: self.path.prefix(i),
-                        found: group(fields),
-                        wanted: format!("index [{k}]"),
-                    }),
-                },
-            },
-            Node::Seq(items) => match seg {
-                Some(Segment::Index(k)) => {
-                    let len = items.len();
-                    match items.get_mut(*k) {
-                        Some(item) => {
-                            self.variant = None;
-                            self.resolve(&Segment::Index(*k));
-                            self.down(item, i + 1)
-                        }
-                        None => Err(OverrideError::IndexOutOfRange {
-                            path: self.path.to_string(),
-                            at: self.path.prefix(i),
-                            index: *k,
-                            len,
-                        }),
-                    }
-                }
-                None => Err(OverrideError::NotANumber {
-                    path: self.path.to_string(),
-                    found: list(items.len()),
-                }),
-                Some(Segment::Field(f)) => Err(OverrideError::NotAContainer {
-                    path: self.path.to_string(),
-                    at: self.path.prefix(i),
-                    found: list(items.len()),
-                    wanted: format!("field `{f}`"),
-                }),
-            },
-            Node::Null => Err(OverrideError::NotSet {
-                path: self.path.to_string(),
-                at: self.path.prefix(i),
-            }),
-            leaf => match seg {
-                None => Ok(leaf),
-                Some(s) => Err(OverrideError::NotAContainer {
-                    path: self.path.to_string(),
-                    at: self.path.prefix(i),
-                    found: describe(leaf),
-                    wanted: wanted(s),
-                }),
-            },
-        }
-    }
-
-    /// A name not among `fields`, inside the variant passed through last or not.
-    fn unknown(&self, i: usize, field: &str, fields: &[(String, Node)]) -> OverrideError {
-        let path = self.path.to_string();
-        let fields = names(fields);
-        match &self.variant {
-            Some((at, variant)) => OverrideError::WrongVariant {
-                path,
-                at: at.clone(),
-                variant: variant.clone(),
-                field: field.to_owned(),
-                fields,
-            },
-            None => OverrideError::UnknownField {
-                path,
-                at: self.path.prefix(i),
-                field: field.to_owned(),
-                fields,
-            },
-        }
-    }
-}
-
-fn wanted(s: &Segment) -> String {
-    match s {
-        Segment::Field(f) => format!("field `{f}`"),
-        Segment::Index(k) => format!("index [{k}]"),
-    }
-}
-
-fn to_node<T: Serialize>(value: &T) -> Result<Node, OverrideError> {
+fn to_node<'r, T: Serialize>(value: &T) -> Result<Node<'r>, OverrideError> {
     serde_json::to_value(value)
         .map(Node::from)
         .map_err(|e| OverrideError::Unrepresentable {

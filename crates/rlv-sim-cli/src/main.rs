@@ -42,6 +42,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use rlv_output::Format;
+use rlv_scenario::Setting;
 use rlv_sim::check::ScenarioCheck;
 use rlv_sim::{budget, Built, Scenario};
 
@@ -72,6 +73,11 @@ enum Command {
         /// Run even above the size limits (samples, RK4 steps, output bytes).
         #[arg(long)]
         allow_large: bool,
+        /// Set a field before the run: PATH=VALUE, the value as in a scenario file
+        /// (`initial.beta_deg=1.5`, `controller.derivative=AsPrinted`,
+        /// `filter=FirstOrder(tau_s: 0.02)`); repeatable, applied in order.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<Setting>,
     },
     /// Validate a scenario (estimate its cost, print the gain audit of Theorems 1–4) or a
     /// campaign (every design, dispersion path and metric pattern; the cost).
@@ -81,6 +87,9 @@ enum Command {
         /// Accept a scenario above the size limits.
         #[arg(long)]
         allow_large: bool,
+        /// Set a field of the scenario before the check (as for `run`).
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<Setting>,
     },
     /// Run a Monte Carlo campaign (or report on one, or rerun one of its runs).
     Campaign(campaign::CampaignArgs),
@@ -138,13 +147,19 @@ fn dispatch(cli: &Cli, console: &mut Console) -> u8 {
             out,
             format,
             allow_large,
-        } => run::run(scenario, out, (*format).into(), *allow_large, console),
+            set,
+        } => run::run(scenario, set, out, (*format).into(), *allow_large, console),
         Command::Check {
             scenario,
             allow_large,
+            set,
         } => match campaign::is_campaign_file(scenario) {
+            true if !set.is_empty() => Err(anyhow::anyhow!(
+                "{}: --set applies to a scenario, not to a campaign; set the field in the designs' scenario files (or give them a `base`)",
+                scenario.display()
+            )),
             true => campaign::check(scenario, console),
-            false => check(scenario, *allow_large, console),
+            false => check(scenario, set, *allow_large, console),
         },
         Command::Campaign(args) => campaign::dispatch(args, console),
     };
@@ -154,14 +169,27 @@ fn dispatch(cli: &Cli, console: &mut Console) -> u8 {
     })
 }
 
-fn load(path: &Path) -> Result<Built> {
-    Ok(Scenario::load_and_build(path)?)
+/// The scenario file at `path` with `settings` applied, checked and built.
+fn load(path: &Path, settings: &[Setting]) -> Result<Built> {
+    if settings.is_empty() {
+        return Ok(Scenario::load_and_build(path)?);
+    }
+    let file = path.display().to_string();
+    let s = Scenario::load(path)?
+        .with_settings(settings)
+        .map_err(|e| anyhow::anyhow!("{file}: --set: {e}"))?;
+    Ok(s.build(&file, path.parent().unwrap_or(Path::new(".")))?)
 }
 
 /// `rlv-sim check SCENARIO`: the scenario's check ([`ScenarioCheck`]), or its cost and why it is
 /// too large.
-fn check(path: &Path, allow_large: bool, console: &mut Console) -> Result<u8> {
-    let built = load(path)?;
+fn check(
+    path: &Path,
+    settings: &[Setting],
+    allow_large: bool,
+    console: &mut Console,
+) -> Result<u8> {
+    let built = load(path, settings)?;
     let cost = budget::estimate(&built);
     let file = path.display().to_string();
     if let Err(e) = cost.check(&file, allow_large) {

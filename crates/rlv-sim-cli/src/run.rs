@@ -248,12 +248,13 @@ fn hold(out: &Path, what: &str) -> Result<rlv_files::FolderLock> {
 
 pub(crate) fn run(
     path: &Path,
+    settings: &[rlv_scenario::Setting],
     out: &Path,
     format: Format,
     allow_large: bool,
     console: &mut Console,
 ) -> Result<u8> {
-    let b = crate::load(path)?;
+    let b = crate::load(path, settings)?;
     let s = b.scenario();
     let cost = budget::estimate(&b);
     let cost = match format {

@@ -1,11 +1,10 @@
 //! Physical reference problems with known answers.
 
-use crate::common::{builder, plant};
+use crate::common::builder;
 
 use cascade_core::integrate::rk4_step;
 use cascade_core::{Plant, Vec3};
 use rlv_aero::atmosphere::Atmosphere;
-use rlv_dynamics::linearize::{block, jacobian, modes};
 use rlv_dynamics::state::paper_initial_state;
 use rlv_dynamics::{idx, RlvInput, RlvPlant, State};
 
@@ -86,36 +85,4 @@ fn unforced_elastic_modes_decay_as_damped_oscillators() {
             x1[idx::ETA + k]
         );
     }
-}
-
-#[test]
-fn elastic_block_eigenvalues_are_those_of_the_damped_oscillators() {
-    let p = plant();
-    let x = paper_initial_state();
-    let a = jacobian(&p, 0.0, &x, &RlvInput::ZERO).unwrap();
-    let ix: Vec<usize> = (idx::ETA..idx::ETA + 6).collect();
-    let found = modes(&block(&a, &ix)).unwrap();
-    for (k, m) in p.vehicle().modes.iter().enumerate() {
-        let (re, im) = (
-            -m.damping * m.frequency,
-            m.frequency * (1.0 - m.damping.powi(2)).sqrt(),
-        );
-        for sign in [-1.0, 1.0] {
-            let hit = found.iter().any(|e| {
-                (e.re - re).abs() < 1e-5 * m.frequency
-                    && (e.im - sign * im).abs() < 1e-5 * m.frequency
-            });
-            assert!(hit, "mode {k}: λ = {re} {sign}·{im}i not in {found:?}");
-        }
-        assert!(found
-            .iter()
-            .any(|e| (e.damping - m.damping).abs() < 1e-6
-                && (e.frequency - m.frequency).abs() < 1e-4));
-    }
-    // The whole plant has 18 modes; the elastic ones appear among them unchanged (no η coupling).
-    let all = modes(&a).unwrap();
-    assert_eq!(all.len(), 18);
-    assert!(all
-        .iter()
-        .any(|e| (e.frequency - 109.1).abs() < 1e-3 && (e.damping - 0.02).abs() < 1e-4));
 }

@@ -6,7 +6,7 @@ use super::{to_node, OverrideError};
 use crate::schema::{DevicesSpec, Scenario};
 
 /// The scenario's serialized form, with the skipped fields restored.
-pub(super) fn tree(s: &Scenario) -> Result<Node, OverrideError> {
+pub(super) fn tree<'r>(s: &Scenario) -> Result<Node<'r>, OverrideError> {
     let mut root = to_node(s)?;
     if let Node::Map(fields) = &mut root {
         if !fields.iter().any(|(k, _)| k == "devices") {
@@ -28,7 +28,7 @@ pub(super) fn tree(s: &Scenario) -> Result<Node, OverrideError> {
 const OPTIONAL_METRICS: [&str; 2] = ["estimate_from_s", "settle_dwell_s"];
 
 /// Removes what [`tree`] added that the deserializer would refuse.
-pub(super) fn unfill(root: &mut Node) {
+pub(super) fn unfill(root: &mut Node<'_>) {
     if let Node::Map(fields) = root {
         if let Some(Node::Map(metrics)) = field_mut(fields, "metrics") {
             metrics.retain(|(k, v)| !(OPTIONAL_METRICS.contains(&k.as_str()) && *v == Node::Null));
@@ -36,6 +36,6 @@ pub(super) fn unfill(root: &mut Node) {
     }
 }
 
-fn field_mut<'a>(fields: &'a mut [(String, Node)], key: &str) -> Option<&'a mut Node> {
+fn field_mut<'a, 'r>(fields: &'a mut [(String, Node<'r>)], key: &str) -> Option<&'a mut Node<'r>> {
     fields.iter_mut().find(|(k, _)| k == key).map(|(_, v)| v)
 }

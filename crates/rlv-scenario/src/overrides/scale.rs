@@ -27,11 +27,11 @@ impl Scenario {
     }
 }
 
-fn scale(node: &mut Node, factor: f64) {
+fn scale(node: &mut Node<'_>, factor: f64) {
     match node {
         Node::F64(x) => *x *= factor,
         Node::Seq(items) => items.iter_mut().for_each(|n| scale(n, factor)),
         Node::Map(fields) => fields.iter_mut().for_each(|(_, n)| scale(n, factor)),
-        Node::Null | Node::Bool(_) | Node::U64(_) | Node::I64(_) | Node::Str(_) => {}
+        Node::Null | Node::Bool(_) | Node::U64(_) | Node::I64(_) | Node::Str(_) | Node::Raw(_) => {}
     }
 }

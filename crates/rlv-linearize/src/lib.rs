@@ -1,9 +1,34 @@
-//! Linearization of the plant at a flight condition, and its open-loop modes.
+//! The aeroservoelastic RLV plant of `rlv-dynamics` linearized at a flight condition, and its
+//! open-loop modes: the numerical Jacobian A = ∂f/∂x ([`jacobian`]), a square block of it
+//! ([`block`]) and its eigenvalues as frequencies and damping ratios ([`modes`], with `faer`).
+//!
+//! A crate of its own so that the eigenvalue solver and its dependencies are built only where
+//! the linearization is used.
+//!
+//! # Example: the bending modes found again in the Jacobian
+//!
+//! ```rust
+//! use rlv_aero::AeroData;
+//! use rlv_dynamics::state::paper_initial_state;
+//! use rlv_dynamics::{idx, RlvInput, RlvPlant, Vehicle};
+//! use rlv_linearize::{block, jacobian, modes};
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let plant = RlvPlant::builder(Vehicle::winged_cone()?, AeroData::winged_cone()?).build()?;
+//!     let x = paper_initial_state(); // h = 30 km, v = 2400 m/s, α = 5.62°, β = 28.65°, μ = −5.46°
+//!     let a = jacobian(&plant, 0.0, &x, &RlvInput::ZERO)?;
+//!     // The elastic block (η and η̇ of the three modes) has the vehicle's bending modes.
+//!     let elastic = modes(&block(&a, &(idx::ETA..idx::ETA + 6).collect::<Vec<_>>()))?;
+//!     let first = plant.vehicle().modes[0].frequency;
+//!     assert!(elastic.iter().any(|m| (m.frequency - first).abs() < 1e-4));
+//!     Ok(())
+//! }
+//! ```
 
 use cascade_core::Plant;
 use faer::Mat;
 
-use crate::{DynamicsError, RlvInput, RlvPlant, State};
+use rlv_dynamics::{DynamicsError, RlvInput, RlvPlant, State};
 
 /// The numerical Jacobian A = ∂f/∂x at (t, x, input), by central differences: column j is
 /// (f(x + h_j e_j) − f(x − h_j e_j)) / (2 h_j) with the step h_j = 10⁻⁷ · max(|x_j|, 10⁻²)
