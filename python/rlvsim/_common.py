@@ -25,7 +25,9 @@ Overrides = Optional[Mapping[str, Union[float, str]]]
 def overrides_pairs(overrides: Overrides) -> List[Tuple[str, Union[float, str]]]:
     """The overrides as (path, value) pairs, in the mapping's order; types checked here. A value
     is a number, or text: the field's value written as in a scenario file (RON), for any field,
-    enums included (``{"filter": "FirstOrder(tau_s: 0.05)"}``), as ``rlv-sim run --set``."""
+    enums included (``{"filter": "FirstOrder(tau_s: 0.05)"}``), as ``rlv-sim run --set``. The
+    numbers are set and checked first, then the texts, each group checked as a file is (so a
+    text value of a group replaces the numbers given inside it)."""
     if overrides is None:
         return []
     if not isinstance(overrides, Mapping):

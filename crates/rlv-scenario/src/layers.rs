@@ -2,7 +2,7 @@
 //! that change.
 //!
 //! ```ron
-//! // scenarios/paper-smc.ron: the paper's case with the conventional SMC.
+//! // smc.ron, beside paper.ron: the paper's case with the conventional SMC.
 //! (
 //!     base: "paper.ron",
 //!     name: "paper-smc",
@@ -63,6 +63,8 @@ pub(crate) fn parse(
     dir: &Path,
     depth: usize,
 ) -> Result<Scenario, ScenarioError> {
+    // A byte-order mark, which some editors write, is skipped as the full-file reader skips it.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let entries = match ron_text::read_with(text, |d| Entries::deserialize(d)) {
         Ok(e) if e.0.iter().any(|(k, _)| k == "base") => e,
         // A full scenario, or text the schema's reader explains better.
@@ -71,8 +73,9 @@ pub(crate) fn parse(
     // The error at `offset` characters of the value `raw` (0: its start), located in the file.
     let at_offset =
         |raw: &ron::value::RawValue, (dl, dc): (usize, usize), field: &str, message: String| {
+            // The parser borrows each value from `text`, at a character boundary.
             let start = (raw.get_ron().as_ptr() as usize).saturating_sub(text.as_ptr() as usize);
-            let (line, column) = line_column(&text[..start.min(text.len())]);
+            let (line, column) = line_column(text.get(..start).unwrap_or(text));
             let (line, column) = if dl <= 1 {
                 (line, column + dc.saturating_sub(1))
             } else {
@@ -93,7 +96,14 @@ pub(crate) fn parse(
     };
     let mut base = None;
     let mut settings = Vec::new();
-    for (key, raw) in &entries.0 {
+    for (i, (key, raw)) in entries.0.iter().enumerate() {
+        if key != "base" && entries.0[..i].iter().any(|(k, _)| k == key) {
+            return Err(at(
+                raw,
+                key,
+                format!("the field `{key}` is given twice in this layer; keep one"),
+            ));
+        }
         if key == "base" {
             if base.is_some() {
                 return Err(at(
@@ -137,17 +147,8 @@ pub(crate) fn parse(
     let (bfile, btext) = crate::read(&path)?;
     let bdir = path.parent().unwrap_or(Path::new("."));
     let below = parse(&bfile, &btext, bdir, depth + 1)?;
-    if bdir != dir {
-        if let Some(f) = relative_file(&below) {
-            return Err(at(
-                raw,
-                "base",
-                format!("the base `{name}` names the file `{f}` relative to its own folder, which is not this file's; put the layer beside its base or give the vehicle and aero fields here"),
-            ));
-        }
-    }
     let all: Vec<Setting> = settings.iter().map(|(_, s)| s.clone()).collect();
-    below.with_settings(&all).map_err(|e| {
+    let result = below.with_settings(&all).map_err(|e| {
         let key = match &e {
             OverrideError::Refused { path, .. } | OverrideError::UnknownField { path, .. } => {
                 Some(path.as_str())
@@ -184,7 +185,22 @@ pub(crate) fn parse(
             ),
             other => at(raw, "base", other.to_string()),
         }
-    })
+    })?;
+    // A relative vehicle or aero file that the layer keeps from a base in another folder would
+    // be read from the layer's folder when the scenario is built.
+    let elsewhere = match (std::fs::canonicalize(bdir), std::fs::canonicalize(dir)) {
+        (Ok(b), Ok(d)) => b != d,
+        _ => bdir != dir,
+    };
+    let kept = relative_file(&result).filter(|f| relative_file(&below).as_ref() == Some(f));
+    if let (true, Some(f)) = (elsewhere, kept) {
+        return Err(at(
+            raw,
+            "base",
+            format!("the base `{name}` names the file `{f}` relative to its own folder, which is not this file's; put the layer beside its base or give the vehicle and aero fields here"),
+        ));
+    }
+    Ok(result)
 }
 
 /// A vehicle or aerodynamic file the scenario names by a relative path.
@@ -218,6 +234,7 @@ fn line_column(before: &str) -> (usize, usize) {
 /// campaign's manifest hashes each); a base that cannot be read ends the list, as loading the
 /// file would have failed there.
 pub fn bases(path: &Path, text: &str) -> Vec<std::path::PathBuf> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut out = Vec::new();
     let (mut dir, mut text) = (
         path.parent().unwrap_or(Path::new(".")).to_path_buf(),

@@ -452,6 +452,9 @@ mod tests {
                 field: s(),
                 message: s(),
             },
+            OverrideError::NoValue {
+                text: "x".to_owned(),
+            },
             OverrideError::Unrepresentable {
                 problem: SerializeProblem::EnumWithoutVariant,
             },
@@ -460,7 +463,7 @@ mod tests {
         let distinct: std::collections::BTreeSet<&str> = kinds.iter().copied().collect();
         assert_eq!(distinct.len(), kinds.len(), "{kinds:?}");
         let expected = "bad_path unknown_field wrong_variant not_a_container index_out_of_range \
-                        not_a_number not_set not_an_integer refused unrepresentable";
+                        not_a_number not_set not_an_integer refused no_value unrepresentable";
         assert_eq!(kinds.join(" "), expected);
     }
 }

@@ -2,9 +2,11 @@
 //!
 //! ```text
 //! rlv-sim run SCENARIO --out DIR [--format csv|parquet|both|none] [--allow-large]
+//!                                    [--set PATH=VALUE]...
 //!                                    write DIR/trajectory.csv (or .parquet, both, or
-//!                                    none) and DIR/summary.json
-//! rlv-sim check SCENARIO [--allow-large]   validate, estimate the cost, print the audit
+//!                                    none) and DIR/summary.json; --set changes a field
+//! rlv-sim check SCENARIO [--allow-large] [--set PATH=VALUE]...
+//!                                    validate, estimate the cost, print the audit
 //! rlv-sim check CAMPAIGN               validate every design, path and pattern; the cost
 //! rlv-sim campaign CAMPAIGN --out DIR [--jobs K] [--runs N] [--shard i/N|slurm]
 //!                                    run a Monte Carlo campaign (or one shard) into DIR

@@ -182,3 +182,83 @@ fn the_getting_started_layer_loads() {
     assert_eq!(built.scenario().name, "my-case");
     assert_eq!(built.scenario().disturbances.f_omega_fraction.get(), 0.2);
 }
+
+/// The column of a mistake inside a value is its column in the layer, also on a later line of a
+/// value written over several lines, after a comment and after text that is not ASCII; a field
+/// given twice is refused at its second place; a leading byte-order mark is skipped.
+#[test]
+fn a_mistake_is_at_its_column_and_a_field_is_given_once() {
+    let dir = folder("columns");
+    // (layer text, line, column, words)
+    let cases: &[(&str, usize, usize, &[&str])] = &[
+        (
+            "(\n    base: \"paper.ron\",\n    filter: FirstOrder(tau_s: -1.0),\n)",
+            3,
+            31,
+            &["tau_s"],
+        ),
+        (
+            "(\n    base: \"paper.ron\",\n    description: \"α, β, μ\", filter: FirstOrder(tau_s: -1.0),\n)",
+            3,
+            55,
+            &["tau_s"],
+        ),
+        (
+            "(\n    base: \"paper.ron\",\n    // the filter\n    filter: FirstOrder(\n        tau_s: -1.0,\n    ),\n)",
+            5,
+            16,
+            &["tau_s"],
+        ),
+        (
+            "(\n    base: \"paper.ron\",\n    name: \"a\",\n    name: \"b\",\n)",
+            4,
+            11,
+            &["twice"],
+        ),
+        (
+            "\u{feff}(\n    base: \"paper.ron\",\n    filter: FirstOrder(tau_s: -1.0),\n)",
+            3,
+            31,
+            &["tau_s"],
+        ),
+    ];
+    for (i, (text, line, column, words)) in cases.iter().enumerate() {
+        let p = write(&dir, &format!("c{i}.ron"), text);
+        let e = Scenario::load(&p).unwrap_err();
+        let ScenarioError::Parse(pe) = &e else {
+            panic!("case {i}: {e}");
+        };
+        assert_eq!((pe.line(), pe.column()), (*line, *column), "case {i}: {e}");
+        for w in *words {
+            assert!(e.to_string().contains(w), "case {i}: `{w}` missing: {e}");
+        }
+    }
+}
+
+/// A layer in another folder that gives its own vehicle file is not refused: the file is its
+/// own, read from its folder.
+#[test]
+fn a_layer_elsewhere_may_give_its_own_vehicle_file() {
+    let dir = folder("own-vehicle");
+    let text = paper().replace(
+        "    name: \"paper\",",
+        "    name: \"paper\",\n    vehicle: File(\"my.vehicle.ron\"),",
+    );
+    write(&dir, "with-file.ron", &text);
+    let p = write(
+        &dir,
+        "sub/layer.ron",
+        "(base: \"../with-file.ron\", name: \"x\", vehicle: File(\"mine.vehicle.ron\"))",
+    );
+    let s = Scenario::load(&p).unwrap();
+    assert_eq!(
+        s.vehicle,
+        rlv_scenario::VehicleSource::File("mine.vehicle.ron".into())
+    );
+    // The chain of files, nearest first.
+    let top = write(&dir, "sub/top.ron", "(base: \"layer.ron\", name: \"y\")");
+    let text = std::fs::read_to_string(&top).unwrap();
+    let chain = rlv_scenario::layers::bases(&top, &text);
+    assert_eq!(chain.len(), 2, "{chain:?}");
+    assert!(chain[0].ends_with("layer.ron") && chain[1].ends_with("with-file.ron"));
+}
