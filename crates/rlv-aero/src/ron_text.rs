@@ -18,7 +18,8 @@ mod explain;
 mod locate;
 
 pub use echo::{shorten, shorten_runs};
-use locate::{diagnose, known_path, lexical_path, line_column};
+pub use locate::line_column;
+use locate::{diagnose, known_path, lexical_path};
 
 /// How deeply brackets may nest in a file (each file format of the workspace needs fewer than
 /// ten levels; the limit keeps a hostile file from exhausting the stack).

@@ -20,7 +20,7 @@
 
 use std::path::Path;
 
-use rlv_aero::ron_text::{self, RonError};
+use rlv_aero::ron_text::{self, line_column, RonError};
 use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
 
 use crate::error::ScenarioError;
@@ -220,13 +220,6 @@ fn relative_file(s: &Scenario) -> Option<String> {
         .flatten()
         .find(|f| Path::new(f).is_relative())
         .cloned()
-}
-
-/// Line and column (1-based, in characters) of the end of `before`.
-fn line_column(before: &str) -> (usize, usize) {
-    let line = before.matches('\n').count() + 1;
-    let last = before.rfind('\n').map_or(before, |i| &before[i + 1..]);
-    (line, last.chars().count() + 1)
 }
 
 /// The files a scenario file stands on, nearest first: its `base`, the base's base, and so on

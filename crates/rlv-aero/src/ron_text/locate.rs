@@ -98,8 +98,9 @@ fn offset(text: &str, p: ron::error::Position) -> usize {
         .map_or(text.len(), |(i, _)| line_start + i)
 }
 
-/// Line and column (1-based, in characters) just after `before`.
-pub(super) fn line_column(before: &str) -> (usize, usize) {
+/// Line and column (1-based, in characters) just after `before`: where the text that follows
+/// `before` starts, as the errors of this module count them.
+pub fn line_column(before: &str) -> (usize, usize) {
     let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
     let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
     (line, column)
