@@ -8,7 +8,10 @@ engine of the ``rlv-sim`` workspace on the same RON scenario files as the ``rlv-
   trajectory as NumPy arrays;
 - :class:`Simulation` steps a scenario's closed loop sample by sample, with the built-in
   controller or with moment commands from Python (``controller="external"``);
-- :func:`campaign` runs a Monte Carlo campaign and returns its runs table;
+- :func:`campaign` runs a Monte Carlo campaign and returns its runs table, some designs flown by
+  controllers written in Python if asked;
+- :func:`scenario_dict` reads a scenario file as a dict, which :func:`run`, :func:`check` and
+  :class:`Simulation` take in place of a file (edited, or written from scratch with a ``base``);
 - :func:`reproduction_check` reruns the reproduction of the paper's Section 4 (or a few of its
   scenarios) and lists how it differs from what the checkout commits.
 
@@ -28,7 +31,7 @@ from __future__ import annotations
 from . import _native
 from ._campaign import CampaignResult, campaign
 from ._check import Audit, CheckResult, Condition, check
-from ._common import COLUMNS, STATE, UNITS, Overrides, PathLike  # noqa: F401 (the aliases)
+from ._common import COLUMNS, STATE, UNITS, Overrides, PathLike, ScenarioLike, scenario_dict  # noqa: F401 (the aliases)
 from ._errors import (
     CampaignInterrupted,
     ControlStopped,
@@ -48,6 +51,7 @@ __all__ = [
     "STATE",
     "check",
     "run",
+    "scenario_dict",
     "campaign",
     "reproduction_check",
     "Simulation",

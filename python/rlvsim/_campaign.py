@@ -3,10 +3,12 @@
 
 from __future__ import annotations
 
+import hashlib
+import inspect
 import json
 import os
 import tempfile
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -78,6 +80,43 @@ class CampaignResult:
 
 Progress = Callable[[int, int, int], Any]
 
+#: What flies a design of a campaign: a factory called with no arguments at the start of each
+#: run for that run's controller (a callable ``view -> (L, M, N)``, as :func:`run` takes), or
+#: ``(factory, description)`` to say what the manifest records of it.
+ControllerFactory = Union[Callable[[], Any], Tuple[Callable[[], Any], str]]
+
+
+def _described_controllers(controllers: Mapping[str, ControllerFactory]) -> List[Tuple[str, str, Any]]:
+    """(design, description, factory) for each supplied design: the description given, or the
+    factory's qualified name with the SHA-256 of its source where Python has it."""
+    if not isinstance(controllers, Mapping):
+        raise argument_type(
+            f"controllers: expected a dict of design name -> controller factory, got {type(controllers).__name__}",
+            "controllers",
+        )
+    out = []
+    for design, value in controllers.items():
+        if not isinstance(design, str):
+            raise argument_type(f"controllers: a design is named by its scenario's name (a str), got {design!r}", "controllers")
+        factory, description = value if isinstance(value, tuple) and len(value) == 2 else (value, None)
+        if not callable(factory):
+            raise argument_type(
+                f"controllers[{design!r}]: expected a factory called at the start of each run for its "
+                f"controller (lambda: my_controller), got {type(factory).__name__}",
+                "controllers",
+            )
+        if description is None:
+            name = f"{getattr(factory, '__module__', None) or '?'}.{getattr(factory, '__qualname__', type(factory).__name__)}"
+            try:
+                source = inspect.getsource(factory)
+                description = f"Python {name}, source SHA-256 {hashlib.sha256(source.encode()).hexdigest()[:16]}"
+            except (OSError, TypeError):
+                description = f"Python {name} (source not available)"
+        elif not isinstance(description, str):
+            raise argument_type(f"controllers[{design!r}]: the description must be a str, got {description!r}", "controllers")
+        out.append((design, description, factory))
+    return out
+
 
 def campaign(
     path: PathLike,
@@ -86,6 +125,7 @@ def campaign(
     jobs: int = 0,
     runs: Optional[int] = None,
     progress: Optional[Progress] = None,
+    controllers: Optional[Mapping[str, ControllerFactory]] = None,
 ) -> CampaignResult:
     """Run a Monte Carlo campaign file, as ``rlv-sim campaign``: its first ``runs`` runs (all by
     default) on ``jobs`` threads (0: one per core; at most 1024, and never more than the runs)
@@ -93,10 +133,21 @@ def campaign(
     :class:`CampaignResult`; its ``runs`` is the runs table.
 
     ``progress``, when given, is called as ``progress(done, total, failed)`` on the caller's
-    thread after each chunk of runs (32 runs; the last may be shorter): ``done`` runs of
-    ``total`` are written, and ``failed`` (run, design) pairs have failed a requirement so far.
-    The campaign waits for it to return before it begins the next chunk, so an exception it
-    raises stops the campaign right there, as a signal handler's does (below).
+    thread after each run: ``done`` runs of ``total`` are computed (they are written by chunks of
+    32), and ``failed`` (run, design) pairs have failed a requirement so far. The campaign's
+    runner waits for it to return, so an exception it raises stops the campaign there, as a
+    signal handler's does (below): the chunks written stay, the chunk under way is abandoned.
+
+    ``controllers`` flies designs with controllers written in Python: ``{"design": factory}``,
+    the design named by its scenario's ``name``, ``factory()`` called at the start of each of its
+    runs for that run's controller, a callable that takes the blocks' view and returns (L, M, N)
+    as :func:`run`'s ``controller`` does (``lambda: CascadedPI(0.001)``; a fresh one per run, as
+    runs go on in parallel threads). The design keeps its scenario's plant, observer, sensors,
+    devices, dispersions and metrics; its scenario's controller and filter sections do not run,
+    and a dispersion of them is refused. The manifest records each supplied design with the
+    factory's qualified name and the SHA-256 of the factory's own source (a lambda's line; not
+    the code it calls: give ``(factory, "description")`` to record a version). The first exception a controller or factory raises stops
+    the campaign at once and is raised; the chunks done before are written.
 
     The GIL is released while it runs; Ctrl-C stops it between two chunks of runs and raises
     :class:`CampaignInterrupted` (a ``KeyboardInterrupt``) whose ``result`` holds the runs done
@@ -127,12 +178,13 @@ def campaign(
             f"progress: expected a callable progress(done, total, failed), got {progress!r}",
             "progress",
         )
+    supplied = [] if controllers is None else _described_controllers(controllers)
     keep = None
     if out is None:
         keep = tempfile.TemporaryDirectory(prefix="rlvsim-campaign-")
         out = keep.name
     directory, interrupted = _native.run_campaign(
-        os.fspath(path), os.fspath(out), int(jobs), None if runs is None else int(runs), progress
+        os.fspath(path), os.fspath(out), int(jobs), None if runs is None else int(runs), progress, supplied
     )
     result = CampaignResult(directory, keep)
     if interrupted:

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from typing import Any, Dict, List, Mapping, Optional
 
 from . import _native
-from ._common import Overrides, PathLike, flag, overrides_pairs
+from ._common import Overrides, ScenarioLike, flag, overrides_pairs, scenario_source
 
 
 def _number(v: Optional[float]) -> float:
@@ -103,7 +102,7 @@ class CheckResult:
         return f"<CheckResult {self.kind} {self.info.get('name')!r}: {len(self.audits)} audits>"
 
 
-def check(path: PathLike, overrides: Overrides = None, *, allow_large: bool = False) -> CheckResult:
+def check(path: ScenarioLike, overrides: Overrides = None, *, allow_large: bool = False) -> CheckResult:
     """Validate a scenario file (with ``overrides``) or a campaign file, as ``rlv-sim check``.
 
     Raises ``ValueError`` naming the file, line, column and field of what is wrong and what to
@@ -111,7 +110,6 @@ def check(path: PathLike, overrides: Overrides = None, *, allow_large: bool = Fa
     ``kind``, ``file``, ``field``, ``line`` and ``column`` (see :mod:`rlvsim._errors`).
     ``allow_large`` accepts a scenario above the size limits (samples, RK4 steps, output bytes).
     """
-    raw = _native.check(
-        os.fspath(path), overrides_pairs(overrides), flag("allow_large", allow_large)
-    )
+    source, dict_json = scenario_source(path)
+    raw = _native.check(source, overrides_pairs(overrides), flag("allow_large", allow_large), dict_json)
     return CheckResult(json.loads(raw))

@@ -3,6 +3,7 @@ names, and the checks of the arguments every call takes (overrides, numbers, fla
 
 from __future__ import annotations
 
+import json
 import os
 from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
@@ -21,6 +22,38 @@ STATE: Tuple[str, ...] = tuple(_native.STATE)
 
 PathLike = Union[str, "os.PathLike[str]"]
 Overrides = Optional[Mapping[str, Union[float, str]]]
+#: A scenario: its file, or a dict of its fields (:func:`scenario_dict`).
+ScenarioLike = Union[PathLike, Mapping[str, Any]]
+
+#: The name a scenario given as a dict has in errors, in the current folder (where its
+#: ``base`` and the files it names are read from).
+DICT_NAME = "<dict>"
+
+
+def scenario_source(scenario: ScenarioLike) -> Tuple[str, Optional[str]]:
+    """(path, dict JSON) for the native calls: a file's path and no dict, or for a dict the name
+    it has in errors and its JSON text (a NaN or an infinity is refused here, naming it)."""
+    if isinstance(scenario, Mapping):
+        try:
+            text = json.dumps(scenario, allow_nan=False)
+        except (TypeError, ValueError) as e:
+            raise argument_value(
+                f"scenario: a scenario dict holds numbers, text, lists and dicts, all finite ({e})",
+                "scenario",
+            ) from None
+        return os.path.join(os.getcwd(), DICT_NAME), text
+    return os.fspath(scenario), None
+
+
+def scenario_dict(path: PathLike) -> Dict[str, Any]:
+    """The scenario file at ``path`` as a dict of its fields (a layer's bases merged), which
+    :func:`run`, :func:`check` and :class:`Simulation` take in place of a file: a struct is a
+    dict, an enum variant with fields a dict of one key (``{"Sine": {"period_s": 20.0, …}}``), a
+    unit variant its name (``"Implicit"``). A dict may also name a ``base`` file (relative to the
+    current folder) and give only the fields it changes, each replacing the base's whole, as a
+    layer file does: ``{"base": "scenarios/paper.ron", "name": "mine", "duration_s": 5.0}``. A
+    field the schema refuses raises ``ValueError`` naming it by its path (``field``)."""
+    return json.loads(_native.scenario_json(os.fspath(path)))
 
 
 def overrides_pairs(overrides: Overrides) -> List[Tuple[str, Union[float, str]]]:

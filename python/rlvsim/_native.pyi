@@ -26,13 +26,16 @@ def run(
     trajectory: bool = ...,
     allow_large: bool = ...,
     controller: Optional[Callable[[Dict[str, Any]], Any]] = ...,
+    dict: Optional[str] = ...,
 ) -> Dict[str, Any]:
-    """``{"summary": JSON text, "trajectory": {column: float64 array} or None}``."""
+    """``{"summary": JSON text, "trajectory": {column: float64 array} or None}``. With ``dict``
+    (a scenario dict's JSON text), the scenario is the dict's, ``path`` its name in errors."""
 
 def check(
     path: str,
     overrides: Sequence[Tuple[str, Union[float, str]]] = ...,
     allow_large: bool = ...,
+    dict: Optional[str] = ...,
 ) -> str:
     """The JSON text of the check of a scenario or a campaign (``rlv_sim::check::ScenarioCheck``,
     ``rlv_campaign::CampaignCheck``) with ``"kind"`` (``"scenario"`` or ``"campaign"``) and
@@ -48,17 +51,24 @@ def run_campaign(
     jobs: int = ...,
     runs: Optional[int] = ...,
     progress: Optional[Callable[[int, int, int], Any]] = ...,
+    controllers: List[Tuple[str, str, Any]] = ...,
 ) -> Tuple[str, bool]:
     """Runs a campaign into ``out``; returns the results folder and whether Ctrl-C stopped it.
-    ``progress(done, total, failed)`` is called on the caller's thread after each chunk of runs,
-    the campaign waiting for it to return; an exception it raises stops the campaign there and
-    is raised (a ``KeyboardInterrupt`` as the stopped result: ``(folder, True)``)."""
+    ``progress(done, total, failed)`` is called on the caller's thread after each run, the
+    campaign waiting for it to return; an exception it raises stops the campaign there and
+    is raised (a ``KeyboardInterrupt`` as the stopped result: ``(folder, True)``).
+    ``controllers`` lists (design, description, factory): the design is flown by the controller
+    ``factory()`` returns for each run; the first exception one raises is raised."""
+
+def scenario_json(path: str) -> str:
+    """The scenario file at ``path`` (its bases merged) as the JSON text of its dict."""
 
 def start_simulation(
     path: str,
     overrides: Sequence[Tuple[str, Union[float, str]]] = ...,
     record: bool = ...,
     allow_large: bool = ...,
+    dict: Optional[str] = ...,
 ) -> Tuple[Optional[NativeSimulation], Optional[str]]:
     """``(simulation, None)``, or ``(None, stop JSON)`` when the loop cannot start."""
 

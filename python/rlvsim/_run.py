@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
 from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
 from . import _native
-from ._common import UNITS, Overrides, PathLike, flag, overrides_pairs
+from ._common import UNITS, Overrides, ScenarioLike, flag, overrides_pairs, scenario_source
 from ._errors import argument_type, argument_value, stopped
 
 
@@ -75,7 +74,7 @@ class RunResult:
 
 
 def run(
-    path: PathLike,
+    path: ScenarioLike,
     overrides: Overrides = None,
     *,
     trajectory: bool = True,
@@ -83,7 +82,9 @@ def run(
     raise_on_stop: bool = True,
     controller: Optional[Callable[[Dict[str, Any]], Any]] = None,
 ) -> RunResult:
-    """Run a scenario file, as ``rlv-sim run`` does, and return its :class:`RunResult`.
+    """Run a scenario file, as ``rlv-sim run`` does, and return its :class:`RunResult`. ``path``
+    may be a scenario dict instead (:func:`scenario_dict`: ``{"base": "scenarios/paper.ron",
+    "duration_s": 5.0}``), named ``<dict>`` in errors.
 
     ``controller``, when given, replaces the scenario's controller: it is called at every
     sample with the blocks' view of the vehicle, a dict of the measured state (``alpha_rad``,
@@ -117,8 +118,9 @@ def run(
             f"controller: expected a callable taking the blocks' view (a dict) and returning (L, M, N); got {type(controller).__name__}",
             "controller",
         )
+    source, dict_json = scenario_source(path)
     raw = _native.run(
-        os.fspath(path), overrides_pairs(overrides), keep, flag("allow_large", allow_large), controller
+        source, overrides_pairs(overrides), keep, flag("allow_large", allow_large), controller, dict_json
     )
     result = RunResult(json.loads(raw["summary"]), raw["trajectory"])
     stop = result.stop

@@ -7,13 +7,12 @@ import collections.abc
 import json
 import math
 import numbers
-import os
 from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import _native
-from ._common import Overrides, PathLike, flag, overrides_pairs, real
+from ._common import Overrides, ScenarioLike, flag, overrides_pairs, real, scenario_source
 from ._errors import argument_type, argument_value, described, stopped
 
 
@@ -104,7 +103,7 @@ class Simulation:
 
     def __init__(
         self,
-        path: PathLike,
+        path: ScenarioLike,
         overrides: Overrides = None,
         *,
         controller: str = "builtin",
@@ -117,8 +116,9 @@ class Simulation:
             )
         self._controller = controller
         self._record = flag("record", record)
+        source, dict_json = scenario_source(path)
         native, stop = _native.start_simulation(
-            os.fspath(path), overrides_pairs(overrides), self._record, flag("allow_large", allow_large)
+            source, overrides_pairs(overrides), self._record, flag("allow_large", allow_large), dict_json
         )
         if native is None:
             raise stopped(json.loads(stop))

@@ -18,18 +18,23 @@ use crate::run::{json, load};
 /// of its check with `kind` (`"scenario"` or `"campaign"`) and `text`, what the command prints
 /// (for a campaign, without the cost the command measures on a short run of each design).
 #[pyfunction]
-#[pyo3(signature = (path, overrides = Vec::new(), allow_large = false))]
+#[pyo3(signature = (path, overrides = Vec::new(), allow_large = false, dict = None))]
 pub(crate) fn check(
     py: Python<'_>,
     path: PathBuf,
     overrides: Vec<(String, crate::run::OverrideValue)>,
     allow_large: bool,
+    dict: Option<String>,
 ) -> PyResult<String> {
     let file = path.display().to_string();
+    if let Some(json) = dict {
+        let built = load(py, &path, Some(&json), &overrides, allow_large, true)?;
+        return report("scenario", &ScenarioCheck::of(&file, &built));
+    }
     let text = rlv_files::read_text(&path)
         .map_err(|e| input_error_saying(py, &e, format!("{file}: {}", chain(&e))))?;
     if !is_campaign_text(&text) {
-        let built = load(py, &path, &overrides, allow_large, true)?;
+        let built = load(py, &path, None, &overrides, allow_large, true)?;
         return report("scenario", &ScenarioCheck::of(&file, &built));
     }
     if !overrides.is_empty() {

@@ -1,9 +1,10 @@
 //! A controller written in Python, run in place of a scenario's controller through
 //! [`rlv_sim::run_scenario_with`]: at every sample it is called with the blocks' view of the
 //! vehicle (the measured state, the model terms there, the nominal inertia, the command, the
-//! observer's estimates, the time) and returns the moment command (L, M, N), N·m.
+//! observer's estimates, the time) and returns the moment command (L, M, N), N·m; and a design
+//! of a campaign flown by one ([`PySupply`]: a factory called for each run's controller).
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use cascade_core::{
     BlockError, CascadeSample, ControlOutput, Controller, DisturbanceEstimate, Mat3, Reference,
@@ -12,33 +13,53 @@ use cascade_core::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// The Python callable and the first exception it raised (the run stops there and the
-/// exception is raised by the call that ran it).
+/// The Python controller of a run: a callable, or (in a campaign) a factory called once per
+/// run for that run's callable; and the first exception raised (the run stops there and the
+/// exception is raised by the call that ran it), shared by every run of a campaign.
 pub(crate) struct PyController {
-    callable: Py<PyAny>,
+    source: Source,
     inertia: Mat3,
-    error: Mutex<Option<PyErr>>,
+    error: Errors,
 }
+
+/// Where a run's callable comes from.
+enum Source {
+    /// The callable itself.
+    Callable(Arc<Py<PyAny>>),
+    /// A factory, called with no arguments at the start of the run.
+    Factory(Arc<Py<PyAny>>),
+}
+
+/// The first exception a Python controller raised, or the refusal of what it returned.
+pub(crate) type Errors = Arc<Mutex<Option<PyErr>>>;
 
 impl PyController {
     /// The controller `callable`, given the nominal inertia `inertia` (kg·m²) with each sample.
     pub(crate) fn new(callable: Py<PyAny>, inertia: Mat3) -> Self {
         Self {
-            callable,
+            source: Source::Callable(Arc::new(callable)),
             inertia,
-            error: Mutex::new(None),
+            error: Errors::default(),
         }
     }
 
     /// The exception the callable raised or the refusal of what it returned, if any.
     pub(crate) fn take_error(&self) -> Option<PyErr> {
-        self.error.lock().ok().and_then(|mut e| e.take())
+        take(&self.error)
+    }
+
+    /// Keeps `e` unless an exception is kept already.
+    fn keep(&self, e: PyErr) {
+        if let Ok(mut slot) = self.error.lock() {
+            slot.get_or_insert(e);
+        }
     }
 
     /// Calls the controller with the view of this sample; its moment command.
     fn call(
         &self,
         py: Python<'_>,
+        callable: &Py<PyAny>,
         y: &CascadeSample,
         r: &Reference,
         d_hat: &DisturbanceEstimate,
@@ -65,7 +86,7 @@ impl PyController {
         view.set_item("inertia_kgm2", rows(&self.inertia))?;
         view.set_item("d_omega_hat", v(&d_hat.d_omega))?;
         view.set_item("d_w_hat", v(&d_hat.d_w))?;
-        let out = self.callable.bind(py).call1((view,))?;
+        let out = callable.bind(py).call1((view,))?;
         let u: [f64; 3] = out.extract().map_err(|_| {
             pyo3::exceptions::PyTypeError::new_err(format!(
                 "the controller must return the moment command as three numbers (L, M, N) in N·m; it returned {}",
@@ -82,27 +103,70 @@ impl PyController {
     }
 }
 
+/// The controller `factory()` makes, refused (`TypeError`) when it is not callable.
+fn made_by(py: Python<'_>, factory: &Py<PyAny>) -> PyResult<Py<PyAny>> {
+    let made = factory.bind(py).call0()?;
+    if !made.is_callable() {
+        let what = made
+            .repr()
+            .map_or_else(|_| "something".to_owned(), |r| r.to_string());
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "a campaign's controller factory must return the run's controller, a callable taking the blocks' view; it returned {what} (give `lambda: controller` or a class, not the controller itself)"
+        )));
+    }
+    Ok(made.unbind())
+}
+
+/// The exception kept in `errors`, taken out.
+pub(crate) fn take(errors: &Errors) -> Option<PyErr> {
+    errors.lock().ok().and_then(|mut e| e.take())
+}
+
+/// Whether `errors` holds an exception.
+pub(crate) fn raised(errors: &Errors) -> bool {
+    errors.lock().is_ok_and(|e| e.is_some())
+}
+
+/// The stop of a run whose Python controller raised: the exception is raised by the call.
+fn raised_stop(t: f64) -> BlockError {
+    BlockError::NonFinite {
+        quantity: "the Python controller's moment command",
+        t,
+        hint: "the controller raised an exception, which the call raises",
+    }
+}
+
 impl Controller for PyController {
-    type State = ();
+    /// The run's callable.
+    type State = Arc<Py<PyAny>>;
 
     fn init(
         &self,
-        _y: &CascadeSample,
+        y: &CascadeSample,
         _r: &Reference,
         _d_hat: &DisturbanceEstimate,
-    ) -> Result<(), BlockError> {
-        Ok(())
+    ) -> Result<Arc<Py<PyAny>>, BlockError> {
+        match &self.source {
+            Source::Callable(c) => Ok(Arc::clone(c)),
+            Source::Factory(f) => match Python::attach(|py| made_by(py, f)) {
+                Ok(c) => Ok(Arc::new(c)),
+                Err(e) => {
+                    self.keep(e);
+                    Err(raised_stop(y.t))
+                }
+            },
+        }
     }
 
     fn step(
         &self,
-        _state: &mut (),
+        callable: &mut Arc<Py<PyAny>>,
         y: &CascadeSample,
         r: &Reference,
         d_hat: &DisturbanceEstimate,
         _dt: f64,
     ) -> Result<ControlOutput, BlockError> {
-        match Python::attach(|py| self.call(py, y, r, d_hat)) {
+        match Python::attach(|py| self.call(py, callable, y, r, d_hat)) {
             Ok(u) => Ok(ControlOutput {
                 u,
                 rate_command: Vec3::zeros(),
@@ -110,15 +174,32 @@ impl Controller for PyController {
                 rate_reference_dot: Vec3::zeros(),
             }),
             Err(e) => {
-                if let Ok(mut slot) = self.error.lock() {
-                    slot.get_or_insert(e);
-                }
-                Err(BlockError::NonFinite {
-                    quantity: "the Python controller's moment command",
-                    t: y.t,
-                    hint: "the controller raised an exception, which the call raises",
-                })
+                self.keep(e);
+                Err(raised_stop(y.t))
             }
         }
+    }
+}
+
+/// A design of a campaign flown by a Python controller: each run's controller made by calling
+/// `factory()` at its start, every exception kept in `errors` (the campaign stops at the first).
+pub(crate) struct PySupply {
+    pub(crate) factory: Arc<Py<PyAny>>,
+    pub(crate) errors: Errors,
+}
+
+impl rlv_campaign::Supply for PySupply {
+    type Controller = PyController;
+
+    /// Never refused here: what the factory raises stops the run at its first sample.
+    fn controller(
+        &self,
+        built: &rlv_sim::Built,
+    ) -> Result<PyController, rlv_campaign::supplied::SupplyError> {
+        Ok(PyController {
+            source: Source::Factory(Arc::clone(&self.factory)),
+            inertia: built.plant.vehicle().inertia,
+            error: Arc::clone(&self.errors),
+        })
     }
 }

@@ -22,7 +22,7 @@
 //! - A stop is not an error here: its description is returned (or read with `stop()`) and the
 //!   Python layer raises it with what was computed up to it.
 //!
-//! The modules: `run` (load and run a scenario), `simulation` (the lock-step simulation),
+//! The modules: `run` (load and run a scenario), `dict` (a scenario as a dict), `simulation` (the lock-step simulation),
 //! `campaign`, `check`, `reproduction`.
 
 use pyo3::prelude::*;
@@ -31,6 +31,7 @@ use rlv_output::{COLUMNS, UNITS};
 mod campaign;
 mod check;
 mod controller;
+mod dict;
 mod errors;
 mod failure;
 mod reproduction;
@@ -48,6 +49,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STATE", rlv_sim::trajectory::STATE_COLUMNS.to_vec())?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(check::check, m)?)?;
+    m.add_function(wrap_pyfunction!(dict::scenario_json, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::run_campaign, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::start_simulation, m)?)?;
     m.add_function(wrap_pyfunction!(reproduction::reproduction_check, m)?)?;

@@ -34,15 +34,22 @@ pub(crate) enum OverrideValue {
 /// Reads, overrides, checks and builds a scenario file, as `rlv-sim run` and campaigns do;
 /// the output limit counts the trajectory only when one is kept (`trajectory`). The numbers
 /// are set first, then the values given as text, each group in order.
+///
+/// With `dict` (the JSON text of a scenario dict, [`crate::dict`]), the scenario is the dict's
+/// and `path` names it: its folder is where its `base` and files are read from.
 pub(crate) fn load(
     py: Python<'_>,
     path: &Path,
+    dict: Option<&str>,
     overrides: &[(String, OverrideValue)],
     allow_large: bool,
     trajectory: bool,
 ) -> PyResult<Built> {
     let file = path.display().to_string();
-    let mut scenario = Scenario::load(path).map_err(|e| input_error(py, &e))?;
+    let mut scenario = match dict {
+        None => Scenario::load(path).map_err(|e| input_error(py, &e))?,
+        Some(json) => crate::dict::scenario_of_dict(py, path, json)?,
+    };
     if !overrides.is_empty() {
         let (mut numbers, mut texts) = (Vec::new(), Vec::new());
         for (text, value) in overrides {
@@ -85,7 +92,7 @@ pub(crate) fn json(value: &impl Serialize) -> PyResult<String> {
 /// `controller`, a Python callable replaces the scenario's controller ([`PyController`]); the
 /// first exception it raises stops the run and is raised here.
 #[pyfunction]
-#[pyo3(signature = (path, overrides = Vec::new(), trajectory = true, allow_large = false, controller = None))]
+#[pyo3(signature = (path, overrides = Vec::new(), trajectory = true, allow_large = false, controller = None, dict = None))]
 pub(crate) fn run<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -93,8 +100,16 @@ pub(crate) fn run<'py>(
     trajectory: bool,
     allow_large: bool,
     controller: Option<Py<PyAny>>,
+    dict: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let built = load(py, &path, &overrides, allow_large, trajectory)?;
+    let built = load(
+        py,
+        &path,
+        dict.as_deref(),
+        &overrides,
+        allow_large,
+        trajectory,
+    )?;
     let own = controller.map(|c| PyController::new(c, built.plant.vehicle().inertia));
     let (kept, cols) = match trajectory {
         true => {

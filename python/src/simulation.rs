@@ -262,15 +262,16 @@ impl NativeSimulation {
 /// `(None, stop)` with the stop (JSON text, the summary's `stop`) when the closed loop cannot
 /// start at its first sample (the Python layer raises it as the stopped-run exception).
 #[pyfunction]
-#[pyo3(signature = (path, overrides = Vec::new(), record = false, allow_large = false))]
+#[pyo3(signature = (path, overrides = Vec::new(), record = false, allow_large = false, dict = None))]
 pub(crate) fn start_simulation(
     py: Python<'_>,
     path: PathBuf,
     overrides: Vec<(String, crate::run::OverrideValue)>,
     record: bool,
     allow_large: bool,
+    dict: Option<String>,
 ) -> PyResult<(Option<NativeSimulation>, Option<String>)> {
-    let built = load(py, &path, &overrides, allow_large, record)?;
+    let built = load(py, &path, dict.as_deref(), &overrides, allow_large, record)?;
     let metrics = metrics_for(&built);
     let grid = GridCount::new(&built.plant);
     let log_every = u64::from(built.log_every.max(1));

@@ -110,7 +110,7 @@ def signal_once_stepping(sim: rlvsim.Simulation, signum: int) -> Iterator[None]:
 
 def signal_at(signum: int, when: Optional[Any] = None) -> Any:
     """A campaign `progress` callback that sends `signum` to this process when `when(done,
-    total)` first holds (by default, at the first call: after the first chunk of runs)."""
+    total)` first holds (by default, at the first call: after the first run)."""
     sent = []
 
     def progress(done: int, total: int, failed: int) -> None:

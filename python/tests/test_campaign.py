@@ -24,12 +24,12 @@ def test_a_campaign_returns_its_runs_table(tmp_path: Path) -> None:
     assert again.tallies == result.tallies
 
 
-def test_progress_is_told_after_each_chunk(tmp_path: Path) -> None:
+def test_progress_is_told_after_each_run(tmp_path: Path) -> None:
     campaign_file = beta_campaign(tmp_path, "three-chunks", 0.2, 70)
     seen = []
     result = rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2, progress=lambda *p: seen.append(p))
-    # Chunks of 32 runs; the failures are counted per run and design (none fails here).
-    assert seen == [(32, 70, 0), (64, 70, 0), (70, 70, 0)]
+    # Each run once, as it is done; the failures are counted per run and design (none fails here).
+    assert seen == [(k, 70, 0) for k in range(1, 71)]
     assert result.manifest["complete"] and result.manifest["runs_done"] == 70
 
 
@@ -37,9 +37,11 @@ def test_an_exception_from_progress_stops_the_campaign_there(tmp_path: Path) -> 
     campaign_file = beta_campaign(tmp_path, "stopped", 0.2, 100)
 
     def progress(done: int, total: int, failed: int) -> None:
-        raise ZeroDivisionError(f"{done} of {total}")
+        if done == 33:
+            raise ZeroDivisionError(f"{done} of {total}")
 
-    with pytest.raises(ZeroDivisionError, match="^32 of 100$"):
+    # Early in the second chunk of 32 runs: the first is written, the second abandoned.
+    with pytest.raises(ZeroDivisionError, match="^33 of 100$"):
         rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2, progress=progress)
     manifest = rlvsim.CampaignResult(str(tmp_path / "out")).manifest
     assert not manifest["complete"] and manifest["runs_done"] == 32

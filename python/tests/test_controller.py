@@ -5,6 +5,8 @@ the run and is raised."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -89,3 +91,103 @@ def test_a_return_that_is_not_a_moment_is_refused(returned: object) -> None:
 def test_a_controller_that_is_not_callable_is_refused() -> None:
     with pytest.raises(TypeError, match="controller"):
         rlvsim.run(PAPER, SHORT, controller=42)
+
+
+def pi_campaign(tmp_path: Path, runs: int, more: str = "") -> Path:
+    """The paper's case cut to 0.5 s and a copy of it named `pi`, over `runs` runs of an
+    initial sideslip (and the dispersions `more`)."""
+    text = PAPER.read_text(encoding="utf-8").replace("duration_s: 40.0", "duration_s: 0.5")
+    (tmp_path / "paper.ron").write_text(text, encoding="utf-8")
+    (tmp_path / "pi.ron").write_text('Scenario(base: "paper.ron", name: "pi")', encoding="utf-8")
+    path = tmp_path / "campaign.ron"
+    path.write_text(
+        f"""Campaign(
+    name: "python-pi",
+    scenarios: ["paper.ron", "pi.ron"],
+    runs: {runs},
+    seed: 2,
+    dispersions: [
+        (name: "beta0", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0)),
+        {more}
+    ],
+    requirements: [Completes(name: "completes")],
+)""",
+        encoding="utf-8",
+    )
+    return path
+
+
+def test_a_python_controller_flies_a_design_of_a_campaign(tmp_path: Path) -> None:
+    pytest.importorskip("pyarrow")
+    made = []
+
+    def factory() -> CascadedPI:
+        made.append(1)
+        return CascadedPI(0.001)
+
+    result = rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "out", jobs=2, controllers={"pi": factory})
+    (entry,) = result.manifest["controllers"]
+    assert entry["design"] == "pi"
+    assert entry["controller"].startswith("Python ")
+    assert ".test_a_python_controller_flies_a_design_of_a_campaign.<locals>.factory, source SHA-256 " in entry["controller"]
+    # A fresh controller for each run of the design (and for the runs that judged the
+    # dispersion's effect before the campaign).
+    assert len(made) >= 4
+    rows = result.runs.to_pylist()
+    rms = "m.channels.beta.rms_error_deg"
+    for run in range(4):
+        (paper,) = [r for r in rows if r["run"] == run and r["design"] == "paper"]
+        (pi,) = [r for r in rows if r["run"] == run and r["design"] == "pi"]
+        assert paper["d.beta0"] == pi["d.beta0"]
+        # The design's row is the run of its scenario with the Python controller, bit for bit.
+        alone = rlvsim.run(tmp_path / "pi.ron", {"initial.beta_deg": pi["d.beta0"]}, controller=CascadedPI(0.001))
+        assert alone.summary["channels"][1]["rms_error_deg"] == pi[rms]
+        assert paper[rms] != pi[rms]
+
+
+def test_what_a_campaigns_controller_raises_stops_it_and_is_raised(tmp_path: Path) -> None:
+    def failing() -> object:
+        first = []
+
+        def controller(view: dict) -> tuple:
+            first.append(view["beta_rad"]) if not first else None
+            # Only between the dispersion's ends (20° and 35°), which the check runs first.
+            if view["t_s"] > 0.1 and np.radians(20.5) < first[0] < np.radians(34.5):
+                raise ZeroDivisionError("the controller's own mistake")
+            return (0.0, 0.0, 0.0)
+
+        return controller
+
+    # One run, which raises: it is abandoned, not written as a stopped run.
+    with pytest.raises(ZeroDivisionError, match="own mistake"):
+        rlvsim.campaign(pi_campaign(tmp_path, 1), tmp_path / "out", jobs=1, controllers={"pi": failing})
+    manifest = rlvsim.CampaignResult(str(tmp_path / "out")).manifest
+    assert not manifest["complete"] and manifest["runs_done"] == 0
+    # Forty runs on two threads: the chunk under way is abandoned.
+    with pytest.raises(ZeroDivisionError, match="own mistake"):
+        rlvsim.campaign(pi_campaign(tmp_path, 40), tmp_path / "forty", jobs=2, controllers={"pi": failing})
+    assert not rlvsim.CampaignResult(str(tmp_path / "forty")).manifest["complete"]
+    calls = []
+
+    def factory() -> object:
+        calls.append(1)
+        if len(calls) > 2:
+            raise RuntimeError("the factory's own mistake")
+        return lambda view: (0.0, 0.0, 0.0)
+
+    with pytest.raises(RuntimeError, match="factory's own mistake"):
+        rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "other", controllers={"pi": factory})
+    with pytest.raises(TypeError, match="factory must return the run's controller"):
+        rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "third", controllers={"pi": lambda: 42})
+
+
+def test_a_campaigns_controllers_are_checked_before_anything_runs(tmp_path: Path) -> None:
+    gain = '(name: "l0", path: "controller.outer_surface.l0", distribution: Uniform(low: 0.9, high: 1.0)),'
+    with pytest.raises(ValueError, match="controller section, which does not run"):
+        rlvsim.campaign(pi_campaign(tmp_path, 4, gain), tmp_path / "out", controllers={"pi": lambda: CascadedPI(0.001)})
+    with pytest.raises(ValueError, match="`own`, which is not a design of this campaign"):
+        rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "out", controllers={"own": lambda: CascadedPI(0.001)})
+    with pytest.raises(TypeError, match="controllers"):
+        rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "out", controllers={"pi": 42})  # type: ignore[dict-item]
+    with pytest.raises(TypeError, match="controllers"):
+        rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "out", controllers=[("pi", CascadedPI)])  # type: ignore[arg-type]

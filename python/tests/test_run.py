@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 from pathlib import Path
 
@@ -130,3 +131,50 @@ def test_run_raises_the_stop_with_the_run_up_to_it() -> None:
         assert without_wall_time(kept.summary) == without_wall_time(e.result.summary)
     else:  # pragma: no cover - the case must depart for this test to mean something
         pytest.fail(f"the departing case completed: {result.summary['channels']}")
+
+
+def test_a_scenario_dict_runs_as_its_file() -> None:
+    d = rlvsim.scenario_dict(PAPER)
+    assert d["name"] == "paper" and d["commands"]["Sine"]["period_s"] == 20.0
+    assert d["observer"]["Ftsmdo"]["attitude"]["discretization"] == "Implicit"
+    d["duration_s"] = 2.0
+    from_dict = rlvsim.run(d)
+    from_file = rlvsim.run(PAPER, SHORT)
+    assert without_wall_time(from_dict.summary) == without_wall_time(from_file.summary)
+    assert np.array_equal(from_dict.trajectory["beta_rad"], from_file.trajectory["beta_rad"])
+    # A dict over a base, with only what changes (relative to the current folder).
+    layered = {"base": os.path.relpath(PAPER), "duration_s": 2.0, "commands": {"Sine": {"mean_deg": [5.0, 0.0, -5.0], "amplitude_deg": [1.0, 1.0, 2.0], "period_s": 10.0}}}
+    moved = rlvsim.run(layered)
+    assert moved.summary["channels"] != from_file.summary["channels"]
+    assert without_wall_time(rlvsim.run(PAPER, {"duration_s": 2.0, "commands": "Sine(mean_deg: (5.0, 0.0, -5.0), amplitude_deg: (1.0, 1.0, 2.0), period_s: 10.0)"}).summary) == without_wall_time(moved.summary)
+    assert rlvsim.check(layered).kind == "scenario"
+    assert rlvsim.Simulation(layered).sample_index == 0
+
+
+def test_a_scenario_dict_the_schema_refuses_names_the_field() -> None:
+    d = rlvsim.scenario_dict(PAPER)
+    d["commands"]["Sine"]["period_s"] = "twenty"
+    with raises(ValueError, "scenario.dict", "commands.Sine.period_s") as e:
+        rlvsim.run(d)
+    assert "<dict>: field `commands.Sine.period_s`" in str(e.value)
+    with raises(ValueError, "argument.value", "scenario"):
+        rlvsim.run({"base": str(PAPER), "duration_s": float("nan")})
+    with raises(ValueError, "scenario.dict", "base"):
+        rlvsim.run({"base": 3})
+    with raises(FileNotFoundError, "scenario.io"):
+        rlvsim.run({"base": "no-such-scenario.ron"})
+
+
+def test_a_scenario_dict_over_a_base_elsewhere_keeps_no_relative_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    (sub / "cmd.csv").write_text("t_s,alpha_deg,beta_deg,bank_deg\n0,5,0,-5\n40,5,0,-5\n", encoding="utf-8")
+    (sub / "b.ron").write_text(f'Scenario(base: "{PAPER}", name: "b", commands: TableFile(file: "cmd.csv"))', encoding="utf-8")
+    # From another folder, the base's commands file would be read from that folder.
+    monkeypatch.chdir(tmp_path)
+    with raises(ValueError, "scenario.dict", "base") as e:
+        rlvsim.run({"base": "sub/b.ron", "duration_s": 0.5})
+    assert "cmd.csv" in str(e.value)
+    # Beside the base it is the base's file.
+    monkeypatch.chdir(sub)
+    assert rlvsim.run({"base": "b.ron", "duration_s": 0.5}).completed

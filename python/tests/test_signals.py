@@ -2,9 +2,10 @@
 with what it computed, and a handler's exception reaches the caller.
 
 Each signal is sent at a known point of the call: from a campaign's progress callback (after
-the first chunk, or once every run has begun), or once a simulation is being stepped. `run`
-has no such point: its signal comes from a timer, on a run that no machine finishes by then.
-No test depends on how long anything takes.
+the 33rd run, the first chunk of 32 written, or after the last run), or once a simulation is
+being stepped. `run` has no such point: its signal comes from a timer, on a run that no machine
+finishes by then. The campaigns' runs continue on their threads while the callback runs: those
+of the second chunk not yet begun (at least 30 of its 32) are abandoned whatever the timing.
 """
 
 from __future__ import annotations
@@ -48,15 +49,15 @@ def test_ctrl_c_stops_stepping_and_the_simulation_goes_on_undisturbed() -> None:
 
 def test_ctrl_c_stops_a_campaign_keeping_the_runs_done(tmp_path: Path) -> None:
     pytest.importorskip("pyarrow")
-    # Many short runs: the campaign checks for the interrupt between chunks of 32 runs, and
-    # the Ctrl-C comes after the first.
+    # Many short runs, written in chunks of 32; the Ctrl-C comes early in the second chunk,
+    # whose runs are abandoned.
     campaign_file = beta_campaign(tmp_path, "many-short", 0.5, 1000)
-    progress = signal_at(signal.SIGINT)
+    progress = signal_at(signal.SIGINT, lambda done, total: done == 33)
     with pytest.raises(rlvsim.CampaignInterrupted) as e:
         rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2, progress=progress)
     result = e.value.result
     assert isinstance(e.value, KeyboardInterrupt) and result is not None
-    assert progress.sent == [32]
+    assert progress.sent == [33]
     assert not result.manifest["complete"] and result.manifest["runs_done"] == 32
     assert result.runs.num_rows == 32
 
@@ -65,17 +66,18 @@ def test_a_signal_handlers_exception_reaches_the_caller(tmp_path: Path, alarm_ra
     alarm_raises(0.2)
     with pytest.raises(TimeoutError, match="deadline"):
         rlvsim.run(PAPER, ENDLESS, trajectory=False)
-    # The alarm raised once the first chunk of runs is done.
+    # The alarm raised in the second chunk of runs, the first written.
     campaign_file = beta_campaign(tmp_path, "many-short", 0.5, 1000)
+    in_second = signal_at(signal.SIGALRM, lambda done, total: done == 33)
     with pytest.raises(TimeoutError, match="deadline"):
-        rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2, progress=signal_at(signal.SIGALRM))
+        rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2, progress=in_second)
     manifest = json.loads((tmp_path / "out" / "manifest.json").read_text(encoding="utf-8"))
     assert not manifest["complete"] and manifest["runs_done"] == 32
 
 
 def test_ctrl_c_once_every_run_has_begun_returns_the_complete_campaign(tmp_path: Path) -> None:
     pytest.importorskip("pyarrow")
-    # Two chunks; the Ctrl-C comes when the last has run, before the campaign returns: it
+    # Two chunks; the Ctrl-C comes when the last run is done, before the campaign returns: it
     # stops nothing.
     campaign_file = beta_campaign(tmp_path, "two-chunks", 0.5, 40)
     progress = signal_at(signal.SIGINT, lambda done, total: done == total)

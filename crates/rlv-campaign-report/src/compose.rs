@@ -38,6 +38,14 @@ fn header(md: &mut String, c: &Campaign) {
     }
     let designs: Vec<String> = m.designs.iter().map(|d| format!("`{d}`")).collect();
     let _ = writeln!(md, "- Designs: {}", designs.join(", "));
+    for e in &m.controllers {
+        let _ = writeln!(
+            md,
+            "- `{}` flown by a controller supplied by the caller: {}",
+            e.design,
+            cell(&e.controller)
+        );
+    }
     let _ = writeln!(
         md,
         "- Runs: {} planned, {} rows read (one per run and design)",

@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{DispersionProblem, SpecProblem};
 use crate::spec::{Design, Dispersion};
+use crate::supplied::{Controllers, Supplied};
 use crate::CampaignError;
 
 /// The simulated time of the first comparison, s.
@@ -91,6 +92,10 @@ impl crate::Prepared {
     }
 }
 
+/// Why a dispersion of the command filter acts on nothing in a design whose controller is
+/// supplied.
+const SUPPLIED_IGNORES: &str = "the design's controller is supplied by the caller, and its runs do not read it (the scenario's controller and command filter sections do not run)";
+
 /// A digest per sample of a run, up to a number of samples.
 struct Digests {
     limit: u64,
@@ -161,7 +166,13 @@ fn first_difference(a: &Digests, b: &Digests) -> Option<f64> {
 /// distribution (at least two different values, as every distribution has); fewer than two
 /// give [`Effect::None`].
 pub fn effect(builds: &[Built]) -> Effect {
-    let Some((first, rest)) = builds.split_first() else {
+    effect_with(builds, &[])
+}
+
+/// [`effect`], each build run with its controller in `supplied` where there is one (a design
+/// whose controller the caller supplies, run as the campaign runs it; empty: none).
+fn effect_with(builds: &[Built], supplied: &[Supplied]) -> Effect {
+    let Some(first) = builds.first() else {
         return Effect::None;
     };
     // The first look only where it is shorter than every build's run (a dispersed duration
@@ -175,18 +186,22 @@ pub fn effect(builds: &[Built]) -> Effect {
         &[u64::MAX]
     };
     for &limit in limits {
-        let run = |b: &Built| {
+        let run = |k: usize| {
             let mut d = Digests::new(limit);
             // The watch sees every sample (the recorder only every `log_every`-th).
-            let report = rlv_sim::run_scenario_watched(b, &mut (), &mut d);
+            let b = &builds[k];
+            let report = match supplied.get(k) {
+                Some(c) => rlv_sim::run_scenario_with(b, c.clone(), &mut (), &mut d),
+                None => rlv_sim::run_scenario_watched(b, &mut (), &mut d),
+            };
             (d, report.summary)
         };
-        let (a, sa) = run(first);
+        let (a, sa) = run(0);
         // Every run ended before the look (it stopped on its own): the look is the whole run.
         let mut ended = (a.digests.len() as u64) < limit;
         let mut metrics_differ = false;
-        for b in rest {
-            let (d, sb) = run(b);
+        for k in 1..builds.len() {
+            let (d, sb) = run(k);
             if let Some(t) = first_difference(&a, &d) {
                 return Effect::Trajectory { from_s: t };
             }
@@ -252,6 +267,7 @@ pub(crate) fn at_extremes(
     d: &Dispersion,
     fp: &FieldPath,
     design: &Design,
+    controllers: &Controllers,
 ) -> Result<(Effect, Option<(f64, Budget)>), CampaignError> {
     let invalid = |field: &str, problem: SpecProblem| CampaignError::Invalid {
         file: file.to_owned(),
@@ -275,16 +291,45 @@ pub(crate) fn at_extremes(
             problem,
         })?);
     }
-    let effect = effect(&builds);
+    // A supplied design's controller for each end, made as a run makes it.
+    let mut supplied = Vec::new();
+    for (b, &v) in builds.iter().zip(&extremes) {
+        match controllers.controller(&design.name, b) {
+            None => break,
+            Some(Ok(c)) => supplied.push(c),
+            Some(Err(message)) => {
+                return Err(CampaignError::Dispersion {
+                    file: file.to_owned(),
+                    dispersion: d.name.clone(),
+                    design: design.name.clone(),
+                    value: v,
+                    problem: DispersionProblem::Supplied { message },
+                })
+            }
+        }
+    }
+    let effect = effect_with(&builds, &supplied);
     match (effect.acts(), d.intentionally_inert) {
         (false, false) => {
-            let reason = design.scenario.inert_reason(fp);
+            // The command filter is part of the scenario's controller, which a supplied design
+            // does not run: the schema's reason would be of that controller.
+            let filter = fp.to_string().split(['.', '[']).next() == Some("filter");
+            let (why, instead) = match filter && controllers.supplies(&design.name) {
+                true => (Some(SUPPLIED_IGNORES.to_owned()), None),
+                false => {
+                    let reason = design.scenario.inert_reason(fp);
+                    (
+                        reason.as_ref().map(|r| r.why.clone()),
+                        reason.and_then(|r| r.instead),
+                    )
+                }
+            };
             let problem = SpecProblem::Inert {
                 path: d.path.clone(),
                 design: design.name.clone(),
                 ends: in_words(&extremes),
-                why: reason.as_ref().map(|r| r.why.clone()),
-                instead: reason.and_then(|r| r.instead),
+                why,
+                instead,
             };
             Err(invalid("path", problem))
         }

@@ -17,6 +17,10 @@
 //!   single-process results byte for byte, and the [`resume`] of missing runs.
 //! - [`error`]: [`CampaignError`] and the typed problems its variants carry.
 //! - [`check`]: what checking a campaign reports ([`CampaignCheck`]), as text and as JSON.
+//! - [`supplied`]: controllers the caller supplies for some designs ([`Controllers`]), in
+//!   place of their scenarios' own: a Rust [`Controller`](cascade_core::Controller) or a Python
+//!   function, run on the design's plant, devices, dispersions and metrics
+//!   ([`Prepared::load_with`], then [`run_campaign`]; [`rerun_with`]).
 //! - [`effect`]: whether a dispersion acts on a design ([`Effect`]): the design run at the
 //!   ends of the distribution and compared bit for bit, so that a dispersion nothing reads is
 //!   refused before anything runs.
@@ -32,6 +36,7 @@ pub mod run;
 pub mod sample;
 pub mod shard;
 pub mod spec;
+pub mod supplied;
 pub mod table;
 
 pub use cascade_core::fmt::chain;
@@ -39,10 +44,11 @@ pub use check::CampaignCheck;
 pub use effect::Effect;
 pub use error::CampaignError;
 pub use run::{
-    add_files, read_manifest, rerun, run_campaign, verify, Halt, Manifest, Options, Outcome,
-    OwnFile, Progress, Rerun, ShardEntry, Stop, Tally, Watch, Writing, CHUNK_RUNS, HALT_EVERY,
-    MAX_JOBS,
+    add_files, read_manifest, rerun, rerun_with, run_campaign, verify, Halt, Manifest, Options,
+    Outcome, OwnFile, Progress, Rerun, ShardEntry, Stop, Tally, Watch, Writing, CHUNK_RUNS,
+    HALT_EVERY, MAX_JOBS,
 };
 pub use sample::{Distribution, Sampling};
 pub use shard::{merge, resume, Merged, Shard};
 pub use spec::{is_campaign_text, Campaign, Dispersion, Prepared, Requirement, Retention};
+pub use supplied::{Controllers, SuppliedEntry, Supply};

@@ -6,14 +6,17 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{CampaignError, DispersionProblem, RunCountError, SpecProblem};
 use crate::sample::{Distribution, Sampler, Sampling};
+use crate::supplied::Controllers;
 use crate::table::{self, MetricPattern};
 use rlv_scenario::{FieldPath, OverrideError, Scenario};
 
 mod inputs;
 pub mod limits;
+mod requirement;
 mod retention;
 
 use inputs::sha256_hex;
+pub use requirement::Requirement;
 pub use retention::Retention;
 
 /// The most runs one campaign may plan.
@@ -135,57 +138,6 @@ fn designs_named<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<String>, 
     Ok(names)
 }
 
-/// A requirement on each run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum Requirement {
-    /// The run reaches its end (no departure from the model's domain, no stop).
-    Completes {
-        /// Its name (`req.<name>` in the results).
-        name: String,
-    },
-    /// Every summary metric matching `metric` has a value and it is at most `limit`. A pattern
-    /// names the flattened summary (`channels.alpha.rms_error_deg`); `*` matches one part
-    /// (`channels.*.settle_time_s`: the three channels).
-    AtMost {
-        /// Its name.
-        name: String,
-        /// The metric pattern.
-        metric: String,
-        /// The limit, in the metric's unit.
-        limit: f64,
-    },
-    /// Every matching metric has a value and it is at least `limit`.
-    AtLeast {
-        /// Its name.
-        name: String,
-        /// The metric pattern.
-        metric: String,
-        /// The limit.
-        limit: f64,
-    },
-}
-
-impl Requirement {
-    /// Its name.
-    pub fn name(&self) -> &str {
-        match self {
-            Requirement::Completes { name }
-            | Requirement::AtMost { name, .. }
-            | Requirement::AtLeast { name, .. } => name,
-        }
-    }
-
-    /// What it asks, in words (`channels.*.settle_time_s ≤ 5`).
-    pub fn describe(&self) -> String {
-        match self {
-            Requirement::Completes { .. } => "the run completes".into(),
-            Requirement::AtMost { metric, limit, .. } => format!("{metric} ≤ {limit}"),
-            Requirement::AtLeast { metric, limit, .. } => format!("{metric} ≥ {limit}"),
-        }
-    }
-}
-
 /// A design of a prepared campaign.
 #[derive(Debug, Clone)]
 pub struct Design {
@@ -229,6 +181,9 @@ pub struct Prepared {
     pub sampler: Sampler,
     /// SHA-256 of the campaign file and of each scenario file, in that order (hex).
     pub hashes: Vec<(String, String)>,
+    /// The controllers the caller supplies for some designs ([`crate::supplied`]; empty: every
+    /// design runs its scenario's own).
+    pub controllers: Controllers,
 }
 
 /// Whether a name may be a column: letters, digits, `_`, `-`, `.`, ` ` (not empty).
@@ -298,7 +253,15 @@ impl Prepared {
     /// that changes nothing is refused unless marked, [`crate::effect`]), the requirements'
     /// metric patterns.
     pub fn load(path: &Path) -> Result<Self, CampaignError> {
-        Self::check(path, &read_input(path)?.0, true)
+        Self::load_with(path, Controllers::new())
+    }
+
+    /// [`Prepared::load`] with `controllers` supplied for some designs, named by their
+    /// scenarios' names ([`crate::supplied`]): their dispersions' effects are judged on runs with
+    /// the supplied controllers, and a dispersion of a supplied design's `controller` section
+    /// is refused (nothing reads it).
+    pub fn load_with(path: &Path, controllers: Controllers) -> Result<Self, CampaignError> {
+        Self::check_with(path, &read_input(path)?.0, true, controllers)
     }
 
     /// [`Prepared::load`] of a campaign file at `path` holding `text` (not read; its scenario
@@ -306,6 +269,16 @@ impl Prepared {
     /// distribution ([`Design::effects`] stays empty; each is only set there): only the
     /// designs' metric probes run.
     pub fn check(path: &Path, text: &str, effects: bool) -> Result<Self, CampaignError> {
+        Self::check_with(path, text, effects, Controllers::new())
+    }
+
+    /// [`Prepared::check`] with `controllers` supplied ([`Prepared::load_with`]).
+    pub fn check_with(
+        path: &Path,
+        text: &str,
+        effects: bool,
+        controllers: Controllers,
+    ) -> Result<Self, CampaignError> {
         let file = path.display().to_string();
         let campaign = Campaign::from_ron(&file, text)?;
         let mut hashes = vec![(file.clone(), sha256_hex(text.as_bytes()))];
@@ -378,6 +351,17 @@ impl Prepared {
                 largest_run: limits::own_run(&budget),
             });
         }
+        if let Some(e) = controllers
+            .entries()
+            .into_iter()
+            .find(|e| !designs.iter().any(|d| d.name == e.design))
+        {
+            let problem = SpecProblem::UnknownSupplied {
+                name: rlv_aero::ron_text::shorten(&e.design),
+                designs: designs.iter().map(|x| x.name.clone()).collect(),
+            };
+            return Err(invalid("scenarios".into(), problem));
+        }
         let mut paths = Vec::new();
         let mut largest = vec![Vec::new(); designs.len()];
         let mut resolved = vec![Vec::new(); designs.len()];
@@ -419,6 +403,17 @@ impl Prepared {
                 if !d.only.is_empty() && !d.only.contains(&design.name) {
                     continue;
                 }
+                // A supplied controller runs in place of the scenario's controller section:
+                // nothing reads a dispersion of it.
+                if fp.to_string().split(['.', '[']).next() == Some("controller")
+                    && controllers.supplies(&design.name)
+                {
+                    let problem = SpecProblem::SuppliedController {
+                        path: rlv_aero::ron_text::shorten(&d.path),
+                        design: design.name.clone(),
+                    };
+                    return Err(invalid(field("path"), problem));
+                }
                 // Two dispersions of one field in one design: the later would overwrite the
                 // earlier, whose column would record values never applied. Two spellings of
                 // one field (with or without an enum's variant) are one field.
@@ -452,7 +447,8 @@ impl Prepared {
                 design.dispersions.push(k);
                 resolved.push(here);
                 if effects {
-                    let (effect, end) = crate::effect::at_extremes(&file, k, d, &fp, design)?;
+                    let (effect, end) =
+                        crate::effect::at_extremes(&file, k, d, &fp, design, &controllers)?;
                     design.effects.push(effect);
                     largest.extend(end.map(|(v, budget)| (k, v, budget)));
                 } else {
@@ -541,6 +537,7 @@ impl Prepared {
             worst_by,
             sampler,
             hashes,
+            controllers,
         })
     }
 

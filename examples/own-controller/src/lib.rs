@@ -29,6 +29,9 @@
 
 use std::path::{Path, PathBuf};
 
+use rlv_campaign::Controllers;
+use rlv_sim::Built;
+
 use cascade_core::{
     all_finite, BlockError, CascadeSample, ControlOutput, Controller, DisturbanceEstimate, Mat3,
     Reference, Vec3,
@@ -102,6 +105,29 @@ pub struct PdPiState {
     pub rate_reference: Vec3,
     /// ∫e_w dt, the integral of the rate error, rad.
     pub integral: Vec3,
+}
+
+/// The design name of the template's campaign (`campaign/pd-pi.ron`) that this crate's
+/// controller flies.
+pub const CAMPAIGN_DESIGN: &str = "pd-pi";
+
+/// The controllers a campaign flies with [`CascadedPdPi`]: the design named `design` (its
+/// scenario's `name`), each run's controller made with `gains` and the run's nominal inertia,
+/// recorded in the manifest with the gains ([`rlv_campaign::supplied`]).
+pub fn supplied(design: &str, gains: Gains) -> Controllers {
+    let g = gains;
+    let description = format!(
+        "own-controller {}: cascaded PD/PI, k_omega {} 1/s, k_w {} 1/s, k_i {} 1/s^2, filter {} s, estimates {}",
+        env!("CARGO_PKG_VERSION"),
+        g.k_omega,
+        g.k_w,
+        g.k_i,
+        g.filter_time_s,
+        if g.use_estimate { "subtracted" } else { "ignored" }
+    );
+    Controllers::new().with(design, &description, move |b: &Built| {
+        CascadedPdPi::new(gains, b.plant.vehicle().inertia)
+    })
 }
 
 impl CascadedPdPi {

@@ -112,3 +112,52 @@ fn a_gain_out_of_range_is_refused_with_its_name() {
     assert!(matches!(err, GainError::OutOfRange { name: "k_w", .. }));
     assert_eq!(err.to_string(), "k_w = NaN must be finite and > 0");
 }
+
+/// The template's campaign: the PD/PI flies `pd-pi` beside the paper's design on the same
+/// dispersed cases, meets the campaign's requirements in its first runs, is named in the
+/// manifest, and its rows rerun bit for bit with the same controller.
+#[test]
+fn the_pd_pi_cascade_flies_a_campaign_design() {
+    use own_controller::{supplied, CAMPAIGN_DESIGN};
+    use rlv_campaign::{rerun_with, run_campaign, Halt, Options, Prepared};
+    let file = workspace_file("examples/own-controller/campaign/campaign.ron");
+    let controllers = || supplied(CAMPAIGN_DESIGN, Gains::PAPER_CASE);
+    let p = Prepared::load_with(&file, controllers()).expect("the campaign is checked");
+    let out = std::env::temp_dir().join(format!("own-controller-campaign-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let options = Options {
+        runs: Some(4),
+        ..Options::default()
+    };
+    let o = run_campaign(&p, "campaign.ron", &out, options, &mut |_| {}, &|| Halt::No)
+        .expect("the campaign runs");
+    let (paper, pd_pi) = (&o.manifest.tallies[0], &o.manifest.tallies[1]);
+    assert_eq!(
+        (pd_pi.design.as_str(), pd_pi.runs, pd_pi.passed),
+        ("pd-pi", 4, 4)
+    );
+    assert_eq!((paper.design.as_str(), paper.passed), ("paper", 4));
+    let named = &o.manifest.controllers;
+    assert_eq!(named.len(), 1);
+    assert_eq!(named[0].design, "pd-pi");
+    assert!(
+        named[0]
+            .controller
+            .contains("cascaded PD/PI, k_omega 2 1/s"),
+        "{named:?}"
+    );
+    let again = rerun_with(&out, 1, Some("pd-pi"), Some(&file), controllers()).expect("reruns");
+    assert!(
+        again[0].differences.is_empty(),
+        "{:?}",
+        again[0].differences
+    );
+    // Results that hold a supplied design are not rerun without it, not even their other
+    // designs: the manifest's controllers must be the call's.
+    let refused = rlv_campaign::rerun(&out, 1, Some("paper"), Some(&file)).unwrap_err();
+    assert!(
+        refused.to_string().contains("supplied by the caller"),
+        "{refused}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

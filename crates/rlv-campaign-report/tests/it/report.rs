@@ -95,6 +95,7 @@ fn manifest(runs_done: u64) -> Manifest {
         added: Vec::new(),
         requested_runs: RUNS,
         wall_time_s: None,
+        controllers: Vec::new(),
         shard: None,
     }
 }
@@ -352,6 +353,26 @@ fn the_same_folder_gives_the_same_bytes() {
     let second = write_report(&dir.0).unwrap();
     assert_eq!(first, second);
     assert_eq!(a, read(&second));
+}
+
+/// A design flown by a supplied controller is named so in the report's header, with what
+/// the manifest records of the controller.
+#[test]
+fn the_report_names_a_supplied_controller() {
+    let (dir, _) = synthetic("supplied");
+    let mut m = rlv_campaign::read_manifest(&dir.0).unwrap();
+    m.controllers = vec![rlv_campaign::SuppliedEntry {
+        design: "b".into(),
+        controller: "my PD | v2".into(),
+    }];
+    write_manifest(&dir.0, &m);
+    let files = write_report(&dir.0).unwrap();
+    let text = std::fs::read_to_string(&files.markdown).unwrap();
+    assert!(
+        text.contains("- `b` flown by a controller supplied by the caller: my PD \\| v2\n"),
+        "{text}"
+    );
+    assert!(!text.contains("`a` flown"), "{text}");
 }
 
 /// The campaign's error under a report error.

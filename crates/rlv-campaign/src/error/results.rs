@@ -34,6 +34,15 @@ pub enum ResultsProblem {
         /// The files of the longer list beyond the shorter one.
         differing: Vec<String>,
     },
+    /// The results ran some designs with controllers supplied by their caller, and this call
+    /// supplies others (the command line supplies none); the path is the campaign file.
+    #[error("{}", supplied_in_words(then, now))]
+    ControllersDiffer {
+        /// The supplied designs the manifest records, as `design (controller)`.
+        then: Vec<String>,
+        /// The supplied designs of this call, likewise.
+        now: Vec<String>,
+    },
     /// An input file does not hash as it did when the results were made (the path is the
     /// input file's).
     #[error("has changed since the campaign ran (SHA-256 {then} then, {now} now): restore it to rerun, resume or merge these results")]
@@ -369,4 +378,23 @@ pub enum TableError {
     /// The recorder of a kept trajectory.
     #[error("{0}")]
     Trajectory(cascade_sim::ProbeError),
+}
+
+/// [`ResultsProblem::ControllersDiffer`] in words.
+fn supplied_in_words(then: &[String], now: &[String]) -> String {
+    match (then.is_empty(), now.is_empty()) {
+        (false, true) => format!(
+            "these results ran designs with controllers supplied by the caller ({}), and this call supplies none (the `rlv-sim` command has none): rerun them from the library with the same controllers (`rlv_campaign::rerun_with`), or run the campaign again where they are (`rlvsim.campaign(..., controllers=...)` for Python ones)",
+            then.join(", ")
+        ),
+        (true, _) => format!(
+            "these results ran every design with its scenario's own controller, and this call supplies controllers ({}): rerun them without, or run the campaign with them into a new folder",
+            now.join(", ")
+        ),
+        (false, false) => format!(
+            "these results ran with the supplied controllers {}, and this call supplies {}: supply those the results were made with, or run the campaign again into a new folder",
+            then.join(", "),
+            now.join(", ")
+        ),
+    }
 }

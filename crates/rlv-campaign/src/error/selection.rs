@@ -36,6 +36,12 @@ pub enum SelectionError {
         /// The runs it holds.
         runs_done: u64,
     },
+    /// A shard of a campaign with designs flown by supplied controllers.
+    #[error("a campaign with designs flown by controllers supplied by the caller ({}) runs whole, not as a shard: its shards could not be merged or resumed by `rlv-sim campaign`, which has no such controller", .designs.join(", "))]
+    ShardWithSupplied {
+        /// The supplied designs.
+        designs: Vec<String>,
+    },
     /// `--design` not among the campaign's designs.
     #[error("--design {name}: the campaign's designs are {}", .designs.join(", "))]
     UnknownDesign {

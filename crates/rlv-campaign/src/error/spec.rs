@@ -57,6 +57,23 @@ pub enum SpecProblem {
         /// The campaign's designs.
         designs: Vec<String>,
     },
+    /// A controller is supplied for a design the campaign does not have.
+    #[error("a controller is supplied for `{name}`, which is not a design of this campaign ({}): name a design by its scenario's `name`", .designs.join(", "))]
+    UnknownSupplied {
+        /// The name.
+        name: String,
+        /// The campaign's designs.
+        designs: Vec<String>,
+    },
+    /// A dispersion of the `controller` section of a design whose controller is supplied by
+    /// the caller: nothing reads it.
+    #[error("`{path}` is a field of design `{design}`'s controller section, which does not run: the design's controller is supplied by the caller; limit the dispersion to the other designs with `only`, or disperse the supplied controller's own gains in its code")]
+    SuppliedController {
+        /// The field path.
+        path: String,
+        /// The design.
+        design: String,
+    },
     /// Two dispersions of one field in one design.
     #[error("`{path}` is dispersed by `{other}` too in design `{design}`: give each field one dispersion (or split them between designs with `only`)")]
     DispersedTwice {
@@ -173,6 +190,13 @@ pub enum DispersionProblem {
     Build {
         /// Why it does not build (printed with its causes).
         error: Box<ScenarioError>,
+    },
+    /// The controller supplied for the design could not be made for the scenario with the
+    /// value ([`crate::Supply::controller`]).
+    #[error("the controller supplied for the design could not be made: {message}")]
+    Supplied {
+        /// What the supply said, with its causes.
+        message: String,
     },
 }
 

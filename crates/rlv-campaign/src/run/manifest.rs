@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::OwnFile;
 use crate::error::{CampaignError, ResultsProblem, TableError};
 use crate::spec::Prepared;
+use crate::supplied::{Controllers, SuppliedEntry};
 use rlv_files::AtomicFile;
 
 /// A design's results over the campaign.
@@ -99,6 +100,10 @@ pub struct Manifest {
     /// Wall time of the campaign, s (filled by the command; not part of the results).
     #[serde(default)]
     pub wall_time_s: Option<f64>,
+    /// The designs that ran with a controller supplied by the caller, and what the caller said
+    /// of it ([`crate::supplied`]); absent when every design ran its scenario's own.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub controllers: Vec<SuppliedEntry>,
     /// The part of the campaign these results hold, when they are a shard or a resume (absent
     /// for a whole campaign, and for merged results).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -275,6 +280,7 @@ pub(crate) fn manifest(
         files,
         added: Vec::new(),
         wall_time_s: None,
+        controllers: p.controllers.entries(),
         shard: None,
     }
 }
@@ -343,6 +349,7 @@ pub(crate) fn check_hashes(p: &Prepared, manifest: &Manifest) -> Result<(), Camp
             },
         });
     }
+    check_controllers(&p.file.display().to_string(), &p.controllers, manifest)?;
     for (now, then) in p.hashes.iter().zip(&manifest.hashes) {
         if now.1 != then.sha256 {
             return Err(CampaignError::Results {
@@ -355,4 +362,32 @@ pub(crate) fn check_hashes(p: &Prepared, manifest: &Manifest) -> Result<(), Camp
         }
     }
     Ok(())
+}
+
+/// Refuses results made with other supplied controllers than `controllers` (by design and
+/// description, in any order); `file` is the campaign file, named in the error.
+pub(crate) fn check_controllers(
+    file: &str,
+    controllers: &Controllers,
+    manifest: &Manifest,
+) -> Result<(), CampaignError> {
+    let mut now = controllers.entries();
+    let mut then = manifest.controllers.clone();
+    now.sort_by(|a, b| a.design.cmp(&b.design));
+    then.sort_by(|a, b| a.design.cmp(&b.design));
+    if now == then {
+        return Ok(());
+    }
+    let words = |v: &[SuppliedEntry]| {
+        v.iter()
+            .map(|e| format!("{} ({})", e.design, e.controller))
+            .collect()
+    };
+    Err(CampaignError::Results {
+        path: file.to_owned(),
+        problem: ResultsProblem::ControllersDiffer {
+            then: words(&then),
+            now: words(&now),
+        },
+    })
 }

@@ -20,7 +20,7 @@ use rayon::prelude::*;
 
 pub use folder::{add_files, hold, own_file, verify, OwnFile};
 pub(crate) use folder::{preflight, result_files, Stage};
-pub(crate) use manifest::{check_hashes, manifest, same_contents};
+pub(crate) use manifest::{check_controllers, check_hashes, manifest, same_contents};
 pub use manifest::{
     read_manifest, write_manifest, DesignTiming, DispersionEntry, FileHash, Manifest,
     RequirementBound, RequirementEntry, Retained, ShardEntry, Tally,
@@ -28,7 +28,7 @@ pub use manifest::{
 pub use one::trajectory_name;
 pub(crate) use one::{keep_trajectories, run_one, Books};
 pub use progress::{Failures, Progress, Watch, Writing};
-pub use rerun::{rerun, Rerun};
+pub use rerun::{rerun, rerun_with, Rerun};
 
 use crate::error::{CampaignError, SelectionError};
 use crate::shard::{self, Shard};
@@ -185,6 +185,16 @@ pub fn run_campaign(
     }
     if options.jobs > MAX_JOBS {
         return Err(SelectionError::TooManyJobs { jobs: options.jobs }.into());
+    }
+    // Shards are merged and resumed by the command line, which has no supplied controller.
+    if options.shard.is_some() && !p.controllers.is_empty() {
+        let designs = p
+            .controllers
+            .entries()
+            .into_iter()
+            .map(|e| e.design)
+            .collect();
+        return Err(SelectionError::ShardWithSupplied { designs }.into());
     }
     let what = format!("rlv-sim campaign {campaign_file}");
     if !out.as_os_str().is_empty() {

@@ -10,10 +10,11 @@ use super::{Halt, Retained, Stop, Tally, Watch, Writing, HALT_EVERY};
 use crate::chain;
 use crate::error::{CampaignError, TableError};
 use crate::spec::{Prepared, Requirement};
+use crate::supplied::Supplied;
 use crate::table::{self, RunRow, SeriesRow};
 use rlv_files::AtomicFile;
 use rlv_output::ParquetRecorder;
-use rlv_sim::run_scenario_watched;
+use rlv_sim::{run_scenario_watched, run_scenario_with, Built, RunReport};
 
 /// The coarse series of one run: every `every`-th sample.
 struct SeriesProbe {
@@ -53,6 +54,13 @@ struct HaltProbe<'a> {
     halted: bool,
 }
 
+impl HaltProbe<'_> {
+    /// Whether `stop` says [`Halt::Now`].
+    fn now(&self) -> bool {
+        (self.stop)() == Halt::Now
+    }
+}
+
 impl Probe<State, RlvInput> for HaltProbe<'_> {
     #[inline]
     fn observe(&mut self, r: &Record<State, RlvInput>) -> Result<Flow, ProbeError> {
@@ -64,6 +72,23 @@ impl Probe<State, RlvInput> for HaltProbe<'_> {
     }
 }
 
+/// Runs design `d` built as `built`, with the controller the caller supplies for it (made for
+/// this run: `controller`) or else its scenario's own.
+fn run_design(
+    built: &Built,
+    controller: Option<Supplied>,
+    recorder: &mut impl Probe<State, RlvInput>,
+    watch: &mut impl Probe<State, RlvInput>,
+) -> RunReport {
+    match controller {
+        Some(c) => run_scenario_with(built, c, recorder, watch),
+        None => run_scenario_watched(built, recorder, watch),
+    }
+}
+
+/// The stop kind of a run whose scenario or supplied controller could not be made.
+const INVALID: &str = "invalid";
+
 /// A row for a run whose scenario could not be made or built: `message`, the error's text
 /// with its causes, is the row's stop message (data of the row, as a stop's message is).
 fn invalid_row(p: &Prepared, run: u64, design: usize, values: &[f64], message: String) -> RunRow {
@@ -72,7 +97,7 @@ fn invalid_row(p: &Prepared, run: u64, design: usize, values: &[f64], message: S
         design,
         values: values.to_vec(),
         completed: false,
-        stop_kind: Some("invalid".into()),
+        stop_kind: Some(INVALID.into()),
         stop_time_s: Some(0.0),
         stop_message: Some(message),
         metrics: vec![None; p.metrics.len()],
@@ -112,6 +137,18 @@ pub(crate) fn run_one(
             return Ok(Some((row, Vec::new())));
         }
     };
+    let controller = match p.controllers.controller(&d.name, &built) {
+        None => None,
+        Some(Ok(c)) => Some(c),
+        Some(Err(message)) => {
+            let why = format!(
+                "the controller supplied for design `{}` could not be made: {message}",
+                d.name
+            );
+            return Ok(Some((invalid_row(p, run, design, values, why), Vec::new())));
+        }
+    };
+    let supplied = controller.is_some();
     let mut series = SeriesProbe {
         every: d.series_every,
         rows: Vec::new(),
@@ -127,7 +164,7 @@ pub(crate) fn run_one(
         halted: false,
     };
     let report = match trajectory {
-        None => run_scenario_watched(&built, &mut (), &mut (&mut series, &mut halt)),
+        None => run_design(&built, controller, &mut (), &mut (&mut series, &mut halt)),
         Some(path) => {
             let io = |source| CampaignError::Io {
                 path: path.display().to_string(),
@@ -141,20 +178,27 @@ pub(crate) fn run_one(
             };
             let mut rec = ParquetRecorder::new(&built.plant, f, &s.name).map_err(recorder)?;
             let report = if p.campaign.retention.full_rate {
-                run_scenario_watched(&built, &mut (), &mut (&mut series, (&mut rec, &mut halt)))
+                run_design(
+                    &built,
+                    controller,
+                    &mut (),
+                    &mut (&mut series, (&mut rec, &mut halt)),
+                )
             } else {
                 // The rows `rlv-sim run` writes: every `log_every`-th sample.
-                run_scenario_watched(&built, &mut rec, &mut (&mut series, &mut halt))
+                run_design(&built, controller, &mut rec, &mut (&mut series, &mut halt))
             };
             let f = rec.finish().map_err(recorder)?;
-            if halt.halted {
+            if halt.halted || supplied && halt.now() {
                 return Ok(None); // the temporary file goes with `f`
             }
             f.commit().map_err(io)?;
             report
         }
     };
-    if halt.halted {
+    // A supplied controller that failed asks to stop at once (the Python package's, on an
+    // exception): the run it ended is abandoned with the others, not written as a stop.
+    if halt.halted || supplied && halt.now() {
         return Ok(None);
     }
     let summary = &report.summary;
@@ -250,6 +294,10 @@ impl Books {
         t.stopped += u64::from(!row.completed);
         for (c, ok) in t.requirement_passed.iter_mut().zip(&row.requirements) {
             *c += u64::from(*ok);
+        }
+        // A run whose scenario or controller could not be made has no trajectory to keep.
+        if row.stop_kind.as_deref() == Some(INVALID) {
+            return;
         }
         if !row.pass() && self.failures[row.design].len() < retention.failures as usize {
             self.failures[row.design].push(row.run);

@@ -2,9 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{add_files, check_hashes, hold, preflight, read_manifest, run_one, verify};
+use super::{
+    add_files, check_controllers, check_hashes, hold, preflight, read_manifest, run_one, verify,
+};
 use crate::error::{CampaignError, SelectionError};
 use crate::spec::Prepared;
+use crate::supplied::Controllers;
 use crate::table::{self, RunRow, RunsLayout, RunsTable};
 
 /// One design of a rerun run, compared with its row.
@@ -25,11 +28,24 @@ pub struct Rerun {
 /// each row with the campaign's. `campaign_file` replaces the manifest's path to the campaign
 /// file (run from another folder); the files must hash as they did, and the folder's files
 /// must be what its manifest records ([`verify`]). The folder is held for the whole rerun.
+/// Results made with supplied controllers are refused: [`rerun_with`] reruns them.
 pub fn rerun(
     dir: &Path,
     run: u64,
     design: Option<&str>,
     campaign_file: Option<&Path>,
+) -> Result<Vec<Rerun>, CampaignError> {
+    rerun_with(dir, run, design, campaign_file, Controllers::new())
+}
+
+/// [`rerun`] of results made with `controllers` supplied ([`crate::supplied`]): the same
+/// designs must be supplied, with the descriptions the manifest records.
+pub fn rerun_with(
+    dir: &Path,
+    run: u64,
+    design: Option<&str>,
+    campaign_file: Option<&Path>,
+    controllers: Controllers,
 ) -> Result<Vec<Rerun>, CampaignError> {
     let _held = hold(
         dir,
@@ -41,7 +57,9 @@ pub fn rerun(
     verify(dir, &manifest)?;
     let file =
         campaign_file.map_or_else(|| PathBuf::from(&manifest.campaign_file), Path::to_path_buf);
-    let mut p = Prepared::load(&file)?;
+    // Refused before the campaign is checked (which runs its designs).
+    check_controllers(&file.display().to_string(), &controllers, &manifest)?;
+    let mut p = Prepared::load_with(&file, controllers)?;
     check_hashes(&p, &manifest)?;
     // At the rate the campaign kept its trajectories: the campaign file's, or every sample for
     // results of a version that kept nothing else.
@@ -111,7 +129,12 @@ pub fn rerun(
             differences,
         });
     }
-    let written: Vec<String> = out.iter().map(|r| r.trajectory.clone()).collect();
+    // A run whose scenario or controller could not be made has no trajectory.
+    let written: Vec<String> = out
+        .iter()
+        .map(|r| r.trajectory.clone())
+        .filter(|t| dir.join(t).is_file())
+        .collect();
     add_files(dir, &written)?;
     Ok(out)
 }

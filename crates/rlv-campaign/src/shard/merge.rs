@@ -7,9 +7,9 @@ use super::series::SeriesReader;
 use super::{io, run_into_folder};
 use crate::error::{CampaignError, ResultsProblem, SelectionError};
 use crate::run::{
-    check_hashes, chunks, hold, keep_trajectories, manifest, preflight, read_manifest,
-    result_files, run_ranges, same_contents, verify, write_chunk, write_manifest, writers, Books,
-    Halt, Manifest, Options, Outcome, ShardEntry, Stage, Stop, Watch, Writing,
+    check_controllers, check_hashes, chunks, hold, keep_trajectories, manifest, preflight,
+    read_manifest, result_files, run_ranges, same_contents, verify, write_chunk, write_manifest,
+    writers, Books, Halt, Manifest, Options, Outcome, ShardEntry, Stage, Stop, Watch, Writing,
 };
 use rlv_files::LockMode;
 
@@ -144,6 +144,10 @@ impl Survey {
             || PathBuf::from(&first.manifest.campaign_file),
             Path::to_path_buf,
         );
+        // Results with supplied controllers are refused before the campaign is checked (which
+        // runs its designs): a merge and a resume supply none.
+        let none = crate::supplied::Controllers::new();
+        check_controllers(&file.display().to_string(), &none, &first.manifest)?;
         let prepared = Prepared::load(&file)?;
         check_hashes(&prepared, &first.manifest)?;
         let total = first.entry.of_runs;

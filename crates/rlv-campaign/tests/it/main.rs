@@ -9,4 +9,5 @@ mod limits;
 mod progress;
 mod retention;
 mod sampling;
+mod supplied;
 mod tables;
