@@ -94,8 +94,12 @@ def run(
     (``alpha_cmd_rad``, ``alpha_cmd_dot_radps``, …), the observer's estimates ``d_omega_hat``,
     ``d_w_hat`` and the time ``t_s``, and returns the moment command (L, M, N), N·m, which the
     scenario's actuation applies (in surface actuation its allocation turns it into
-    deflections); the run keeps the scenario's plant, sensors, devices and metrics. The first
-    exception it raises (or a return that is not three finite numbers) stops the run and is
+    deflections); in surface actuation it may return ``{"deflections_rad": (aileron, flap,
+    tail)}`` instead, held within the surfaces' limits in place of the allocation, the moment
+    command recorded being the one they make (the aerodynamic data's at them with the elastic
+    increment); paper actuation refuses it and the run stops. The run keeps the scenario's
+    plant, sensors, devices and metrics. The first
+    exception it raises (or a return that is neither three finite numbers nor such a dict) stops the run and is
     raised. Each call holds the GIL, so it costs what the Python code costs.
 
     ``overrides`` maps field paths to numbers (``{"initial.beta_deg": 0.5,

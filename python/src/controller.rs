@@ -1,7 +1,8 @@
 //! A controller written in Python, run in place of a scenario's controller through
 //! [`rlv_sim::run_scenario_with`]: at every sample it is called with the blocks' view of the
 //! vehicle (the measured state, the model terms there, the nominal inertia, the command, the
-//! observer's estimates, the time) and returns the moment command (L, M, N), N·m; and a design
+//! observer's estimates, the time) and returns the moment command (L, M, N), N·m, or in surface
+//! actuation `{"deflections_rad": (δ_a, δ_f, δ_t)}`; and a design
 //! of a campaign flown by one ([`PySupply`]: a factory called for each run's controller).
 
 use std::sync::{Arc, Mutex};
@@ -55,7 +56,9 @@ impl PyController {
         }
     }
 
-    /// Calls the controller with the view of this sample; its moment command.
+    /// Calls the controller with the view of this sample; its moment command, or in surface
+    /// actuation the deflections it commands directly (the moment then zero: the plant says
+    /// what they amount to).
     fn call(
         &self,
         py: Python<'_>,
@@ -63,7 +66,7 @@ impl PyController {
         y: &CascadeSample,
         r: &Reference,
         d_hat: &DisturbanceEstimate,
-    ) -> PyResult<Vec3> {
+    ) -> PyResult<(Vec3, Option<Vec3>)> {
         let view = PyDict::new(py);
         let rows =
             |m: &Mat3| -> [[f64; 3]; 3] { [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]) };
@@ -87,20 +90,39 @@ impl PyController {
         view.set_item("d_omega_hat", v(&d_hat.d_omega))?;
         view.set_item("d_w_hat", v(&d_hat.d_w))?;
         let out = callable.bind(py).call1((view,))?;
-        let u: [f64; 3] = out.extract().map_err(|_| {
-            pyo3::exceptions::PyTypeError::new_err(format!(
-                "the controller must return the moment command as three numbers (L, M, N) in N·m; it returned {}",
-                out.repr().map_or_else(|_| "something else".to_owned(), |r| r.to_string())
-            ))
-        })?;
-        if let Some(bad) = u.iter().find(|x| !x.is_finite()) {
-            return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "the controller returned a moment command that is not finite ({bad}) at t = {} s; return three finite numbers (L, M, N) in N·m",
-                y.t
-            )));
+        // Deflections, in surface actuation: {"deflections_rad": (δ_a, δ_f, δ_t)}.
+        if let Ok(dict) = out.cast::<PyDict>() {
+            let Some(d) = dict.get_item("deflections_rad")? else {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "the controller returned a dict without \"deflections_rad\" ({}); return the moment (L, M, N) in N·m, or {{\"deflections_rad\": (aileron, flap, tail)}} in surface actuation",
+                    out.repr().map_or_else(|_| "a dict".to_owned(), |r| r.to_string())
+                )));
+            };
+            let d = three(&d, y.t, "the deflections (aileron, flap, tail) in rad")?;
+            return Ok((Vec3::zeros(), Some(d)));
         }
-        Ok(Vec3::from(u))
+        Ok((
+            three(&out, y.t, "the moment command (L, M, N) in N·m")?,
+            None,
+        ))
     }
+}
+
+/// Three finite numbers of `out`, what the controller returned as `what` at `t`.
+fn three(out: &Bound<'_, PyAny>, t: f64, what: &str) -> PyResult<Vec3> {
+    let u: [f64; 3] = out.extract().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "the controller must return {what} as three numbers; it returned {}",
+            out.repr()
+                .map_or_else(|_| "something else".to_owned(), |r| r.to_string())
+        ))
+    })?;
+    if let Some(bad) = u.iter().find(|x| !x.is_finite()) {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "the controller returned {what} that is not finite ({bad}) at t = {t} s; return three finite numbers"
+        )));
+    }
+    Ok(Vec3::from(u))
 }
 
 /// The controller `factory()` makes, refused (`TypeError`) when it is not callable.
@@ -167,11 +189,12 @@ impl Controller for PyController {
         _dt: f64,
     ) -> Result<ControlOutput, BlockError> {
         match Python::attach(|py| self.call(py, callable, y, r, d_hat)) {
-            Ok(u) => Ok(ControlOutput {
+            Ok((u, direct)) => Ok(ControlOutput {
                 u,
                 rate_command: Vec3::zeros(),
                 rate_reference: Vec3::zeros(),
                 rate_reference_dot: Vec3::zeros(),
+                direct,
             }),
             Err(e) => {
                 self.keep(e);

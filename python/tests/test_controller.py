@@ -191,3 +191,20 @@ def test_a_campaigns_controllers_are_checked_before_anything_runs(tmp_path: Path
         rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "out", controllers={"pi": 42})  # type: ignore[dict-item]
     with pytest.raises(TypeError, match="controllers"):
         rlvsim.campaign(pi_campaign(tmp_path, 4), tmp_path / "out", controllers=[("pi", CascadedPI)])  # type: ignore[arg-type]
+
+
+def test_in_surface_actuation_a_controller_may_command_the_surfaces() -> None:
+    surfaces = ROOT / "scenarios" / "paper-surfaces.ron"
+    wanted = (0.01, -0.02, 0.005)
+    r = rlvsim.run(surfaces, {"duration_s": 0.05, "log_every": 1}, controller=lambda view: {"deflections_rad": wanted})
+    t = r.trajectory
+    # Held at every sample (a computation delay line starts full of the first command).
+    for name, want in zip(("delta_a_rad", "delta_f_rad", "delta_t_rad"), wanted):
+        assert np.all(t[name] == want), (name, t[name][:3])
+    # The moment command recorded is what they make, not the zero the controller left.
+    assert np.all(np.abs(t["pitch_moment_cmd_nm"]) > 0.0)
+    # Paper actuation applies a moment: the run stops, saying so.
+    with pytest.raises(rlvsim.ControlStopped, match="does not take"):
+        rlvsim.run(PAPER, SHORT, controller=lambda view: {"deflections_rad": wanted})
+    with pytest.raises(TypeError, match="deflections_rad"):
+        rlvsim.run(surfaces, SHORT, controller=lambda view: {"deflection": wanted})

@@ -203,6 +203,13 @@ pub struct ControlOutput {
     pub rate_reference: Vec3,
     /// The derivative of the inner loop's reference, ψ̇_w1.
     pub rate_reference_dot: Vec3,
+    /// A command the plant applies as it is, in place of the actuation of `u` (for the RLV in
+    /// surface actuation: the deflections [δ_a, δ_f, δ_t], rad, instead of a moment for the
+    /// allocation to turn into them); `None` (every built-in controller) for `u` alone. The
+    /// plant says what u it amounts to ([`Plant::actuate_direct`]), which the observer and
+    /// the record take as the applied input; a plant that takes no direct command stops the
+    /// run ([`BlockError::DirectInput`]).
+    pub direct: Option<Vec3>,
 }
 
 /// Why a sampled block could not produce an output.
@@ -224,6 +231,15 @@ pub enum BlockError {
     NonFinite {
         /// Which quantity.
         quantity: &'static str,
+        /// Sample time, s.
+        t: f64,
+        /// What the user can do about it.
+        hint: &'static str,
+    },
+    /// The controller gave a direct command ([`ControlOutput::direct`]) that the plant does
+    /// not take.
+    #[error("the controller commanded the plant's input directly at t = {} s, which this plant does not take; {hint}", fmt::Num(*.t))]
+    DirectInput {
         /// Sample time, s.
         t: f64,
         /// What the user can do about it.

@@ -12,12 +12,14 @@
 //! 1. `y_k = plant.sample(t_k, &x̂_k)`: measurement and model terms at the sample;
 //! 2. `d̂_k = observer.correct(&mut obs, &y_k, dt)`: the estimate available now;
 //! 3. `out_k = controller.step(&mut ctl, &y_k, &r_k, &d̂_k, dt)`: the input u_k;
-//! 4. `observer.predict(&mut obs, &y_k, &u_k, dt)`: advance the observer to t_{k+1}, with the
-//!    input u_k actually applied (out_k.u, or an earlier one after a computation delay);
-//! 5. `input = plant.actuate(t_k, &x̂_k, &u_k, &mut act)`, held constant (zero-order hold)
-//!    while `plant.derivative` is integrated from the true x_k to x_{k+1} with a fixed step;
-//!    before each step, `plant.step_input(&input, &mut act, dt)` gives what that step holds
-//!    (the same input, unless the plant models actuator dynamics).
+//! 4. `input = plant.actuate(t_k, &x̂_k, &u_k, &mut act)`, with u_k the input actually applied
+//!    (out_k.u, or an earlier one after a computation delay; for a direct command,
+//!    `plant.actuate_direct`, which also says the u it amounts to), held constant (zero-order
+//!    hold) while `plant.derivative` is integrated from the true x_k to x_{k+1} with a fixed
+//!    step; before each step, `plant.step_input(&input, &mut act, dt)` gives what that step
+//!    holds (the same input, unless the plant models actuator dynamics);
+//! 5. `observer.predict(&mut obs, &y_k, &u_k, dt)`: advance the observer to t_{k+1}, with the
+//!    applied u_k.
 //!
 //! A plant that implements [`SharedPoint`] evaluates once, at step 1, what steps 1 and 5 and the
 //! first integration stage have in common (where x̂_k differs from x_k, once at each: steps 1 and
@@ -70,6 +72,24 @@ pub trait Plant {
         u: &Vec3,
         actuator: &mut Self::Actuator,
     ) -> Result<Self::Input, Self::Error>;
+
+    /// The input that holds a controller's direct command `direct` ([`ControlOutput::direct`]:
+    /// for the RLV in surface actuation, deflections) over the next sample, in place of the
+    /// actuation of a u, with the u it amounts to (what the observer predicts with and the record
+    /// calls applied). `None`, the default: the plant takes no direct command.
+    ///
+    /// [`ControlOutput::direct`]: crate::ControlOutput::direct
+    #[allow(clippy::type_complexity)]
+    fn actuate_direct(
+        &self,
+        t: f64,
+        x: &Self::State,
+        direct: &Vec3,
+        actuator: &mut Self::Actuator,
+    ) -> Option<Result<(Self::Input, Vec3), Self::Error>> {
+        let _ = (t, x, direct, actuator);
+        None
+    }
 
     /// The (Ω, w) components of a state, or of a state derivative (Ω̇, ẇ).
     fn cascade_part(&self, x: &Self::State) -> (Vec3, Vec3);
@@ -124,6 +144,20 @@ pub trait SharedPoint: Plant {
         actuator: &mut Self::Actuator,
     ) -> Result<Self::Input, Self::Error>;
 
+    /// [`Plant::actuate_direct`] from the point (the default does without it).
+    #[allow(clippy::type_complexity)]
+    fn actuate_direct_at(
+        &self,
+        t: f64,
+        x: &Self::State,
+        at: &Self::Point,
+        direct: &Vec3,
+        actuator: &mut Self::Actuator,
+    ) -> Option<Result<(Self::Input, Vec3), Self::Error>> {
+        let _ = at;
+        self.actuate_direct(t, x, direct, actuator)
+    }
+
     /// [`Plant::derivative`] at the sampled state itself, from the point (the default
     /// evaluates it directly).
     fn derivative_at(
@@ -167,6 +201,16 @@ impl<P: Plant> Plant for Unshared<P> {
         actuator: &mut P::Actuator,
     ) -> Result<P::Input, P::Error> {
         self.0.actuate(t, x, u, actuator)
+    }
+    #[inline]
+    fn actuate_direct(
+        &self,
+        t: f64,
+        x: &P::State,
+        direct: &Vec3,
+        actuator: &mut P::Actuator,
+    ) -> Option<Result<(P::Input, Vec3), P::Error>> {
+        self.0.actuate_direct(t, x, direct, actuator)
     }
     #[inline]
     fn cascade_part(&self, x: &P::State) -> (Vec3, Vec3) {
@@ -226,6 +270,16 @@ impl<P: Plant> Plant for &P {
         (**self).actuate(t, x, u, actuator)
     }
     #[inline]
+    fn actuate_direct(
+        &self,
+        t: f64,
+        x: &P::State,
+        direct: &Vec3,
+        actuator: &mut P::Actuator,
+    ) -> Option<Result<(P::Input, Vec3), P::Error>> {
+        (**self).actuate_direct(t, x, direct, actuator)
+    }
+    #[inline]
     fn cascade_part(&self, x: &P::State) -> (Vec3, Vec3) {
         (**self).cascade_part(x)
     }
@@ -255,6 +309,17 @@ impl<P: SharedPoint> SharedPoint for &P {
         actuator: &mut P::Actuator,
     ) -> Result<P::Input, P::Error> {
         (**self).actuate_at(t, x, at, u, actuator)
+    }
+    #[inline]
+    fn actuate_direct_at(
+        &self,
+        t: f64,
+        x: &P::State,
+        at: &P::Point,
+        direct: &Vec3,
+        actuator: &mut P::Actuator,
+    ) -> Option<Result<(P::Input, Vec3), P::Error>> {
+        (**self).actuate_direct_at(t, x, at, direct, actuator)
     }
     #[inline]
     fn derivative_at(

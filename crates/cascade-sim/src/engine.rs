@@ -3,8 +3,8 @@
 
 use cascade_core::integrate::{rk4_step, rk4_step_from};
 use cascade_core::{
-    ControlOutput, Controller, DisturbanceEstimate, ExactSensing, Observer, Plant, Reference,
-    Sensing, SharedPoint, Vec3,
+    BlockError, ControlOutput, Controller, DisturbanceEstimate, ExactSensing, Observer, Plant,
+    Reference, Sensing, SharedPoint, Vec3,
 };
 use cascade_devices::delay::DelayLine;
 use cascade_devices::sensor::MAX_DELAY_SAMPLES;
@@ -49,7 +49,8 @@ pub struct ClosedLoop<P, O, C, R> {
 /// [`CascadeSample`](cascade_core::CascadeSample) at the true state; takes the state the flight
 /// computer knows from the sensing stage `S` ([`Sensing`]; by default [`ExactSensing`], the true
 /// state) and the sample at it; lets the observer correct; runs the controller (or takes the
-/// caller's input); lets the observer predict; actuates the input at the known state;
+/// caller's input); actuates the input (or the controller's direct command) at the known
+/// state; lets the observer predict with the input applied;
 /// integrates the true plant over h with `substeps` RK4 steps, the input held; and shows the
 /// [`Record`] to the probe. The plant may be owned or borrowed (`&P` is a plant too), and so may
 /// the blocks and the sensing.
@@ -75,7 +76,7 @@ pub struct Simulation<
     devices: Devices,
     sensing: S,
     memory: Option<S::Memory>,
-    pending: DelayLine<Vec3>,
+    pending: DelayLine<(Vec3, Option<Vec3>)>,
     last: Option<Sampled<P>>,
     stop: Option<Stop<P::Error>>,
 }
@@ -386,19 +387,49 @@ where
                 rate_command: Vec3::zeros(),
                 rate_reference: Vec3::zeros(),
                 rate_reference_dot: Vec3::zeros(),
+                direct: None,
             }),
         };
         let control = match control {
             Ok(ref c) => c,
             Err(e) => return Err(stop(Stage::Control, StopReason::Control(e))),
         };
-        let applied = self.pending.push(control.u);
-        self.observer.predict(&mut self.obs, seen, &applied, h);
-        let held = plant.actuate_at(t, xm, atm, &applied, &mut self.actuator);
+        let refused = || {
+            let hint =
+                "return the input u instead (for the RLV, deflections need surface actuation)";
+            stop(
+                Stage::Actuation,
+                StopReason::Control(BlockError::DirectInput { t, hint }),
+            )
+        };
+        // A direct command's u is what it amounts to here (the record's command): the plant
+        // says, on a copy of the actuation's memory.
+        let control = match control.direct {
+            None => *control,
+            Some(d) => {
+                let mut scratch = self.actuator.clone();
+                match plant.actuate_direct_at(t, xm, atm, &d, &mut scratch) {
+                    Some(Ok((_, u))) => ControlOutput { u, ..*control },
+                    Some(Err(e)) => return Err(stop(Stage::Actuation, StopReason::Plant(e))),
+                    None => return Err(refused()),
+                }
+            }
+        };
+        // The command the plant holds now: this sample's, or one of the computation delay ago.
+        let (u, direct) = self.pending.push((control.u, control.direct));
+        let (held, applied) = match direct {
+            None => (plant.actuate_at(t, xm, atm, &u, &mut self.actuator), u),
+            Some(d) => match plant.actuate_direct_at(t, xm, atm, &d, &mut self.actuator) {
+                Some(Ok((input, applied))) => (Ok(input), applied),
+                Some(Err(e)) => (Err(e), u),
+                None => return Err(refused()),
+            },
+        };
         let held = match held {
             Ok(ref i) => i,
             Err(e) => return Err(stop(Stage::Actuation, StopReason::Plant(e))),
         };
+        self.observer.predict(&mut self.obs, seen, &applied, h);
         // Each integration step holds what the plant's actuators give for it.
         let first_input = plant.step_input(held, &mut self.actuator, hs);
         let first_stage = plant.derivative_at(t, x, at, &first_input);
@@ -429,7 +460,7 @@ where
             seen: *seen,
             reference,
             estimate,
-            control: *control,
+            control,
             applied,
             input: first_input,
             true_disturbance: DisturbanceEstimate {

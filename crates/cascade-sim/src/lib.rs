@@ -69,6 +69,7 @@
 //!             rate_command: Vec3::zeros(),
 //!             rate_reference: Vec3::zeros(),
 //!             rate_reference_dot: Vec3::zeros(),
+//!             direct: None,
 //!         })
 //!     }
 //! }

@@ -31,13 +31,16 @@ pub struct Record<S, I> {
     /// The estimates the controller used.
     pub estimate: DisturbanceEstimate,
     /// The controller's output (with an external input: that input, and the rate command and
-    /// reference left at zero).
+    /// reference left at zero). For a direct command ([`ControlOutput::direct`]) its `u` is the
+    /// u the plant says that command amounts to at this sample.
     pub control: ControlOutput,
-    /// The input applied at this sample: the controller's output of `computation_delay`
-    /// samples earlier ([`Devices`](crate::Devices); `control.u` itself without a delay).
+    /// The input applied at this sample: the controller's `u` of `computation_delay` samples
+    /// earlier ([`Devices`](crate::Devices); `control.u` itself without a delay); for a direct
+    /// command, the u the command of that sample amounts to at this one.
     pub applied: Vec3,
     /// What the plant holds over the sample's first integration step (the actuation of
-    /// `applied`, through the plant's actuator dynamics if it has any).
+    /// `applied`, or of the direct command, through the plant's actuator dynamics if it has
+    /// any).
     pub input: I,
     /// The lumped disturbances the plant actually experienced at the sample:
     /// Ω̇ − (G_Ω w + F_Ω) and ẇ − (G_w w + F_w u), u the applied input (paper notes, item 7).

@@ -90,7 +90,11 @@ pub fn run_scenario_watched(
 ///
 /// It returns the moment u = [L̄, M̄, N̄] (N·m), which the scenario's actuation applies (paper
 /// actuation: as commanded; surface actuation: allocated to the surfaces), after the
-/// scenario's computation delay and actuator dynamics, held over the sample. The other fields
+/// scenario's computation delay and actuator dynamics, held over the sample. In surface
+/// actuation it may command the surfaces instead: `direct: Some([δ_a, δ_f, δ_t])` (rad), held to
+/// the allocator's limits in place of the allocation, the applied (and recorded) moment then
+/// the aerodynamic data's at them with the elastic increment (`RlvPlant`'s `actuate_direct_at`); paper actuation refuses it and the run
+/// stops at that sample. The other fields
 /// of [`ControlOutput`](cascade_core::ControlOutput) (the rate command and reference) are only
 /// recorded. An error from `init` or `step` ends the run there, and the summary says so.
 ///

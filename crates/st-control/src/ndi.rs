@@ -263,6 +263,7 @@ impl<F: CommandFilter> Controller for NdiCascade<F> {
             rate_command: w_d,
             rate_reference: psi,
             rate_reference_dot: psi_dot,
+            direct: None,
         })
     }
 }

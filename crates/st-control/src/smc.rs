@@ -323,6 +323,7 @@ impl<F: CommandFilter> Controller for ConventionalSmc<F> {
             rate_command: w_d,
             rate_reference: psi,
             rate_reference_dot: psi_dot,
+            direct: None,
         })
     }
 }

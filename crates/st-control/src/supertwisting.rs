@@ -316,6 +316,7 @@ impl<F: OutputAhead> Controller for SuperTwistingCascade<F> {
             rate_command: w_d,
             rate_reference: psi,
             rate_reference_dot: psi_dot,
+            direct: None,
         })
     }
 }

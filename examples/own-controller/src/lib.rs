@@ -248,6 +248,7 @@ impl Controller for CascadedPdPi {
             rate_command: w_d,
             rate_reference: psi,
             rate_reference_dot: psi_dot,
+            direct: None,
         })
     }
 }

@@ -231,6 +231,7 @@ impl Controller for OpenLoop {
             rate_command: Vec3::zeros(),
             rate_reference: Vec3::zeros(),
             rate_reference_dot: Vec3::zeros(),
+            direct: None,
         })
     }
 }
@@ -266,6 +267,7 @@ impl Controller for Pd {
             rate_command: y.omega,
             rate_reference: y.w,
             rate_reference_dot: Vec3::zeros(),
+            direct: None,
         })
     }
 }

@@ -46,6 +46,7 @@ impl Controller for Damper {
             rate_command: Vec3::zeros(),
             rate_reference: Vec3::zeros(),
             rate_reference_dot: Vec3::zeros(),
+            direct: None,
         })
     }
 }

@@ -1,9 +1,10 @@
 //! The RLV as a [`Plant`] of `cascade-core`, and its shared-point fast path.
 
 use cascade_core::{CascadeSample, Plant, SharedPoint, Vec3};
+use rlv_aero::allocation::Effectiveness;
 use rlv_aero::Deflections;
 
-use super::{Angles, RlvActuator, RlvInput, RlvPlant, RlvPoint};
+use super::{Actuation, Angles, RlvActuator, RlvInput, RlvPlant, RlvPoint};
 use crate::state::{idx, State};
 use crate::DynamicsError;
 
@@ -31,6 +32,19 @@ impl Plant for RlvPlant {
         actuator: &mut RlvActuator,
     ) -> Result<RlvInput, DynamicsError> {
         self.actuate_at(t, x, &self.point_at(x)?, u, actuator)
+    }
+
+    fn actuate_direct(
+        &self,
+        t: f64,
+        x: &State,
+        direct: &Vec3,
+        actuator: &mut RlvActuator,
+    ) -> Option<Result<(RlvInput, Vec3), DynamicsError>> {
+        match self.point_at(x) {
+            Ok(at) => self.actuate_direct_at(t, x, &at, direct, actuator),
+            Err(e) => Some(Err(e)),
+        }
     }
 
     fn cascade_part(&self, x: &State) -> (Vec3, Vec3) {
@@ -121,6 +135,57 @@ impl SharedPoint for RlvPlant {
             allocation_error: a.error,
             rate_limited: [false; 3],
         })
+    }
+
+    /// In surface actuation, the deflections [δ_a, δ_f, δ_t] (rad) commanded directly, each
+    /// held to the allocator's position limit (and marked saturated there, as the allocator
+    /// marks it), in place of the allocation of a moment; the u they amount to is the
+    /// aerodynamic data's moment at them plus the elastic increment, as the allocation's
+    /// achieved moment is. In paper actuation
+    /// the plant applies a moment: no direct command (`None`).
+    fn actuate_direct_at(
+        &self,
+        _t: f64,
+        x: &State,
+        at: &RlvPoint,
+        direct: &Vec3,
+        actuator: &mut RlvActuator,
+    ) -> Option<Result<(RlvInput, Vec3), DynamicsError>> {
+        if self.actuation != Actuation::Surfaces {
+            return None;
+        }
+        if let Some(&value) = direct.iter().find(|v| !v.is_finite()) {
+            return Some(Err(DynamicsError::NonFinite {
+                quantity: "the controller's commanded deflection",
+                value,
+            }));
+        }
+        let limits = self.allocator.limits;
+        let held: [f64; 3] = std::array::from_fn(|k| direct[k].clamp(-limits[k], limits[k]));
+        // At a limit as the allocator counts it.
+        let saturated = std::array::from_fn(|k| held[k].abs() >= limits[k] * (1.0 - 1e-9));
+        let deflections = Deflections::from_array(held);
+        let g = &self.vehicle.geometry;
+        let eta = [x[idx::ETA], x[idx::ETA + 1], x[idx::ETA + 2]];
+        let inc = self.vehicle.elastic.increments(&eta);
+        let qbar = at.air.qbar;
+        let rigid = rlv_aero::allocation::moments_at(&self.aero, g, &at.aero, &deflections, qbar);
+        let rigid = match rigid {
+            Ok(m) => m,
+            Err(e) => return Some(Err(e.into())),
+        };
+        let moment = rigid + Self::elastic_moment(g, qbar * g.area_m2, &inc);
+        // A later allocation starts from these deflections, with an effectiveness of its own
+        // (an age past any reuse).
+        actuator.last = Some((deflections, Effectiveness::ZERO, u32::MAX));
+        let input = RlvInput {
+            moment,
+            deflections,
+            saturated,
+            allocation_error: Vec3::zeros(),
+            rate_limited: [false; 3],
+        };
+        Some(Ok((input, moment)))
     }
 
     fn derivative_at(

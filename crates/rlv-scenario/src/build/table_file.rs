@@ -38,6 +38,35 @@ pub(super) fn read(
         .map_err(|problem| invalid(file, InvalidScenario::Profile { problem }))
 }
 
+/// At most this many wrapped bank values of a table file are noted one by one; more are one
+/// note, which names the first of them and counts the rest.
+const WRAPPED_NOTED: usize = 3;
+
+/// Notes the bank values of the file `name` that were wrapped, as (line, column index, value,
+/// wrapped value), deg: one note each, or one note for all when there are many.
+fn note_wrapped(name: &str, wrapped: &[(usize, usize, f64, f64)], notes: &mut Vec<String>) {
+    let one = |&(line, k, d, w): &(usize, usize, f64, f64)| {
+        format!(
+            "line {line} ({}) = {}° wrapped to {}°",
+            TABLE_FILE_HEADER[k + 1],
+            short(d),
+            short(w)
+        )
+    };
+    const WHY: &str = "(angles are taken in (−180°, 180°])";
+    if wrapped.len() <= WRAPPED_NOTED {
+        notes.extend(wrapped.iter().map(|x| format!("{name} {} {WHY}", one(x))));
+        return;
+    }
+    let first: Vec<String> = wrapped[..WRAPPED_NOTED].iter().map(one).collect();
+    notes.push(format!(
+        "{name}: {} bank values wrapped {WHY}: {} and {} more",
+        wrapped.len(),
+        first.join(", "),
+        wrapped.len() - WRAPPED_NOTED
+    ));
+}
+
 /// The table of the CSV `text` of the file `name`.
 fn parse(name: &str, text: &str, notes: &mut Vec<String>) -> Result<TableCommands, CommandProblem> {
     let at = |line: usize, column: usize, problem| CommandProblem::FileLine {
@@ -53,7 +82,7 @@ fn parse(name: &str, text: &str, notes: &mut Vec<String>) -> Result<TableCommand
         .trim(Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
-    let (mut points, mut lines) = (Vec::new(), Vec::new());
+    let (mut points, mut lines, mut wrapped) = (Vec::new(), Vec::new(), Vec::new());
     let mut record = StringRecord::new();
     let mut header = false;
     loop {
@@ -72,17 +101,11 @@ fn parse(name: &str, text: &str, notes: &mut Vec<String>) -> Result<TableCommand
             header = true;
             continue;
         }
-        let point = point(&record, |k, d, w| {
-            notes.push(format!(
-                "{name} line {line} ({}) = {}° wrapped to {}° (angles are taken in (−180°, 180°])",
-                TABLE_FILE_HEADER[k + 1],
-                short(d),
-                short(w)
-            ));
-        });
+        let point = point(&record, |k, d, w| wrapped.push((line, k, d, w)));
         points.push(point.map_err(|(column, problem)| at(line, column, problem))?);
         lines.push(line);
     }
+    note_wrapped(name, &wrapped, notes);
     TableCommands::new(points).map_err(|problem| match problem {
         CommandProblem::PointOrder {
             index,

@@ -209,6 +209,28 @@ fn profile_banks_wrap_with_a_note() {
         notes.contains("profile.csv line 3 (bank_deg) = -365° wrapped to -5°"),
         "{notes}"
     );
+    // Many wrapped lines are one note, naming the first three and counting the rest.
+    let many: String = (0..5)
+        .map(|i| format!("{},5,0,{}\n", 10 * (i + 1), -365 - i))
+        .collect();
+    std::fs::write(
+        dir.join("profile.csv"),
+        format!("t_s,alpha_deg,beta_deg,bank_deg\n0,5,0,-5\n{many}"),
+    )
+    .unwrap();
+    let built = build_with_commands(&dir, "TableFile(file: \"profile.csv\")")
+        .unwrap_or_else(|e| panic!("{}", chain(&e)));
+    let table: Vec<&String> = built
+        .notes
+        .iter()
+        .filter(|n| n.contains("profile.csv"))
+        .collect();
+    assert_eq!(table.len(), 1, "{:?}", built.notes);
+    assert!(
+        table[0].ends_with(": 5 bank values wrapped (angles are taken in (−180°, 180°]): line 3 (bank_deg) = -365° wrapped to -5°, line 4 (bank_deg) = -366° wrapped to -6°, line 5 (bank_deg) = -367° wrapped to -7° and 2 more"),
+        "{}",
+        table[0]
+    );
 }
 
 /// Every bad line of a table file: the file's text and the fragments of the message (the

@@ -3,6 +3,7 @@
 
 mod budget;
 mod common;
+mod direct;
 mod metrics;
 mod run;
 mod settling;
