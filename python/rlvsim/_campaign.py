@@ -78,12 +78,28 @@ class CampaignResult:
         return f"<CampaignResult {m['campaign']!r}: {m['runs_done']} runs in {self.dir}>"
 
 
-Progress = Callable[[int, int, int], Any]
+#: ``progress(done, total, failed)``, or with a fourth parameter ``by_design``.
+Progress = Callable[..., Any]
 
 #: What flies a design of a campaign: a factory called with no arguments at the start of each
 #: run for that run's controller (a callable ``view -> (L, M, N)``, as :func:`run` takes), or
 #: ``(factory, description)`` to say what the manifest records of it.
 ControllerFactory = Union[Callable[[], Any], Tuple[Callable[[], Any], str]]
+
+
+def _progress_adapter(progress: Callable[..., Any]) -> Callable[[int, int, int, Dict[str, int]], Any]:
+    """The native callback, which gives (done, total, failed runs, failed runs by design), for a
+    ``progress`` of three parameters or of four (or ``*args``)."""
+    try:
+        params = inspect.signature(progress).parameters.values()
+        four = any(p.kind is p.VAR_POSITIONAL for p in params) or sum(
+            p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) for p in params
+        ) >= 4
+    except (TypeError, ValueError):
+        four = False
+    if four:
+        return progress
+    return lambda done, total, failed, by_design: progress(done, total, failed)
 
 
 def _described_controllers(controllers: Mapping[str, ControllerFactory]) -> List[Tuple[str, str, Any]]:
@@ -134,7 +150,9 @@ def campaign(
 
     ``progress``, when given, is called as ``progress(done, total, failed)`` on the caller's
     thread after each run: ``done`` runs of ``total`` are computed (they are written by chunks of
-    32), and ``failed`` (run, design) pairs have failed a requirement so far. The campaign's
+    32), and in ``failed`` of them at least one design failed a requirement; a callable of four
+    parameters is also given, as ``by_design``, the runs each design failed so far (a dict by
+    design name), as the command's progress bar counts them. The campaign's
     runner waits for it to return, so an exception it raises stops the campaign there, as a
     signal handler's does (below): the chunks written stay, the chunk under way is abandoned.
 
@@ -179,12 +197,13 @@ def campaign(
             "progress",
         )
     supplied = [] if controllers is None else _described_controllers(controllers)
+    told = None if progress is None else _progress_adapter(progress)
     keep = None
     if out is None:
         keep = tempfile.TemporaryDirectory(prefix="rlvsim-campaign-")
         out = keep.name
     directory, interrupted = _native.run_campaign(
-        os.fspath(path), os.fspath(out), int(jobs), None if runs is None else int(runs), progress, supplied
+        os.fspath(path), os.fspath(out), int(jobs), None if runs is None else int(runs), told, supplied
     )
     result = CampaignResult(directory, keep)
     if interrupted:

@@ -50,11 +50,12 @@ def run_campaign(
     out: str,
     jobs: int = ...,
     runs: Optional[int] = ...,
-    progress: Optional[Callable[[int, int, int], Any]] = ...,
+    progress: Optional[Callable[[int, int, int, Dict[str, int]], Any]] = ...,
     controllers: List[Tuple[str, str, Any]] = ...,
 ) -> Tuple[str, bool]:
     """Runs a campaign into ``out``; returns the results folder and whether Ctrl-C stopped it.
-    ``progress(done, total, failed)`` is called on the caller's thread after each run, the
+    ``progress(done, total, failed_runs, failed_by_design)`` is called on the caller's thread
+    after each run, the
     campaign waiting for it to return; an exception it raises stops the campaign there and
     is raised (a ``KeyboardInterrupt`` as the stopped result: ``(folder, True)``).
     ``controllers`` lists (design, description, factory): the design is flown by the controller

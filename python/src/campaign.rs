@@ -34,8 +34,9 @@ impl Watch for Post<'_> {
 /// a Ctrl-C stopped it (the runs done are written, the manifest says `complete: false`; a
 /// Ctrl-C after the last chunk began stops nothing).
 ///
-/// `progress(done, total, failed)` is called on the caller's thread after each run, and the
-/// campaign's runner waits for it to return: an exception it raises (or a signal handler's)
+/// `progress(done, total, failed_runs, failed_by_design)` is called on the caller's thread after
+/// each run (the runs in which a design failed a requirement, and per design the runs it
+/// failed, a dict), and the campaign's runner waits for it to return: an exception it raises (or a signal handler's)
 /// stops the campaign there, the chunks done written, and is raised (a `KeyboardInterrupt` as
 /// the interrupted result). The GIL is released while it runs.
 ///
@@ -67,7 +68,15 @@ pub(crate) fn run_campaign(
     let interrupt = AtomicBool::new(false);
     let told = progress.is_some();
     let mut deliver = |m: Progress| match &progress {
-        Some(callback) => callback.call1((m.done, m.total, m.failed)).map(drop),
+        Some(callback) => {
+            let by_design = pyo3::types::PyDict::new(py);
+            for (design, n) in &m.failed_by_design {
+                by_design.set_item(design, n)?;
+            }
+            callback
+                .call1((m.done, m.total, m.failed_runs, by_design))
+                .map(drop)
+        }
         None => Ok(()),
     };
     let (outcome, signal) = interruptible_with(py, &interrupt, &mut deliver, |mailbox| {

@@ -28,9 +28,35 @@ def test_progress_is_told_after_each_run(tmp_path: Path) -> None:
     campaign_file = beta_campaign(tmp_path, "three-chunks", 0.2, 70)
     seen = []
     result = rlvsim.campaign(campaign_file, tmp_path / "out", jobs=2, progress=lambda *p: seen.append(p))
-    # Each run once, as it is done; the failures are counted per run and design (none fails here).
-    assert seen == [(k, 70, 0) for k in range(1, 71)]
+    # Each run once, as it is done; the failures are counted per run and per design (none
+    # fails here); a callable of any number of arguments is told the design counts too.
+    assert seen == [(k, 70, 0, {"paper": 0}) for k in range(1, 71)]
     assert result.manifest["complete"] and result.manifest["runs_done"] == 70
+
+
+def test_failures_are_counted_per_run_and_per_design(tmp_path: Path) -> None:
+    text = (PAPER.read_text(encoding="utf-8")).replace("duration_s: 40.0", "duration_s: 0.3")
+    write(tmp_path, "paper.ron", text)
+    write(tmp_path, "copy.ron", 'Scenario(base: "paper.ron", name: "copy", observer: None)')
+    # Neither design settles within 1 ms: both fail in every run.
+    campaign_file = write(
+        tmp_path,
+        "c.ron",
+        """Campaign(
+    name: "failing",
+    scenarios: ["paper.ron", "copy.ron"],
+    runs: 5,
+    seed: 1,
+    dispersions: [(name: "beta0_deg", path: "initial.beta_deg", distribution: Uniform(low: 20.0, high: 35.0))],
+    requirements: [AtMost(name: "settles at once", metric: "channels.*.settle_time_s", limit: 0.001)],
+)""",
+    )
+    three, four = [], []
+    rlvsim.campaign(campaign_file, tmp_path / "a", progress=lambda done, total, failed: three.append((done, failed)))
+    rlvsim.campaign(campaign_file, tmp_path / "b", progress=lambda done, total, failed, by: four.append(dict(by)))
+    # A run both designs fail is one failed run, and one failure of each design.
+    assert three == [(k, k) for k in range(1, 6)]
+    assert four[-1] == {"paper": 5, "copy": 5}
 
 
 def test_an_exception_from_progress_stops_the_campaign_there(tmp_path: Path) -> None:
