@@ -60,9 +60,13 @@ pub fn with_commands(commands: &str) -> String {
     paper.replacen(PAPER_COMMANDS, &format!("commands: {commands},"), 1)
 }
 
-/// A fresh folder for one test of the commands, under the target directory.
+/// A fresh folder for one call, under the target directory: named after `test` and numbered,
+/// so that tests running in parallel with the same name never share one (one test's scenario
+/// file would replace another's).
 pub fn commands_folder(test: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("commands-{test}"));
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("commands-{test}-{n}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
