@@ -51,19 +51,9 @@ pub(crate) fn scenario_of_dict(py: Python<'_>, file: &Path, json: &str) -> PyRes
         // A relative file the dict keeps from a base in another folder would be read from the
         // dict's folder, as a layer file's would (refused there too).
         let bdir = base_file.parent().unwrap_or(Path::new("."));
-        let elsewhere = match (std::fs::canonicalize(bdir), std::fs::canonicalize(dir)) {
-            (Ok(b), Ok(d)) => b != d,
-            _ => bdir != dir,
-        };
-        let names = |s: &Scenario| s.input_files(Path::new(""));
-        let below = names(&scenario);
-        let kept = names(&out)
-            .into_iter()
-            .find(|f| f.is_relative() && below.contains(f));
-        if let (true, Some(f)) = (elsewhere, kept) {
+        if let Some(f) = rlv_scenario::layers::kept_from_elsewhere(&scenario, bdir, &out, dir) {
             let message = format!(
-                "{name}: field `base`: the base `{base}` names the file `{}` relative to its own folder, which is not the current folder: give the vehicle, aero and commands fields in the dict, or run from the base's folder",
-                f.display()
+                "{name}: field `base`: the base `{base}` names the file `{f}` relative to its own folder, which is not the current folder: give the vehicle, aero and commands fields in the dict, or run from the base's folder"
             );
             return Err(refuse(Some("base".into()), message));
         }

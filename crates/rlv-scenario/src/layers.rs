@@ -188,12 +188,7 @@ pub(crate) fn parse(
     })?;
     // A relative vehicle, aero or command table file that the layer keeps from a base in another
     // folder would be read from the layer's folder when the scenario is built.
-    let elsewhere = match (std::fs::canonicalize(bdir), std::fs::canonicalize(dir)) {
-        (Ok(b), Ok(d)) => b != d,
-        _ => bdir != dir,
-    };
-    let kept = relative_file(&result).filter(|f| relative_file(&below).as_ref() == Some(f));
-    if let (true, Some(f)) = (elsewhere, kept) {
+    if let Some(f) = kept_from_elsewhere(&below, bdir, &result, dir) {
         return Err(at(
             raw,
             "base",
@@ -201,6 +196,24 @@ pub(crate) fn parse(
         ));
     }
     Ok(result)
+}
+
+/// The relative vehicle, aero or command table file that `result` (read from the folder `dir`)
+/// keeps from its base `below` (read from `bdir`) when the base is in another folder: that file
+/// would be read from `dir`, not from the base's folder, when the scenario is built. `None`
+/// when there is none (or the folders are one).
+pub fn kept_from_elsewhere(
+    below: &Scenario,
+    bdir: &Path,
+    result: &Scenario,
+    dir: &Path,
+) -> Option<String> {
+    let elsewhere = match (std::fs::canonicalize(bdir), std::fs::canonicalize(dir)) {
+        (Ok(b), Ok(d)) => b != d,
+        _ => bdir != dir,
+    };
+    let kept = relative_file(result).filter(|f| relative_file(below).as_ref() == Some(f));
+    kept.filter(|_| elsewhere)
 }
 
 /// A vehicle, aerodynamic or command table file the scenario names by a relative path.
